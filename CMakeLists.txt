@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.20)
+project(dvr VERSION 0.1.0 LANGUAGES CXX)
+
+# Task and motion planning in the logic-geometric programming style.
+# Modules (dependencies point downward): apps -> domains -> learning -> logic -> motion
+# -> solvers -> geometry -> core. Each module is one static library with explicit sources.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(DVR_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(DVR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(DVR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DVR_BUILD_BENCH "Build the benchmarks" ON)
+option(DVR_WITH_IPOPT "Build the Ipopt backend" ON)
+option(DVR_WITH_NLOPT "Build the NLopt backends" ON)
+option(DVR_WITH_CERES "Build the Ceres augmented-Lagrangian backend" ON)
+option(DVR_WITH_KDL "Build the Orocos KDL comparison benchmark" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(DvrHelpers)
+include(DvrDependencies)
+
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(solvers)
+add_subdirectory(motion)
+add_subdirectory(logic)
+add_subdirectory(domains)
+add_subdirectory(apps)
+
+if(DVR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DVR_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

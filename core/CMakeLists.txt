@@ -1,0 +1,9 @@
+dvr_library(dvr_core
+  SOURCES
+    atomic_file.cc
+    config.cc
+    error.cc
+    interrupt.cc
+    log.cc
+    progress.cc
+  PUBLIC_DEPS yaml-cpp spdlog::spdlog fmt::fmt)

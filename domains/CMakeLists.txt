@@ -1,0 +1,1 @@
+# Module domains: sources are added by the issue that builds it.

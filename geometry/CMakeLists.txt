@@ -1,0 +1,1 @@
+# Module geometry: sources are added by the issue that builds it.

@@ -1,0 +1,1 @@
+# Module logic: sources are added by the issue that builds it.

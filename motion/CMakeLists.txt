@@ -1,0 +1,1 @@
+# Module motion: sources are added by the issue that builds it.

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine (run as root from the repository root):
+#   bash scripts/setup.sh run    install missing packages, build, run the main job
+#   bash scripts/setup.sh test   install missing packages, build, run the whole test suite
+#   bash scripts/setup.sh build  install missing packages and build only
+# Environment: BUILD_DIR (default build), JOBS (default: number of cores), CI (warnings are
+# errors when set).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode="${1:-run}"
+build_dir="${BUILD_DIR:-build}"
+jobs="${JOBS:-$(nproc)}"
+
+install_packages() {
+  mapfile -t wanted < <(grep -v -E '^\s*(#|$)' scripts/packages.txt)
+  local missing=()
+  for pkg in "${wanted[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$pkg")
+    fi
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "setup: all ${#wanted[@]} packages present"
+    return
+  fi
+  echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  local werror=OFF
+  [ -n "${CI:-}" ] && werror=ON
+  cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDVR_WERROR="$werror" >/dev/null
+  cmake --build "$build_dir" -j "$jobs"
+}
+
+case "$mode" in
+  build)
+    install_packages
+    build
+    ;;
+  run)
+    install_packages
+    build
+    "$build_dir/dvr" solvers compare
+    ;;
+  test)
+    install_packages
+    build
+    ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+    ;;
+  *)
+    echo "usage: bash scripts/setup.sh run|test|build" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,1 @@
+# Module solvers: sources are added by the issue that builds it.

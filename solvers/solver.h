@@ -1,0 +1,88 @@
+// The NLP solver abstraction: capabilities, options, a backend-independent result, and the
+// registry of backends by id ("ipopt", "nlopt/slsqp", "ceres/auglag", ...).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/registry.h"
+#include "solvers/program.h"
+
+namespace dvr::solvers {
+
+// Every backend maps its native outcome into this enum.
+enum class Status {
+  kSuccess,         // converged and feasible within Options::feasibility_tolerance
+  kInfeasible,      // stopped (converged or locally stuck) with violated constraints
+  kIterationLimit,  // hit max_iterations
+  kTimeLimit,       // hit time_limit_seconds
+  kSolverError,     // numerical failure, invalid problem, backend exception
+  kUnsupported      // the program needs something this backend cannot do (see reason)
+};
+const char* to_string(Status status);  // "success", "infeasible", "iteration_limit", ...
+
+struct Capabilities {
+  bool equalities = false;
+  bool inequalities = false;
+  bool bounds = false;
+  bool needs_gradients = true;
+  bool exploits_sum_of_squares = false;  // uses the Gauss-Newton / residual structure
+  std::string notes;                     // e.g. "refuses equality constraints (MMA is for <= 0)"
+};
+
+struct Options {
+  double tolerance = 1e-8;              // optimality / step tolerance handed to the backend
+  double feasibility_tolerance = 1e-6;  // max violation accepted as feasible (shared re-check)
+  int max_iterations = 1000;
+  double time_limit_seconds = 0.0;      // <= 0: no limit
+  int verbosity = 0;                    // 0 silent, 1 summary, 2+ backend output
+  // Backend-specific options, string-keyed and string-valued; each backend parses its own and
+  // rejects an unknown key with core::InputError naming it.
+  std::map<std::string, std::string> backend;
+};
+
+// A constraint row violated at the returned point.
+struct Violation {
+  std::string label;  // Evaluator::row_label()
+  RowType type;
+  double value;       // row value (equality: |value| > tol; inequality: value > tol)
+};
+
+struct Result {
+  Status status = Status::kSolverError;
+  std::string message;              // the backend's own words for its outcome
+  std::vector<double> x;
+  double cost = 0.0;                // objective at x (costs + sums of squares)
+  double max_violation = 0.0;       // max over equalities |g|, inequalities max(g, 0), bounds
+  std::vector<Violation> violations;
+  int iterations = 0;
+  int evaluations = 0;              // objective/constraint evaluation rounds
+  double wall_seconds = 0.0;
+  std::string solver_id;
+  std::string solver_version;
+  bool success() const { return status == Status::kSuccess; }
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual std::string id() const = 0;
+  virtual std::string version() const = 0;
+  virtual Capabilities capabilities() const = 0;
+  // x0 must have program.num_variables() entries. Throws core::InputError for an unknown or
+  // malformed backend option; returns Status::kUnsupported (with a reason) for programs the
+  // backend cannot handle. Never throws for numerical failure (kSolverError instead).
+  virtual Result solve(const Program& program, const std::vector<double>& x0, const Options& options) = 0;
+};
+
+using SolverRegistry = core::Registry<Solver>;
+// The backends of this build, all registered (stubs included, reporting "not available").
+SolverRegistry& solver_registry();
+// Convenience: solver_registry().create(id); unknown ids throw core::InputError.
+std::unique_ptr<Solver> make_solver(const std::string& id);
+// Whether a backend's library is compiled in (false for stubs).
+bool solver_available(const std::string& id);
+
+}  // namespace dvr::solvers

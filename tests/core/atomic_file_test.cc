@@ -1,0 +1,46 @@
+#include "core/atomic_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "tests/testing/test_paths.h"
+
+namespace dvr::core {
+namespace {
+
+TEST(AtomicFile, NothingAppearsUntilCommit) {
+  auto dir = testing::scratch_dir();
+  std::string path = dir + "/out.txt";
+  {
+    AtomicFile file(path);
+    file.stream() << "hello";
+    EXPECT_FALSE(std::filesystem::exists(path));
+    file.commit();
+  }
+  EXPECT_EQ(read_file(path), "hello");
+}
+
+TEST(AtomicFile, AbandonedWriteLeavesOldContentAndNoTemporary) {
+  auto dir = testing::scratch_dir();
+  std::string path = dir + "/out.txt";
+  write_file_atomically(path, "old");
+  {
+    AtomicFile file(path);
+    file.stream() << "new but unfinished";
+  }
+  EXPECT_EQ(read_file(path), "old");
+  int entries = 0;
+  for ([[maybe_unused]] auto& e : std::filesystem::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1);
+}
+
+TEST(AtomicFile, UnwritableTargetThrows) {
+  EXPECT_THROW(AtomicFile("/nonexistent/dir/x.txt"), Error);
+}
+
+TEST(ReadFile, MissingFileIsInputError) { EXPECT_THROW(read_file("/nonexistent/x"), InputError); }
+
+}  // namespace
+}  // namespace dvr::core
