@@ -1,0 +1,101 @@
+// Stacks the evaluators of a Program into the global quantities backends need: objective and
+// gradient, constraint vector (equalities first, then inequalities) with its sparse Jacobian,
+// the sum-of-squares residual vector with its Jacobian, and a Lagrangian Hessian (Gauss-Newton
+// 2 J^T J from the sum-of-squares rows plus evaluator-supplied second derivatives), together
+// with the shared feasibility re-check. All structures are built once at construction; the
+// evaluation calls allocate nothing. Not thread-safe (one assembly per solve).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "solvers/program.h"
+#include "solvers/solver.h"
+
+namespace dvr::solvers {
+
+class ProgramAssembly {
+ public:
+  explicit ProgramAssembly(const Program& program);
+
+  const Program& program() const { return program_; }
+  int num_variables() const { return n_; }
+  int num_equalities() const { return m_eq_; }
+  int num_inequalities() const { return m_ineq_; }
+  int num_constraints() const { return m_eq_ + m_ineq_; }
+  int num_residuals() const { return m_sos_; }
+  bool has_cost_rows() const { return has_cost_; }
+
+  // Triplet structure (global row, global column) of the constraint Jacobian, the residual
+  // Jacobian and the lower triangle (row >= col) of the Lagrangian Hessian.
+  const std::vector<int>& constraint_jacobian_rows() const { return cj_rows_; }
+  const std::vector<int>& constraint_jacobian_cols() const { return cj_cols_; }
+  const std::vector<int>& residual_jacobian_rows() const { return rj_rows_; }
+  const std::vector<int>& residual_jacobian_cols() const { return rj_cols_; }
+  const std::vector<int>& hessian_rows() const { return h_rows_; }
+  const std::vector<int>& hessian_cols() const { return h_cols_; }
+
+  // Evaluates every evaluator at x (n values) unless the cached point equals x and the cache
+  // already holds what is asked (`with_jacobian`). Returns true when evaluators were run.
+  bool evaluate(const double* x, bool with_jacobian);
+
+  // Accessors for the point of the last evaluate(); the Jacobian ones need with_jacobian.
+  double objective() const;                      // sum of cost rows + sum of squared residuals
+  void gradient(double* grad) const;             // n values
+  void constraints(double* g) const;             // num_constraints() values
+  void constraint_jacobian(double* values) const;  // constraint_jacobian_rows().size() values
+  void residuals(double* r) const;               // num_residuals() values
+  void residual_jacobian(double* values) const;  // residual_jacobian_rows().size() values
+  // Lagrangian Hessian  objective_factor * H_f + sum_i multipliers[i] * H_gi  at the last point
+  // (evaluated with Jacobians), where H_f uses 2 J^T J for the residuals and evaluator-supplied
+  // Hessians where present. `multipliers` has num_constraints() values (may be null if m = 0).
+  void hessian(double objective_factor, const double* multipliers, double* values);
+  // Whether every cost and constraint evaluator supplies second derivatives (then hessian() is
+  // exact up to the Gauss-Newton term; otherwise it omits their curvature).
+  bool hessian_complete() const { return hessian_complete_; }
+
+  // Shared feasibility re-check at x: equalities |g|, inequalities max(g, 0), bounds.
+  double max_violation(const double* x);
+  std::vector<Violation> violations(const double* x, double tolerance);
+  // Objective at x (evaluates).
+  double cost_at(const double* x);
+
+  int evaluation_count() const { return evaluations_; }
+  const std::vector<double>& lower_bounds() const { return lower_; }
+  const std::vector<double>& upper_bounds() const { return upper_; }
+
+ private:
+  struct Block {
+    const Evaluator* evaluator;
+    RowType type;
+    int row_offset;        // into its type's global row range (constraints: eq then ineq)
+    int jac_offset;        // into the constraint or residual Jacobian values (or -1 for cost)
+    std::vector<int> vars;
+    std::vector<SparsityEntry> sparsity;
+    std::vector<double> x_local, rows, jac;
+    // Gauss-Newton pairs for residual blocks: (jac index a, jac index b, hessian index).
+    std::vector<std::array<int, 3>> gn_pairs;
+    // Supplied Hessian entries mapped to global Hessian indices.
+    std::vector<int> hess_index;
+    std::vector<double> hess_values, hess_weights;
+  };
+  const Program& program_;
+  int n_ = 0, m_eq_ = 0, m_ineq_ = 0, m_sos_ = 0;
+  bool has_cost_ = false;
+  bool hessian_complete_ = true;
+  std::vector<Block> blocks_;
+  std::vector<int> cj_rows_, cj_cols_, rj_rows_, rj_cols_, h_rows_, h_cols_;
+  std::vector<double> lower_, upper_;
+  std::vector<double> cached_x_;
+  bool cache_valid_ = false;
+  bool cache_has_jacobian_ = false;
+  int evaluations_ = 0;
+};
+
+// Fills the common fields of a Result from the final point: x, cost, max_violation,
+// violations (with options.feasibility_tolerance), wall time, and downgrades a backend's
+// "success" to kInfeasible when the re-check finds a violation.
+void finalize_result(ProgramAssembly& assembly, const std::vector<double>& x, const Options& options,
+                     Result& result);
+
+}  // namespace dvr::solvers

@@ -1,0 +1,176 @@
+// ProgramAssembly against hand-derived values on a small program with every row type.
+#include "solvers/assembly.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace dvr::solvers {
+namespace {
+
+// rows: r0 = x0 * x1 (local vars (x0, x1)), r1 = x1^2. Jacobian sparse: (0,0),(0,1),(1,1).
+class ProductRows : public Evaluator {
+ public:
+  ProductRows(RowType type, std::vector<int> vars) : Evaluator("prod", type, 2, std::move(vars)) {}
+  std::vector<SparsityEntry> jacobian_sparsity() const override { return {{0, 0}, {0, 1}, {1, 1}}; }
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = x[0] * x[1];
+    rows[1] = x[1] * x[1];
+    if (jac) {
+      jac[0] = x[1];
+      jac[1] = x[0];
+      jac[2] = 2 * x[1];
+    }
+  }
+  bool has_hessian() const override { return true; }
+  std::vector<SparsityEntry> hessian_sparsity() const override { return {{1, 0}, {1, 1}}; }
+  void hessian(const double*, const double* w, double* values) const override {
+    values[0] = w[0];        // d2(x0 x1)/dx1 dx0 = 1
+    values[1] = 2.0 * w[1];  // d2(x1^2)/dx1^2 = 2
+  }
+};
+
+// One linear cost row: 3 * x.
+class LinearCost : public Evaluator {
+ public:
+  explicit LinearCost(int var) : Evaluator("lin", RowType::kCost, 1, {var}) {}
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = 3 * x[0];
+    if (jac) jac[0] = 3;
+  }
+};
+
+Program make_program() {
+  Program p("test");
+  p.add_variable("a", -1, 1);
+  p.add_variable("b");
+  p.add_variable("c", 0, kInf);
+  p.emplace<ProductRows>(RowType::kSumOfSquares, std::vector<int>{0, 1});
+  p.emplace<ProductRows>(RowType::kInequality, std::vector<int>{2, 0});
+  p.emplace<ProductRows>(RowType::kEquality, std::vector<int>{1, 2});
+  p.emplace<LinearCost>(2);
+  return p;
+}
+
+TEST(ProgramAssembly, StacksRowsEqualitiesFirst) {
+  Program p = make_program();
+  ProgramAssembly a(p);
+  EXPECT_EQ(a.num_variables(), 3);
+  EXPECT_EQ(a.num_equalities(), 2);
+  EXPECT_EQ(a.num_inequalities(), 2);
+  EXPECT_EQ(a.num_residuals(), 2);
+  const double x[3] = {0.5, 2.0, 3.0};
+  a.evaluate(x, true);
+  // f = (a b)^2 + (b^2)^2 + 3 c = 1 + 16 + 9
+  EXPECT_DOUBLE_EQ(a.objective(), 26.0);
+  double g[4];
+  a.constraints(g);
+  EXPECT_DOUBLE_EQ(g[0], 6.0);   // eq: b * c
+  EXPECT_DOUBLE_EQ(g[1], 9.0);   // eq: c^2
+  EXPECT_DOUBLE_EQ(g[2], 1.5);   // ineq: c * a
+  EXPECT_DOUBLE_EQ(g[3], 0.25);  // ineq: a^2
+  double grad[3];
+  a.gradient(grad);
+  // df/da = 2 ab * b = 4; df/db = 2 ab * a + 2 b^2 * 2b = 1 + 32; df/dc = 3
+  EXPECT_DOUBLE_EQ(grad[0], 4.0);
+  EXPECT_DOUBLE_EQ(grad[1], 33.0);
+  EXPECT_DOUBLE_EQ(grad[2], 3.0);
+}
+
+TEST(ProgramAssembly, ConstraintJacobianTripletsMatchHandValues) {
+  Program p = make_program();
+  ProgramAssembly a(p);
+  const double x[3] = {0.5, 2.0, 3.0};
+  a.evaluate(x, true);
+  std::vector<double> values(a.constraint_jacobian_rows().size());
+  a.constraint_jacobian(values.data());
+  double dense[4][3] = {};
+  for (std::size_t k = 0; k < values.size(); ++k) dense[a.constraint_jacobian_rows()[k]][a.constraint_jacobian_cols()[k]] += values[k];
+  const double expected[4][3] = {{0, 3, 2}, {0, 0, 6}, {3, 0, 0.5}, {1, 0, 0}};
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(dense[r][c], expected[r][c]) << r << "," << c;
+}
+
+TEST(ProgramAssembly, HessianIsGaussNewtonPlusSuppliedTerms) {
+  Program p = make_program();
+  ProgramAssembly a(p);
+  const double x[3] = {0.5, 2.0, 3.0};
+  a.evaluate(x, true);
+  std::vector<double> h(a.hessian_rows().size());
+  const double lambda[4] = {1.0, 2.0, 3.0, 4.0};
+  a.hessian(0.5, lambda, h.data());
+  double dense[3][3] = {};
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    ASSERT_GE(a.hessian_rows()[k], a.hessian_cols()[k]);
+    dense[a.hessian_rows()[k]][a.hessian_cols()[k]] += h[k];
+  }
+  // Residuals r0 = ab, r1 = b^2: J = [[b, a], [0, 2b]] = [[2, .5], [0, 4]].
+  // GN: 2 J^T J = 2 [[4, 1], [1, .25 + 16]]; plus the residual curvature 2 r_i H_ri:
+  // 2 * r0 * [[0,1],[1,0]] = [[0, 2],[2, 0]] (r0 = 1), 2 * r1 * [[0,0],[0,2]] = [[0,0],[0,16]] (r1 = 4).
+  // Sum, times objective_factor f:
+  const double f = 0.5;
+  double h_aa = f * (2 * 4), h_ba = f * (2 * 1 + 2), h_bb = f * (2 * 16.25 + 16);
+  // Equalities over (b, c): rows bc (lambda 1) and c^2 (lambda 2): H_cb += 1, H_cc += 2*2.
+  // Inequalities over (c, a): rows ca (lambda 3) and a^2 (lambda 4): H_ac += 3, H_aa += 2*4.
+  h_aa += 8;
+  EXPECT_DOUBLE_EQ(dense[0][0], h_aa);
+  EXPECT_DOUBLE_EQ(dense[1][0], h_ba);
+  EXPECT_DOUBLE_EQ(dense[1][1], h_bb);
+  EXPECT_DOUBLE_EQ(dense[2][1], 1.0);
+  EXPECT_DOUBLE_EQ(dense[2][2], 4.0);
+  EXPECT_DOUBLE_EQ(dense[2][0], 3.0);
+  EXPECT_FALSE(a.hessian_complete());  // the linear cost supplies no Hessian
+}
+
+TEST(ProgramAssembly, ViolationsNameRowsAndBounds) {
+  Program p = make_program();
+  ProgramAssembly a(p);
+  const double x[3] = {1.5, 0.0, 0.0};  // a outside [-1, 1]; eq rows 0, 0; ineq rows 0, 2.25
+  auto v = a.violations(x, 1e-6);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].label, "prod[1]");
+  EXPECT_DOUBLE_EQ(v[0].value, 2.25);
+  EXPECT_EQ(v[1].label, "bounds(a)");
+  EXPECT_DOUBLE_EQ(a.max_violation(x), 2.25);
+}
+
+TEST(ProgramAssembly, CachedPointIsNotReevaluated) {
+  Program p = make_program();
+  ProgramAssembly a(p);
+  const double x[3] = {0.1, 0.2, 0.3};
+  EXPECT_TRUE(a.evaluate(x, false));
+  EXPECT_FALSE(a.evaluate(x, false));
+  EXPECT_TRUE(a.evaluate(x, true));   // needs Jacobians now
+  EXPECT_FALSE(a.evaluate(x, false));
+  const double y[3] = {0.1, 0.2, 0.4};
+  EXPECT_TRUE(a.evaluate(y, false));
+  EXPECT_EQ(a.evaluation_count(), 3);
+}
+
+TEST(FinalizeResult, DowngradesSuccessWhenTheRecheckFindsViolations) {
+  Program p = make_program();
+  ProgramAssembly a(p);
+  Result r;
+  r.status = Status::kSuccess;
+  Options o;
+  finalize_result(a, {1.5, 0.0, 0.0}, o, r);
+  EXPECT_EQ(r.status, Status::kInfeasible);
+  EXPECT_DOUBLE_EQ(r.max_violation, 2.25);
+  Result ok;
+  ok.status = Status::kSuccess;
+  finalize_result(a, {0.0, 0.0, 0.0}, o, ok);
+  EXPECT_EQ(ok.status, Status::kSuccess);
+}
+
+TEST(SolverRegistry, UnknownIdIsAnInputErrorListingKnownIds) {
+  try {
+    make_solver("nope");
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown solver backend 'nope' (known: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ipopt"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace dvr::solvers
