@@ -23,6 +23,12 @@ option(DVR_WITH_NLOPT "Build the NLopt backends" ON)
 option(DVR_WITH_CERES "Build the Ceres augmented-Lagrangian backend" ON)
 option(DVR_WITH_KDL "Build the Orocos KDL comparison benchmark" ON)
 
+# Use ccache when the machine has it (developer speed only; never required).
+find_program(DVR_CCACHE ccache)
+if(DVR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${DVR_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DvrHelpers)
 include(DvrDependencies)

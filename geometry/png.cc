@@ -1,0 +1,57 @@
+// PNG through libpng's simplified API (png_image), entirely in memory.
+#include "geometry/png.h"
+
+#include <png.h>
+
+#include <cstring>
+
+#include "core/error.h"
+
+namespace dvr::geometry {
+
+std::string encode_png_gray8(int width, int height, const std::vector<std::uint8_t>& pixels) {
+  DVR_DEMAND(width > 0 && height > 0 && pixels.size() == static_cast<std::size_t>(width) * height,
+             "png: " << width << " x " << height << " image with " << pixels.size() << " pixels");
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(width);
+  image.height = static_cast<png_uint_32>(height);
+  image.format = PNG_FORMAT_GRAY;
+  png_alloc_size_t size = 0;
+  // First call measures, second call writes.
+  if (!png_image_write_to_memory(&image, nullptr, &size, 0, pixels.data(), width, nullptr)) {
+    const std::string message = image.message;
+    png_image_free(&image);
+    throw core::Error("png encoding failed: " + message);
+  }
+  std::string out(size, '\0');
+  if (!png_image_write_to_memory(&image, out.data(), &size, 0, pixels.data(), width, nullptr)) {
+    const std::string message = image.message;
+    png_image_free(&image);
+    throw core::Error("png encoding failed: " + message);
+  }
+  out.resize(size);
+  return out;
+}
+
+std::vector<std::uint8_t> decode_png_gray8(const std::string& bytes, int* width, int* height, const std::string& source) {
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) {
+    throw core::InputError({source, 0, 0, ""}, std::string("not a readable PNG: ") + image.message);
+  }
+  image.format = PNG_FORMAT_GRAY;
+  std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) {
+    const std::string message = image.message;
+    png_image_free(&image);
+    throw core::InputError({source, 0, 0, ""}, "PNG decoding failed: " + message);
+  }
+  *width = static_cast<int>(image.width);
+  *height = static_cast<int>(image.height);
+  return pixels;
+}
+
+}  // namespace dvr::geometry

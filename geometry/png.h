@@ -1,0 +1,17 @@
+// PNG encoding and decoding with libpng, in memory (so that files can be written atomically).
+// 8-bit grayscale only: what the rasterizer produces. Decoding errors throw core::InputError.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace dvr::geometry {
+
+// Encodes a width x height row-major 8-bit grayscale image.
+std::string encode_png_gray8(int width, int height, const std::vector<std::uint8_t>& pixels);
+// Decodes an 8-bit grayscale PNG (as written by encode_png_gray8); `source` names it in errors.
+std::vector<std::uint8_t> decode_png_gray8(const std::string& bytes, int* width, int* height,
+                                           const std::string& source = "png");
+
+}  // namespace dvr::geometry

@@ -1,0 +1,53 @@
+// bfs: breadth-first over goal-reaching sequences in order of length, solving the path NLP of
+// every leaf as soon as it is created. All leaves of length d are solved before any of length
+// d + 1, so the first feasible one is a shortest feasible sequence (ground truth for data sets).
+#include <deque>
+
+#include "logic/search_run.h"
+
+namespace dvr::logic {
+namespace {
+
+class BfsSearch : public SearchStrategy {
+ public:
+  explicit BfsSearch(const SearchOptions& options) : options_(options) {}
+  std::string name() const override { return "bfs"; }
+
+  SearchResult search(const SearchInputs& inputs) override {
+    SearchRun run(name(), inputs, options_, false);
+    Tree& tree = run.tree();
+    if (run.root_is_goal()) {
+      run.add_solution(tree.root());
+      return run.finish(SearchStatus::kSolved);
+    }
+    std::deque<NodeId> frontier;
+    if (tree.has_leaves()) frontier.push_back(tree.root());
+    while (!frontier.empty()) {
+      if (run.should_stop()) return run.finish(SearchStatus::kExhausted);
+      const NodeId id = frontier.front();
+      frontier.pop_front();
+      const auto children = run.expand(id);
+      for (NodeId c = children.first; c < children.second; ++c) {
+        if (!tree.node(c).is_leaf()) {
+          if (tree.can_expand(c)) frontier.push_back(c);
+          continue;
+        }
+        if (run.should_stop()) return run.finish(SearchStatus::kExhausted);
+        if (run.evaluate(c, BoundLevel::kPath) && run.add_solution(c)) return run.finish(SearchStatus::kSolved);
+      }
+    }
+    return run.finish(SearchStatus::kExhausted);
+  }
+
+ private:
+  SearchOptions options_;
+};
+
+}  // namespace
+
+void register_bfs_search(SearchRegistry& registry) {
+  registry.add("bfs", [](const SearchOptions& o) { return std::make_unique<BfsSearch>(o); },
+               "breadth-first over leaves by length; path NLP for every leaf");
+}
+
+}  // namespace dvr::logic

@@ -1,0 +1,103 @@
+// guided: the learned planner's search. Expandable nodes and leaves are kept by prediction;
+// the expandable node with the highest prediction is expanded, each child scored with one
+// predictor step from its parent's stored state. Leaves whose prediction is at least the
+// threshold get their path NLP, highest first. When no leaf passes (and no expandable node
+// does either, or none is left), the threshold is relaxed by the discount factor; with nothing
+// left to expand it is relaxed until the best leaf passes, so every leaf is eventually solved
+// (completeness). Ablations: threshold_mode none (every leaf solved as soon as it is the best)
+// and fixed (no relaxation: leaves below the threshold are never solved).
+//
+// cost: the same with a predicted cost, lowest first: a leaf passes when its predicted cost is
+// at most the cost threshold, and relaxation raises the threshold (threshold / discount).
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "logic/search_run.h"
+
+namespace dvr::logic {
+namespace {
+
+// Higher score first; ties by creation order (smaller node id first).
+struct ByScore {
+  bool operator()(const std::pair<double, NodeId>& a, const std::pair<double, NodeId>& b) const {
+    return a.first < b.first || (a.first == b.first && a.second > b.second);
+  }
+};
+using MaxHeap = std::priority_queue<std::pair<double, NodeId>, std::vector<std::pair<double, NodeId>>, ByScore>;
+
+class GuidedSearch : public SearchStrategy {
+ public:
+  GuidedSearch(const SearchOptions& options, bool by_cost) : options_(options), by_cost_(by_cost) {}
+  std::string name() const override { return by_cost_ ? "cost" : "guided"; }
+
+  SearchResult search(const SearchInputs& inputs) override {
+    SearchRun run(name(), inputs, options_, true, by_cost_ ? PredictionKind::kCost : PredictionKind::kFeasibility);
+    Tree& tree = run.tree();
+    // Scores are "higher is better": the probability, or minus the predicted cost.
+    const double initial = by_cost_ ? -options_.cost_threshold : options_.threshold;
+    double threshold = options_.threshold_mode == ThresholdMode::kNone ? -std::numeric_limits<double>::infinity() : initial;
+    auto reported = [&] { return by_cost_ ? -threshold : threshold; };
+    if (run.root_is_goal()) {
+      run.add_solution(tree.root());
+      return run.finish(SearchStatus::kSolved, reported());
+    }
+    run.start_predictor();
+    MaxHeap expandable, leaves;
+    if (tree.has_leaves()) expandable.emplace(std::numeric_limits<double>::infinity(), tree.root());
+    const ThresholdMode mode = options_.threshold_mode;
+    for (;;) {
+      if (run.should_stop()) break;
+      if (!leaves.empty() && leaves.top().first >= threshold) {
+        const NodeId leaf = leaves.top().second;
+        leaves.pop();
+        if (run.evaluate(leaf, BoundLevel::kPath) && run.add_solution(leaf)) {
+          return run.finish(SearchStatus::kSolved, reported());
+        }
+        continue;
+      }
+      const bool may_expand = !expandable.empty() &&
+                              (mode != ThresholdMode::kRelaxed || leaves.empty() || expandable.top().first >= threshold);
+      if (may_expand) {
+        const NodeId id = expandable.top().second;
+        expandable.pop();
+        const auto children = run.expand(id);
+        for (NodeId c = children.first; c < children.second; ++c) {
+          const double value = run.predict(c);
+          const double score = by_cost_ ? -value : value;
+          if (tree.node(c).is_leaf()) {
+            leaves.emplace(score, c);
+          } else if (tree.can_expand(c)) {
+            expandable.emplace(score, c);
+          }
+        }
+        tree.release_predictor_state(id);  // only its children needed it
+        continue;
+      }
+      if (leaves.empty() || mode != ThresholdMode::kRelaxed) break;  // exhausted (fixed: incomplete)
+      const double best = leaves.top().first;
+      do {
+        double next = threshold >= 0 ? threshold * options_.discount : threshold / options_.discount;
+        if (!(next < threshold)) next = best;  // no progress possible (zero or underflow)
+        threshold = next;
+      } while (expandable.empty() && threshold > best);
+      run.relaxed(reported());
+    }
+    return run.finish(SearchStatus::kExhausted, reported());
+  }
+
+ private:
+  SearchOptions options_;
+  bool by_cost_;
+};
+
+}  // namespace
+
+void register_guided_search(SearchRegistry& registry) {
+  registry.add("guided", [](const SearchOptions& o) { return std::make_unique<GuidedSearch>(o, false); },
+               "best-first by predicted feasibility; path NLP above a relaxed threshold");
+  registry.add("cost", [](const SearchOptions& o) { return std::make_unique<GuidedSearch>(o, true); },
+               "best-first by predicted cost (lowest first); path NLP below a relaxed cost threshold");
+}
+
+}  // namespace dvr::logic

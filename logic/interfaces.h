@@ -1,0 +1,58 @@
+// The two interfaces through which logic/ reaches the geometric and learned sides. logic/ owns
+// them; domains/ implements SkeletonEvaluator (one NLP per call), learning/ implements Predictor.
+// Both are called from one thread at a time by a search.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "logic/task.h"
+
+namespace dvr::logic {
+
+// The three LGP bound levels, from cheapest to exact.
+enum class BoundLevel : std::uint8_t { kPose = 0, kSequence = 1, kPath = 2 };
+constexpr int kNumBoundLevels = 3;
+const char* bound_level_name(BoundLevel level);  // "pose", "sequence", "path"
+
+struct Evaluation {
+  bool feasible = false;
+  double cost = 0;     // objective value of the solved NLP (meaningful when feasible)
+  double time = 0;     // seconds spent solving
+  std::string reason;  // why it is infeasible (e.g. violated constraints); may be empty
+};
+
+// Solves the NLP of an action sequence (a skeleton) at one bound level.
+class SkeletonEvaluator {
+ public:
+  virtual ~SkeletonEvaluator() = default;
+  // `skeleton` is non-empty, a prefix of a goal-reaching sequence for pose / sequence bounds and
+  // a whole goal-reaching sequence for the path bound (the multibound search also bounds
+  // prefixes). Throws only on programming errors; an infeasible NLP is a result, not an error.
+  virtual Evaluation evaluate(const Task& task, const std::vector<ActionId>& skeleton, BoundLevel level) = 0;
+};
+
+// The opaque recurrent state of a predictor (e.g. libtorch tensors in learning/). logic/ only
+// stores it per node and hands it back; the pointee is never touched here.
+using PredictorState = std::shared_ptr<const void>;
+
+struct Prediction {
+  double value = 0;      // a feasibility probability in [0, 1], or a predicted cost (>= 0)
+  PredictorState state;  // the child's state, passed back when the child is expanded
+};
+
+enum class PredictionKind { kFeasibility, kCost };
+
+// A sequence predictor bound at construction to one scene and goal (or goal-independent, for the
+// classifier baseline). initial() encodes the scene; step() runs one recurrent step.
+class Predictor {
+ public:
+  virtual ~Predictor() = default;
+  virtual PredictionKind kind() const { return PredictionKind::kFeasibility; }
+  virtual PredictorState initial(const Task& task) = 0;
+  // The prediction for the sequence "parent's sequence + action".
+  virtual Prediction step(const Task& task, const PredictorState& parent, ActionId action) = 0;
+};
+
+}  // namespace dvr::logic

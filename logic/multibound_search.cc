@@ -1,0 +1,112 @@
+// multibound: multi-bound LGP tree search. Breadth-first expansion; every new node gets its pose
+// bound, and an infeasible pose bound prunes its subtree. Among pose-feasible leaves, the one with
+// the lowest pose cost gets its sequence bound; among sequence-feasible leaves, the one with the
+// lowest sequence cost gets its path NLP. One step of each per round; stop at max_solutions
+// path-feasible leaves.
+//
+// classifier (baseline): the same loop with a goal-independent feasibility classifier in place
+// of the pose and sequence bounds: a new node whose prediction is below classifier_threshold is
+// pruned; leaves get their path NLP in order of decreasing prediction.
+#include <deque>
+#include <queue>
+
+#include "logic/search_run.h"
+
+namespace dvr::logic {
+namespace {
+
+// (key, node): the smallest key first, ties by creation order.
+using MinItem = std::pair<double, NodeId>;
+using MinHeap = std::priority_queue<MinItem, std::vector<MinItem>, std::greater<MinItem>>;
+
+class MultiboundSearch : public SearchStrategy {
+ public:
+  MultiboundSearch(const SearchOptions& options, bool classifier) : options_(options), classifier_(classifier) {}
+  std::string name() const override { return classifier_ ? "classifier" : "multibound"; }
+
+  SearchResult search(const SearchInputs& inputs) override {
+    SearchRun run(name(), inputs, options_, classifier_);
+    Tree& tree = run.tree();
+    if (run.root_is_goal()) {
+      run.add_solution(tree.root());
+      return run.finish(SearchStatus::kSolved);
+    }
+    if (classifier_) run.start_predictor();
+    std::deque<NodeId> frontier;
+    if (tree.has_leaves()) frontier.push_back(tree.root());
+    MinHeap pose_leaves;      // pose-feasible leaves by pose cost (multibound)
+    MinHeap sequence_leaves;  // sequence-feasible leaves by sequence cost; classifier: by -prediction
+    for (;;) {
+      bool progressed = false;
+      if (run.should_stop()) break;
+      if (!frontier.empty()) {
+        progressed = true;
+        const NodeId id = frontier.front();
+        frontier.pop_front();
+        if (tree.can_expand(id)) {
+          const auto children = run.expand(id);
+          for (NodeId c = children.first; c < children.second; ++c) {
+            if (run.should_stop()) break;
+            if (!admit(run, c)) continue;
+            const Node& n = tree.node(c);
+            if (n.is_leaf()) {
+              if (classifier_) {
+                sequence_leaves.emplace(-static_cast<double>(n.prediction), c);
+              } else {
+                pose_leaves.emplace(n.cost[static_cast<int>(BoundLevel::kPose)], c);
+              }
+            } else if (tree.can_expand(c)) {
+              frontier.push_back(c);
+            }
+          }
+          tree.release_predictor_state(id);
+        }
+      }
+      if (run.should_stop()) break;
+      if (!pose_leaves.empty()) {
+        progressed = true;
+        const NodeId leaf = pose_leaves.top().second;
+        pose_leaves.pop();
+        if (run.evaluate(leaf, BoundLevel::kSequence)) {
+          sequence_leaves.emplace(tree.node(leaf).cost[static_cast<int>(BoundLevel::kSequence)], leaf);
+        } else {
+          run.prune(leaf);
+        }
+      }
+      if (run.should_stop()) break;
+      if (!sequence_leaves.empty()) {
+        progressed = true;
+        const NodeId leaf = sequence_leaves.top().second;
+        sequence_leaves.pop();
+        if (run.evaluate(leaf, BoundLevel::kPath) && run.add_solution(leaf)) return run.finish(SearchStatus::kSolved);
+      }
+      if (!progressed) break;
+    }
+    return run.finish(SearchStatus::kExhausted);
+  }
+
+ private:
+  // The cheap test of a new node: its pose bound, or the classifier's prediction.
+  bool admit(SearchRun& run, NodeId c) {
+    const bool ok = classifier_ ? run.predict(c) >= options_.classifier_threshold : run.evaluate(c, BoundLevel::kPose);
+    if (!ok) run.prune(c);
+    return ok;
+  }
+
+  SearchOptions options_;
+  bool classifier_;
+};
+
+}  // namespace
+
+void register_multibound_search(SearchRegistry& registry) {
+  registry.add("multibound", [](const SearchOptions& o) { return std::make_unique<MultiboundSearch>(o, false); },
+               "multi-bound LGP tree search: pose bound per node, sequence then path bound per leaf");
+}
+
+void register_classifier_search(SearchRegistry& registry) {
+  registry.add("classifier", [](const SearchOptions& o) { return std::make_unique<MultiboundSearch>(o, true); },
+               "multi-bound search with a goal-independent feasibility classifier instead of pose/sequence bounds");
+}
+
+}  // namespace dvr::logic

@@ -1,0 +1,121 @@
+// Search strategies over the LGP tree, registered by name and chosen by configuration:
+// bfs, multibound, guided, classifier, cost (see docs/extending/adding_a_search_strategy.md).
+// Every strategy honours a time budget (seconds, wall clock), a maximum sequence length and a
+// number of wanted solutions, counts NLPs per bound level, predictor queries and expansions, and
+// records a trace that trace_json() / write_trace_json() turn into JSON.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/registry.h"
+#include "logic/interfaces.h"
+#include "logic/tree.h"
+
+namespace dvr::logic {
+
+enum class ThresholdMode { kRelaxed, kNone, kFixed };
+
+struct SearchOptions {
+  std::string strategy = "guided";
+  double time_budget = std::numeric_limits<double>::infinity();  // seconds; <= 0 or inf: none
+  int max_length = 0;    // longest action sequence considered (>= 1)
+  int max_solutions = 1; // stop after this many path-feasible sequences; 0 = all
+  // guided and cost: solve a leaf once its prediction passes the threshold; when none passes,
+  // relax the threshold by `discount` (guided: threshold *= discount; cost: threshold /= discount).
+  ThresholdMode threshold_mode = ThresholdMode::kRelaxed;
+  double threshold = 0.5;        // guided: probability in [0, 1]
+  double cost_threshold = 1.0;   // cost: predicted cost (>= 0)
+  double discount = 0.5;         // in (0, 1)
+  double classifier_threshold = 0.5;  // classifier: prune when the prediction is below
+  bool trace = true;
+};
+
+// Reads a "search" section: strategy, time_budget, max_length, max_solutions, threshold_mode
+// (relaxed | none | fixed), threshold, cost_threshold, discount, classifier_threshold, trace.
+// Unknown keys and out-of-range values throw core::InputError naming file, line and key.
+SearchOptions parse_search_options(const core::ConfigNode& section);
+// Throws InputError(key) for inconsistent values (shared by the parser and programmatic use).
+void validate_search_options(const SearchOptions& options, const core::InputLocation& where = {});
+
+struct SearchInputs {
+  const Task* task = nullptr;
+  SkeletonEvaluator* evaluator = nullptr;
+  Predictor* predictor = nullptr;  // required by guided, classifier and cost
+};
+
+enum class SearchStatus { kSolved, kExhausted, kBudgetExhausted, kInterrupted };
+const char* search_status_name(SearchStatus status);
+
+struct SearchCounters {
+  std::array<std::int64_t, kNumBoundLevels> nlps{};        // evaluator calls per level
+  std::array<std::int64_t, kNumBoundLevels> infeasible{};  // of which infeasible
+  std::int64_t predictor_queries = 0;
+  std::int64_t nodes_expanded = 0;
+  std::int64_t nodes_created = 0;
+  std::int64_t leaves = 0;  // goal-reaching nodes created
+  std::int64_t pruned = 0;  // subtrees cut by an infeasible bound or a low prediction
+  std::int64_t relaxations = 0;
+  double nlp_seconds = 0;   // sum of Evaluation::time
+};
+
+enum class TraceKind : std::uint8_t { kExpand, kPredict, kEvaluate, kPrune, kRelax, kSolution };
+
+struct TraceEvent {
+  double time = 0;  // seconds since the search started
+  TraceKind kind = TraceKind::kExpand;
+  NodeId node = kNoNode;
+  std::uint16_t depth = 0;
+  std::uint8_t level = 0;  // BoundLevel for kEvaluate
+  bool feasible = false;
+  double value = 0;  // prediction (kPredict), cost (kEvaluate, kSolution), threshold (kRelax)
+};
+
+struct Solution {
+  NodeId node = kNoNode;
+  std::vector<ActionId> actions;
+  double cost = 0;
+  double time_found = 0;  // seconds since the search started
+};
+
+struct SearchResult {
+  std::string strategy;
+  SearchOptions options;
+  SearchStatus status = SearchStatus::kExhausted;
+  std::vector<Solution> solutions;
+  SearchCounters counters;
+  std::vector<TraceEvent> trace;
+  double seconds = 0;
+  double final_threshold = 0;  // guided / cost
+  std::size_t tree_nodes = 0;
+  std::size_t tree_bytes = 0;
+  std::shared_ptr<Tree> tree;  // kept for inspection (node ids in the trace refer to it)
+
+  bool solved() const { return !solutions.empty(); }
+};
+
+class SearchStrategy {
+ public:
+  virtual ~SearchStrategy() = default;
+  virtual std::string name() const = 0;
+  // Throws core::Error when a required input (e.g. the predictor) is missing or of the wrong kind.
+  virtual SearchResult search(const SearchInputs& inputs) = 0;
+};
+
+using SearchRegistry = core::Registry<SearchStrategy, const SearchOptions&>;
+// The registry with the built-in strategies (bfs, multibound, guided, classifier, cost).
+SearchRegistry& search_strategies();
+// Creates options.strategy; an unknown name throws InputError(where).
+std::unique_ptr<SearchStrategy> make_search_strategy(const SearchOptions& options, const core::InputLocation& where = {});
+std::unique_ptr<SearchStrategy> make_search_strategy(const core::ConfigNode& section);
+
+// The whole result as JSON text (actions by name); write_trace_json goes through core::AtomicFile.
+std::string trace_json(const SearchResult& result, const Task& task);
+void write_trace_json(const std::string& path, const SearchResult& result, const Task& task);
+
+}  // namespace dvr::logic

@@ -1,0 +1,65 @@
+// Book-keeping shared by the search strategies (internal to logic/): the tree, the deadline,
+// cached and counted NLP evaluations and predictor steps, the trace, and the result.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/stopwatch.h"
+#include "logic/search.h"
+
+namespace dvr::logic {
+
+class SearchRun {
+ public:
+  // Throws core::Error when inputs lack a task or an evaluator, or (needs_predictor) a predictor
+  // of `kind`.
+  SearchRun(const std::string& strategy, const SearchInputs& inputs, const SearchOptions& options,
+            bool needs_predictor, PredictionKind kind = PredictionKind::kFeasibility);
+
+  Tree& tree() { return *tree_; }
+  const Task& task() const { return *inputs_.task; }
+  const SearchOptions& options() const { return options_; }
+
+  // True once the budget is spent or an interrupt was requested; finish() then reports it.
+  bool should_stop();
+  // A goal at the root is solved by the empty sequence (no NLP).
+  bool root_is_goal() const { return tree_->node(tree_->root()).is_leaf(); }
+
+  // Expands and records counters and the trace. Precondition: tree().can_expand(id).
+  std::pair<NodeId, NodeId> expand(NodeId id);
+  // The bound of `id` at `level`, solved once (cached in the node) and counted.
+  bool evaluate(NodeId id, BoundLevel level);
+  // Encodes the scene for the root (once).
+  void start_predictor();
+  // One predictor step from the parent's stored state; the value is stored in the child.
+  double predict(NodeId child);
+  void prune(NodeId id);
+  void relaxed(double threshold);
+  // Records a path-feasible node; true when max_solutions are reached.
+  bool add_solution(NodeId id);
+
+  SearchResult finish(SearchStatus status_if_not_stopped, double final_threshold = 0);
+
+ private:
+  void event(TraceKind kind, NodeId node, std::uint8_t level, bool feasible, double value);
+
+  SearchInputs inputs_;
+  SearchOptions options_;
+  PredictionKind kind_;
+  std::shared_ptr<Tree> tree_;
+  core::Deadline deadline_;
+  SearchResult result_;
+  std::optional<SearchStatus> stopped_;
+  std::vector<ActionId> scratch_;
+};
+
+// Registration of the built-in strategies (one function per file).
+void register_bfs_search(SearchRegistry& registry);
+void register_multibound_search(SearchRegistry& registry);
+void register_guided_search(SearchRegistry& registry);  // guided and cost
+void register_classifier_search(SearchRegistry& registry);
+
+}  // namespace dvr::logic

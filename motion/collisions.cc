@@ -1,0 +1,99 @@
+#include "motion/collisions.h"
+
+#include <vector>
+
+#include "core/error.h"
+
+namespace dvr::motion {
+namespace {
+
+enum class Owner { kStatic, kRobot, kObject };
+
+struct ShapeInfo {
+  Owner owner = Owner::kStatic;
+  int index = -1;        // robot or object index
+  bool gripper = false;  // inside the robot's gripper subtree
+  bool finger = false;   // inside the gripper subtree but not the gripper frame itself
+  int moving_joints = 0;
+};
+
+}  // namespace
+
+std::shared_ptr<CollisionFeature> make_collision_feature(const geometry::KinematicTree& tree, const CollisionSpec& spec,
+                                                         CollisionShapeCache& cache) {
+  std::vector<int> robots, grippers, objects;
+  for (const std::string& n : spec.robot_roots) robots.push_back(tree.frame_index(n));
+  for (const std::string& n : spec.grippers) grippers.push_back(tree.frame_index(n));
+  for (const std::string& n : spec.objects) objects.push_back(tree.frame_index(n));
+  DVR_DEMAND(grippers.empty() || grippers.size() == robots.size(),
+             "collisions: " << grippers.size() << " grippers for " << robots.size() << " robots");
+
+  std::vector<CollisionShape> shapes;
+  std::vector<ShapeInfo> info;
+  std::vector<int> deps;
+  for (int f = 0; f < tree.num_frames(); ++f) {
+    const geometry::Frame& frame = tree.frame(f);
+    if (frame.shapes.empty()) continue;
+    ShapeInfo si;
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      if (tree.is_ancestor(objects[o], f)) {
+        si.owner = Owner::kObject;
+        si.index = static_cast<int>(o);
+      }
+    }
+    if (si.owner == Owner::kStatic) {
+      for (std::size_t r = 0; r < robots.size(); ++r) {
+        if (tree.is_ancestor(robots[r], f)) {
+          si.owner = Owner::kRobot;
+          si.index = static_cast<int>(r);
+          if (!grippers.empty() && tree.is_ancestor(grippers[r], f)) {
+            si.gripper = true;
+            si.finger = f != grippers[r];
+          }
+        }
+      }
+    }
+    deps.clear();
+    frame_dependencies(tree, f, deps);
+    si.moving_joints = static_cast<int>(deps.size());
+    for (const geometry::AttachedShape& s : frame.shapes) {
+      auto it = cache.find(s.shape.get());
+      if (it == cache.end()) it = cache.emplace(s.shape.get(), geometry::DistanceShape(s.shape)).first;
+      shapes.push_back(CollisionShape{frame.name + "/" + s.name, f, it->second, s.pose});
+      info.push_back(si);
+    }
+  }
+  // The gripper holding each object in this mode (-1 when none).
+  std::vector<int> holder(objects.size(), -1);
+  for (std::size_t o = 0; o < objects.size(); ++o) {
+    for (std::size_t r = 0; r < grippers.size(); ++r) {
+      if (tree.is_ancestor(grippers[r], objects[o])) holder[o] = static_cast<int>(r);
+    }
+  }
+  std::vector<std::pair<int, int>> pairs;
+  const int n = static_cast<int>(shapes.size());
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      ShapeInfo a = info[i], b = info[j];
+      int ia = i, ib = j;
+      if (static_cast<int>(a.owner) > static_cast<int>(b.owner)) {
+        std::swap(a, b);
+        std::swap(ia, ib);
+      }
+      bool keep = false;
+      if (a.owner == Owner::kStatic && b.owner == Owner::kRobot) {
+        keep = b.moving_joints >= 3;
+      } else if (a.owner == Owner::kRobot && b.owner == Owner::kRobot) {
+        keep = a.index != b.index && a.moving_joints >= 3 && b.moving_joints >= 3;
+      } else if (a.owner == Owner::kRobot && b.owner == Owner::kObject) {
+        keep = a.moving_joints >= 3 && !a.finger && !(a.gripper && holder[static_cast<std::size_t>(b.index)] == a.index);
+      } else if (a.owner == Owner::kObject && b.owner == Owner::kObject) {
+        keep = a.index != b.index;
+      }
+      if (keep) pairs.emplace_back(ia, ib);
+    }
+  }
+  return std::make_shared<CollisionFeature>("collision", std::move(shapes), std::move(pairs), spec.margin, spec.cutoff);
+}
+
+}  // namespace dvr::motion

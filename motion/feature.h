@@ -1,0 +1,70 @@
+// The feature interface of the path optimizer: a differentiable map from the kinematic states of
+// one or more time slices to a vector, with its Jacobian with respect to each state's tree
+// coordinates. Objectives (motion/path_problem.h) bind a feature to slices and a row type.
+// Units follow the features (meters, radians, dimensionless scalar products).
+//
+// Evaluation protocol (allocation-free after set-up): the caller fills each SliceState's q,
+// invalidates its forward kinematics when q changed, zeroes the Jacobian blocks and calls
+// evaluate(). A feature calls state.ensure_forward() before reading poses, so that FK runs once
+// per slice per solver evaluation no matter how many features read the slice. Features keep
+// scratch buffers sized by reserve(); one feature object is not safe for concurrent evaluation.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geometry/kinematics.h"
+
+namespace dvr::motion {
+
+// The kinematics of one slice in one kinematic mode.
+struct SliceState {
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;             // tree coordinates
+  std::vector<int> active;       // tree coordinates of the per-slice robot joints (problem order)
+  int slice = 0;                 // may be negative (prefix)
+  int mode = 0;
+  bool forward_valid = false;
+  long forward_count = 0;        // number of FK sweeps run (for tests and benchmarks)
+
+  void ensure_forward() {
+    if (!forward_valid) {
+      tree.forward(q);
+      forward_valid = true;
+      ++forward_count;
+    }
+  }
+  int num_coordinates() const { return static_cast<int>(q.size()); }
+};
+
+class Feature {
+ public:
+  virtual ~Feature() = default;
+  virtual std::string name() const = 0;
+  virtual int dim() const = 0;
+  // Number of states the feature reads (1 for a single slice; k + 1 for a k-order difference).
+  virtual int num_states() const { return 1; }
+  // Name of one row (defaults to name() for 1-row features, name()[row] otherwise).
+  virtual std::string row_name(int row) const;
+  // Tree coordinates of states[s] on which row `row` may depend: the structural sparsity.
+  // Default: the joints on the root paths of frames(s, row) (mimic sources included).
+  virtual void dependencies(const SliceState& state, int s, int row, std::vector<int>& coords) const;
+  // Frames whose poses row `row` reads in state s (used by the default dependencies()).
+  virtual std::vector<int> frames(int s, int row) const { return {}; }
+  // Sizes scratch buffers for trees with up to `max_coordinates` coordinates.
+  virtual void reserve(int max_coordinates) {}
+  // y: dim() values. J: num_states() pointers to dim() x state.num_coordinates() matrices, zeroed
+  // by the caller, or null when no Jacobian is wanted. Only declared entries may be written.
+  virtual void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) = 0;
+};
+
+using FeaturePtr = std::shared_ptr<Feature>;
+
+// Appends to `coords` the coordinates that move `frame` (its own joint and every ancestor's,
+// plus the coordinates mimic joints follow). Unsorted, without duplicates within one call.
+void frame_dependencies(const geometry::KinematicTree& tree, int frame, std::vector<int>& coords);
+
+}  // namespace dvr::motion

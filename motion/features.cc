@@ -1,0 +1,483 @@
+#include "motion/features.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace dvr::motion {
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+
+// Columns of a scratch matrix matching a tree (Ref-compatible block).
+inline auto cols(Eigen::MatrixXd& m, const SliceState& s) {
+  return m.leftCols(s.num_coordinates());
+}
+
+inline Eigen::Map<Eigen::Vector3d> vec3(double* y) { return Eigen::Map<Eigen::Vector3d>(y); }
+
+void ensure_cols(Eigen::MatrixXd& m, int rows, int max_coordinates) {
+  if (m.rows() != rows || m.cols() < max_coordinates) m.setZero(rows, std::max(max_coordinates, 1));
+}
+
+class JointStateFeature final : public Feature {
+ public:
+  explicit JointStateFeature(int n) : n_(n) {}
+  std::string name() const override { return "q"; }
+  int dim() const override { return n_; }
+  void dependencies(const SliceState& state, int, int row, std::vector<int>& coords) const override {
+    coords.push_back(state.active[static_cast<std::size_t>(row)]);
+  }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    const SliceState& s = *states[0];
+    DVR_DEMAND(static_cast<int>(s.active.size()) == n_, "joint state of " << n_ << " joints, slice has " << s.active.size());
+    for (int j = 0; j < n_; ++j) {
+      y[j] = s.q[s.active[j]];
+      if (J) (*J[0])(j, s.active[j]) = 1.0;
+    }
+  }
+
+ private:
+  int n_;
+};
+
+class FramePositionFeature final : public Feature {
+ public:
+  FramePositionFeature(std::string name, int frame, const Eigen::Vector3d& point)
+      : name_(std::move(name)), frame_(frame), point_(point) {}
+  std::string name() const override { return name_; }
+  int dim() const override { return 3; }
+  std::vector<int> frames(int, int) const override { return {frame_}; }
+  void reserve(int n) override { ensure_cols(jp_, 3, n); }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    SliceState& s = *states[0];
+    s.ensure_forward();
+    vec3(y) = s.tree.pose(frame_) * point_;
+    if (J) s.tree.position_jacobian(frame_, point_, *J[0]);
+  }
+
+ private:
+  std::string name_;
+  int frame_;
+  Eigen::Vector3d point_;
+  Eigen::MatrixXd jp_;
+};
+
+class PositionDifferenceFeature final : public Feature {
+ public:
+  PositionDifferenceFeature(std::string name, int a, int b, const Eigen::Vector3d& pa, const Eigen::Vector3d& pb)
+      : name_(std::move(name)), a_(a), b_(b), pa_(pa), pb_(pb) {}
+  std::string name() const override { return name_; }
+  int dim() const override { return 3; }
+  std::vector<int> frames(int, int) const override { return {a_, b_}; }
+  void reserve(int n) override { ensure_cols(jb_, 3, n); }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    SliceState& s = *states[0];
+    s.ensure_forward();
+    vec3(y) = s.tree.pose(a_) * pa_ - s.tree.pose(b_) * pb_;
+    if (J) {
+      s.tree.position_jacobian(a_, pa_, *J[0]);
+      s.tree.position_jacobian(b_, pb_, cols(jb_, s));
+      *J[0] -= cols(jb_, s);
+    }
+  }
+
+ private:
+  std::string name_;
+  int a_, b_;
+  Eigen::Vector3d pa_, pb_;
+  Eigen::MatrixXd jb_;
+};
+
+// R_ref^T (p - p_ref) and its Jacobian R^T (J_p - J_ref + [d]x J_rot_ref).
+class RelativePositionFeature : public Feature {
+ public:
+  RelativePositionFeature(std::string name, int frame, int reference, const Eigen::Vector3d& point)
+      : name_(std::move(name)), frame_(frame), ref_(reference), point_(point) {}
+  std::string name() const override { return name_; }
+  int dim() const override { return 3; }
+  std::vector<int> frames(int, int) const override { return {frame_, ref_}; }
+  void reserve(int n) override {
+    ensure_cols(jp_, 3, n);
+    ensure_cols(jr_, 3, n);
+    ensure_cols(jw_, 3, n);
+  }
+  // Writes the relative position to rel and (when J) its Jacobian to jp_.
+  void relative(SliceState& s, Eigen::Vector3d& rel, bool with_jacobian) {
+    s.ensure_forward();
+    const Eigen::Isometry3d& ref = s.tree.pose(ref_);
+    const Eigen::Vector3d d = s.tree.pose(frame_) * point_ - ref.translation();
+    rel = ref.linear().transpose() * d;
+    if (!with_jacobian) return;
+    auto jp = cols(jp_, s);
+    auto jr = cols(jr_, s);
+    auto jw = cols(jw_, s);
+    s.tree.position_jacobian(frame_, point_, jp);
+    s.tree.position_jacobian(ref_, Eigen::Vector3d::Zero(), jr);
+    s.tree.rotation_jacobian(ref_, jw);
+    jp -= jr;
+    jp.noalias() += skew(d) * jw;
+    jr.noalias() = ref.linear().transpose() * jp;
+    jp = jr;
+  }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    Eigen::Vector3d rel;
+    relative(*states[0], rel, J != nullptr);
+    vec3(y) = rel;
+    if (J) *J[0] = cols(jp_, *states[0]);
+  }
+
+ protected:
+  std::string name_;
+  int frame_, ref_;
+  Eigen::Vector3d point_;
+  Eigen::MatrixXd jp_, jr_, jw_;
+};
+
+class InsideBoxFeature final : public RelativePositionFeature {
+ public:
+  InsideBoxFeature(std::string name, int frame, const Eigen::Vector3d& point, int box_frame,
+                   const Eigen::Vector3d& center, const Eigen::Vector3d& half, double margin, std::vector<int> axes)
+      : RelativePositionFeature(std::move(name), frame, box_frame, point),
+        center_(center), half_(half), margin_(margin), axes_(std::move(axes)) {
+    for (int a : axes_) DVR_DEMAND(a >= 0 && a < 3, "inside_box axis " << a);
+  }
+  int dim() const override { return 2 * static_cast<int>(axes_.size()); }
+  std::string row_name(int row) const override {
+    static const char* kAxis[] = {"x", "y", "z"};
+    return name_ + "[" + (row % 2 == 0 ? "+" : "-") + kAxis[axes_[row / 2]] + "]";
+  }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    SliceState& s = *states[0];
+    Eigen::Vector3d rel;
+    relative(s, rel, J != nullptr);
+    for (std::size_t i = 0; i < axes_.size(); ++i) {
+      const int a = axes_[i];
+      const double c = rel[a] - center_[a];
+      y[2 * i] = c - half_[a] + margin_;
+      y[2 * i + 1] = -c - half_[a] + margin_;
+      if (J) {
+        J[0]->row(2 * i) = cols(jp_, s).row(a);
+        J[0]->row(2 * i + 1) = -cols(jp_, s).row(a);
+      }
+    }
+  }
+
+ private:
+  Eigen::Vector3d center_, half_;
+  double margin_;
+  std::vector<int> axes_;
+};
+
+class AxisAlignmentFeature final : public Feature {
+ public:
+  AxisAlignmentFeature(std::string name, int a, const Eigen::Vector3d& axis_a, int b, const Eigen::Vector3d& axis_b)
+      : name_(std::move(name)), a_(a), b_(b), axis_a_(axis_a), axis_b_(axis_b) {}
+  std::string name() const override { return name_; }
+  int dim() const override { return 1; }
+  std::vector<int> frames(int, int) const override { return {a_, b_}; }
+  void reserve(int n) override {
+    ensure_cols(ja_, 3, n);
+    ensure_cols(jb_, 3, n);
+  }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    SliceState& s = *states[0];
+    s.ensure_forward();
+    const Eigen::Vector3d u = s.tree.pose(a_).linear() * axis_a_;
+    const Eigen::Vector3d v = s.tree.pose(b_).linear() * axis_b_;
+    y[0] = u.dot(v);
+    if (J) {
+      auto ja = cols(ja_, s);
+      auto jb = cols(jb_, s);
+      s.tree.axis_jacobian(a_, axis_a_, ja);
+      s.tree.axis_jacobian(b_, axis_b_, jb);
+      J[0]->row(0).noalias() = v.transpose() * ja + u.transpose() * jb;
+    }
+  }
+
+ private:
+  std::string name_;
+  int a_, b_;
+  Eigen::Vector3d axis_a_, axis_b_;
+  Eigen::MatrixXd ja_, jb_;
+};
+
+class PoseEqualityFeature final : public Feature {
+ public:
+  PoseEqualityFeature(std::string name, int a, int b, int sa, int sb)
+      : name_(std::move(name)), a_(a), b_(b), sa_(sa), sb_(sb) {
+    DVR_DEMAND(sa >= 0 && sb >= 0 && sa <= 1 && sb <= 1, "pose_equality states " << sa << ", " << sb);
+  }
+  std::string name() const override { return name_; }
+  int dim() const override { return 6; }
+  int num_states() const override { return std::max(sa_, sb_) + 1; }
+  std::string row_name(int row) const override {
+    static const char* kRow[] = {"x", "y", "z", "rx", "ry", "rz"};
+    return name_ + "[" + kRow[row] + "]";
+  }
+  std::vector<int> frames(int s, int) const override {
+    std::vector<int> out;
+    if (s == sa_) out.push_back(a_);
+    if (s == sb_) out.push_back(b_);
+    return out;
+  }
+  void reserve(int n) override {
+    ensure_cols(jp_, 3, n);
+    ensure_cols(jw_, 3, n);
+  }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    SliceState& A = *states[sa_];
+    SliceState& B = *states[sb_];
+    A.ensure_forward();
+    B.ensure_forward();
+    const Eigen::Isometry3d& pa = A.tree.pose(a_);
+    const Eigen::Isometry3d& pb = B.tree.pose(b_);
+    vec3(y) = pa.translation() - pb.translation();
+    Eigen::Vector3d e = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d ma = Eigen::Matrix3d::Zero(), mb = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d ra = pa.linear().col(i), rb = pb.linear().col(i);
+      e += 0.5 * ra.cross(rb);
+      if (J) {
+        ma += 0.5 * skew(rb) * skew(ra);
+        mb -= 0.5 * skew(ra) * skew(rb);
+      }
+    }
+    vec3(y + 3) = e;
+    if (!J) return;
+    add_block(A, a_, 1.0, ma, *J[sa_]);
+    add_block(B, b_, -1.0, mb, *J[sb_]);
+  }
+
+ private:
+  void add_block(SliceState& s, int frame, double sign, const Eigen::Matrix3d& m, Eigen::MatrixXd& out) {
+    auto jp = cols(jp_, s);
+    auto jw = cols(jw_, s);
+    s.tree.position_jacobian(frame, Eigen::Vector3d::Zero(), jp);
+    s.tree.rotation_jacobian(frame, jw);
+    out.topRows<3>() += sign * jp;
+    out.bottomRows<3>().noalias() += m * jw;
+  }
+  std::string name_;
+  int a_, b_, sa_, sb_;
+  Eigen::MatrixXd jp_, jw_;
+};
+
+class NegativeDistanceFeature final : public Feature {
+ public:
+  NegativeDistanceFeature(std::string name, int fa, geometry::DistanceShape sa, const Eigen::Isometry3d& pa, int fb,
+                          geometry::DistanceShape sb, const Eigen::Isometry3d& pb)
+      : name_(std::move(name)), fa_(fa), fb_(fb), sa_(std::move(sa)), sb_(std::move(sb)), pa_(pa), pb_(pb) {}
+  std::string name() const override { return name_; }
+  int dim() const override { return 1; }
+  std::vector<int> frames(int, int) const override { return {fa_, fb_}; }
+  void reserve(int n) override {
+    ensure_cols(ja_, 3, n);
+    ensure_cols(jb_, 3, n);
+  }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    SliceState& s = *states[0];
+    s.ensure_forward();
+    const Eigen::Isometry3d& wa = s.tree.pose(fa_);
+    const Eigen::Isometry3d& wb = s.tree.pose(fb_);
+    const geometry::DistanceResult r = geometry::signed_distance(sa_, wa * pa_, sb_, wb * pb_);
+    y[0] = -r.distance;
+    if (!J) return;
+    auto ja = cols(ja_, s);
+    auto jb = cols(jb_, s);
+    s.tree.position_jacobian(fa_, wa.inverse(Eigen::Isometry) * r.point_a, ja);
+    s.tree.position_jacobian(fb_, wb.inverse(Eigen::Isometry) * r.point_b, jb);
+    J[0]->row(0).noalias() = -r.normal.transpose() * (jb - ja);
+  }
+
+ private:
+  std::string name_;
+  int fa_, fb_;
+  geometry::DistanceShape sa_, sb_;
+  Eigen::Isometry3d pa_, pb_;
+  Eigen::MatrixXd ja_, jb_;
+};
+
+class ConstantFeature final : public Feature {
+ public:
+  ConstantFeature(std::string name, double value) : name_(std::move(name)), value_(value) {}
+  std::string name() const override { return name_; }
+  int dim() const override { return 1; }
+  void dependencies(const SliceState&, int, int, std::vector<int>&) const override {}
+  void evaluate(SliceState* const*, double* y, Eigen::MatrixXd* const*) override { y[0] = value_; }
+
+ private:
+  std::string name_;
+  double value_;
+};
+
+class DifferenceFeature final : public Feature {
+ public:
+  DifferenceFeature(FeaturePtr base, int order, double tau) : base_(std::move(base)), order_(order) {
+    DVR_DEMAND(order == 1 || order == 2, "difference order " << order);
+    DVR_DEMAND(base_->num_states() == 1, "difference of a multi-state feature " << base_->name());
+    DVR_DEMAND(tau > 0.0, "tau " << tau);
+    // Backward differences, oldest state first.
+    if (order == 1) coefficients_ = {-1.0 / tau, 1.0 / tau};
+    else coefficients_ = {1.0 / (tau * tau), -2.0 / (tau * tau), 1.0 / (tau * tau)};
+    y_.resize(base_->dim());
+  }
+  std::string name() const override { return base_->name() + (order_ == 1 ? "_vel" : "_acc"); }
+  int dim() const override { return base_->dim(); }
+  int num_states() const override { return order_ + 1; }
+  std::string row_name(int row) const override {
+    const std::string b = base_->row_name(row);
+    return b + (order_ == 1 ? "_vel" : "_acc");
+  }
+  void dependencies(const SliceState& state, int s, int row, std::vector<int>& coords) const override {
+    base_->dependencies(state, 0, row, coords);
+  }
+  void reserve(int n) override { base_->reserve(n); }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    const int d = dim();
+    std::fill(y, y + d, 0.0);
+    for (int i = 0; i <= order_; ++i) {
+      Eigen::MatrixXd* jac[1] = {J ? J[i] : nullptr};
+      base_->evaluate(states + i, y_.data(), J ? jac : nullptr);
+      const double c = coefficients_[static_cast<std::size_t>(i)];
+      for (int r = 0; r < d; ++r) y[r] += c * y_[r];
+      if (J) *J[i] *= c;
+    }
+  }
+
+ private:
+  FeaturePtr base_;
+  int order_;
+  std::vector<double> coefficients_;
+  Eigen::VectorXd y_;
+};
+
+}  // namespace
+
+std::string Feature::row_name(int row) const {
+  if (dim() == 1) return name();
+  return name() + "[" + std::to_string(row) + "]";
+}
+
+void Feature::dependencies(const SliceState& state, int s, int row, std::vector<int>& coords) const {
+  for (int f : frames(s, row)) frame_dependencies(state.tree, f, coords);
+}
+
+void frame_dependencies(const geometry::KinematicTree& tree, int frame, std::vector<int>& coords) {
+  const std::size_t begin = coords.size();
+  auto add = [&](int c) {
+    if (std::find(coords.begin() + static_cast<long>(begin), coords.end(), c) == coords.end()) coords.push_back(c);
+  };
+  for (int f = frame; f >= 0; f = tree.frame(f).parent) {
+    const geometry::Frame& fr = tree.frame(f);
+    for (int k = 0; k < fr.dof; ++k) add(fr.q_index + k);
+    if (fr.mimic_source >= 0) add(fr.mimic_source);
+    if (fr.parent < 0) break;
+  }
+}
+
+FeaturePtr joint_state(int num_active) { return std::make_shared<JointStateFeature>(num_active); }
+FeaturePtr frame_position(std::string name, int frame, const Eigen::Vector3d& point) {
+  return std::make_shared<FramePositionFeature>(std::move(name), frame, point);
+}
+FeaturePtr position_difference(std::string name, int a, int b, const Eigen::Vector3d& pa, const Eigen::Vector3d& pb) {
+  return std::make_shared<PositionDifferenceFeature>(std::move(name), a, b, pa, pb);
+}
+FeaturePtr relative_position(std::string name, int frame, int reference, const Eigen::Vector3d& point) {
+  return std::make_shared<RelativePositionFeature>(std::move(name), frame, reference, point);
+}
+FeaturePtr axis_alignment(std::string name, int a, const Eigen::Vector3d& axis_a, int b, const Eigen::Vector3d& axis_b) {
+  return std::make_shared<AxisAlignmentFeature>(std::move(name), a, axis_a, b, axis_b);
+}
+FeaturePtr inside_box(std::string name, int frame, const Eigen::Vector3d& point, int box_frame,
+                      const Eigen::Vector3d& center, const Eigen::Vector3d& half, double margin, std::vector<int> axes) {
+  return std::make_shared<InsideBoxFeature>(std::move(name), frame, point, box_frame, center, half, margin,
+                                            std::move(axes));
+}
+FeaturePtr above_region(std::string name, int object, int surface, const Eigen::Vector2d& center,
+                        const Eigen::Vector2d& half, double margin) {
+  return inside_box(std::move(name), object, Eigen::Vector3d::Zero(), surface, Eigen::Vector3d(center.x(), center.y(), 0.0),
+                    Eigen::Vector3d(half.x(), half.y(), 0.0), margin, {0, 1});
+}
+FeaturePtr pose_equality(std::string name, int a, int b, int sa, int sb) {
+  return std::make_shared<PoseEqualityFeature>(std::move(name), a, b, sa, sb);
+}
+FeaturePtr negative_distance(std::string name, int fa, geometry::DistanceShape sa, const Eigen::Isometry3d& pa, int fb,
+                             geometry::DistanceShape sb, const Eigen::Isometry3d& pb) {
+  return std::make_shared<NegativeDistanceFeature>(std::move(name), fa, std::move(sa), pa, fb, std::move(sb), pb);
+}
+FeaturePtr constant(std::string name, double value) { return std::make_shared<ConstantFeature>(std::move(name), value); }
+FeaturePtr difference(FeaturePtr base, int order, double tau) {
+  return std::make_shared<DifferenceFeature>(std::move(base), order, tau);
+}
+
+double aabb_distance(const geometry::Aabb& a, const geometry::Aabb& b) {
+  double s = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double gap = std::max({0.0, a.lo[i] - b.hi[i], b.lo[i] - a.hi[i]});
+    s += gap * gap;
+  }
+  return std::sqrt(s);
+}
+
+CollisionFeature::CollisionFeature(std::string name, std::vector<CollisionShape> shapes,
+                                   std::vector<std::pair<int, int>> pairs, double margin, double cutoff)
+    : name_(std::move(name)), shapes_(std::move(shapes)), pairs_(std::move(pairs)), margin_(margin), cutoff_(cutoff) {
+  DVR_DEMAND(cutoff > margin, "collision cut-off " << cutoff << " must exceed the margin " << margin);
+  for (const auto& [i, j] : pairs_) {
+    DVR_DEMAND(i >= 0 && j >= 0 && i < static_cast<int>(shapes_.size()) && j < static_cast<int>(shapes_.size()),
+               "collision pair (" << i << ", " << j << ")");
+  }
+}
+
+std::string CollisionFeature::row_name(int row) const {
+  const auto& [i, j] = pairs_[static_cast<std::size_t>(row)];
+  return name_ + "(" + shapes_[i].name + "," + shapes_[j].name + ")";
+}
+
+std::vector<int> CollisionFeature::frames(int, int row) const {
+  const auto& [i, j] = pairs_[static_cast<std::size_t>(row)];
+  return {shapes_[i].frame, shapes_[j].frame};
+}
+
+void CollisionFeature::reserve(int n) {
+  ensure_cols(ja_, 3, n);
+  ensure_cols(jb_, 3, n);
+}
+
+void CollisionFeature::evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) {
+  SliceState& s = *states[0];
+  s.ensure_forward();
+  last_exact_ = 0;
+  for (std::size_t r = 0; r < pairs_.size(); ++r) {
+    const CollisionShape& a = shapes_[pairs_[r].first];
+    const CollisionShape& b = shapes_[pairs_[r].second];
+    const Eigen::Isometry3d& wa = s.tree.pose(a.frame);
+    const Eigen::Isometry3d& wb = s.tree.pose(b.frame);
+    const Eigen::Isometry3d pa = wa * a.pose, pb = wb * b.pose;
+    if (aabb_distance(a.shape.shape().aabb(pa), b.shape.shape().aabb(pb)) > cutoff_) {
+      y[r] = margin_ - cutoff_;
+      continue;
+    }
+    ++last_exact_;
+    const geometry::DistanceResult d = geometry::signed_distance(a.shape, pa, b.shape, pb);
+    if (d.distance >= cutoff_) {
+      y[r] = margin_ - cutoff_;
+      continue;
+    }
+    y[r] = margin_ - d.distance;
+    if (!J) continue;
+    auto ja = cols(ja_, s);
+    auto jb = cols(jb_, s);
+    s.tree.position_jacobian(a.frame, wa.inverse(Eigen::Isometry) * d.point_a, ja);
+    s.tree.position_jacobian(b.frame, wb.inverse(Eigen::Isometry) * d.point_b, jb);
+    J[0]->row(static_cast<long>(r)).noalias() = -d.normal.transpose() * (jb - ja);
+  }
+}
+
+}  // namespace dvr::motion

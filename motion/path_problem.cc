@@ -1,0 +1,477 @@
+#include "motion/path_problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/error.h"
+#include "motion/collisions.h"
+
+namespace dvr::motion {
+
+using geometry::JointType;
+using geometry::KinematicTree;
+using solvers::RowType;
+
+Objective& PathSpec::add(std::string name, FeaturePtr feature, double from, double to, RowType type, double scale,
+                         Eigen::VectorXd target) {
+  Objective o;
+  o.name = std::move(name);
+  o.feature = std::move(feature);
+  o.from = from;
+  o.to = to;
+  o.type = type;
+  o.scale = scale;
+  o.target = std::move(target);
+  objectives.push_back(std::move(o));
+  return objectives.back();
+}
+
+struct PathProblem::Mode {
+  KinematicTree tree;
+  Eigen::VectorXd q_ref;           // no-jump reference configuration of this mode
+  std::vector<int> active;         // tree coordinate of active joint j
+  std::vector<int> active_of;      // per coordinate: active index or -1
+  std::vector<int> switch_of;      // per coordinate: switch index or -1
+  std::vector<int> switch_offset;  // per coordinate: offset inside the switch block
+};
+
+// One feature bound to a list of (slice, mode) states and a row type.
+class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
+ public:
+  struct Source {
+    int coordinate;
+    int local;
+  };
+  struct Contribution {
+    int entry, state, row, coordinate;
+  };
+
+  FeatureEvaluator(std::string name, RowType type, FeaturePtr feature, std::vector<SliceState*> states,
+                   std::vector<std::vector<Source>> sources, std::vector<int> variables,
+                   std::vector<solvers::SparsityEntry> sparsity, std::vector<Contribution> contributions, double scale,
+                   Eigen::VectorXd target, int label_slice)
+      : solvers::Evaluator(std::move(name), type, feature->dim(), std::move(variables)),
+        feature_(std::move(feature)),
+        states_(std::move(states)),
+        sources_(std::move(sources)),
+        sparsity_(std::move(sparsity)),
+        contributions_(std::move(contributions)),
+        scale_(scale),
+        target_(std::move(target)),
+        label_slice_(label_slice) {
+    y_.setZero(feature_->dim());
+    for (SliceState* s : states_) jac_.emplace_back(Eigen::MatrixXd::Zero(feature_->dim(), s->num_coordinates()));
+    for (Eigen::MatrixXd& m : jac_) jac_ptrs_.push_back(&m);
+  }
+
+  std::vector<solvers::SparsityEntry> jacobian_sparsity() const override { return sparsity_; }
+
+  void evaluate(const double* x, double* rows, double* jacobian) const override {
+    for (std::size_t i = 0; i < states_.size(); ++i) {
+      SliceState& s = *states_[i];
+      bool changed = false;
+      for (const Source& src : sources_[i]) {
+        const double v = x[src.local];
+        if (s.q[src.coordinate] != v) {
+          s.q[src.coordinate] = v;
+          changed = true;
+        }
+      }
+      if (changed) s.forward_valid = false;
+      if (jacobian) jac_[i].setZero();
+    }
+    feature_->evaluate(states_.data(), y_.data(), jacobian ? jac_ptrs_.data() : nullptr);
+    const int d = feature_->dim();
+    for (int r = 0; r < d; ++r) rows[r] = scale_ * (y_[r] - (target_.size() ? target_[r] : 0.0));
+    if (!jacobian) return;
+    std::fill(jacobian, jacobian + sparsity_.size(), 0.0);
+    for (const Contribution& c : contributions_) {
+      jacobian[c.entry] += scale_ * jac_[static_cast<std::size_t>(c.state)](c.row, c.coordinate);
+    }
+  }
+
+  std::string row_label(int row) const override {
+    return feature_->row_name(row) + "@" + std::to_string(label_slice_);
+  }
+
+ private:
+  FeaturePtr feature_;
+  std::vector<SliceState*> states_;
+  std::vector<std::vector<Source>> sources_;
+  std::vector<solvers::SparsityEntry> sparsity_;
+  std::vector<Contribution> contributions_;
+  double scale_;
+  Eigen::VectorXd target_;
+  int label_slice_;
+  mutable Eigen::VectorXd y_;
+  mutable std::vector<Eigen::MatrixXd> jac_;
+  mutable std::vector<Eigen::MatrixXd*> jac_ptrs_;
+};
+
+PathProblem::PathProblem(const PathSpec& spec, const Timing& timing, const FixedPrefix& fixed)
+    : spec_(spec), timing_(timing), fixed_(fixed), program_("path") {
+  timing_.validate();
+  DVR_DEMAND(spec_.start.size() == spec_.tree.num_coordinates(),
+             "start has " << spec_.start.size() << " values, tree " << spec_.tree.num_coordinates());
+  DVR_DEMAND(num_fixed_slices() < num_slices(),
+             "fixed prefix of " << num_fixed_slices() << " slices leaves nothing of " << num_slices());
+  for (const Eigen::VectorXd& k : fixed_.slices) {
+    DVR_DEMAND(k.size() == num_active(), "fixed slice has " << k.size() << " joints, expected " << num_active());
+  }
+  build_modes();
+  build_variables();
+  for (const Objective& o : spec_.objectives) {
+    DVR_DEMAND(o.feature != nullptr, "objective " << o.name << " without feature");
+    add_objective(o, o.from < 0.0 ? num_slices() - 1 : timing_.slice(o.from), timing_.slice(o.to));
+  }
+  const int n = num_active();
+  if (spec_.control_scale > 0.0 && n > 0) {
+    Objective o;
+    o.name = timing_.order == 1 ? "control_vel" : "control_acc";
+    o.feature = difference(joint_state(n), timing_.order, timing_.tau());
+    o.type = RowType::kSumOfSquares;
+    o.scale = spec_.control_scale;
+    add_objective(o, 0, num_slices() - 1);
+  }
+  if (spec_.stop_at_end && n > 0) {
+    Objective o;
+    o.name = "stop_at_end";
+    o.feature = difference(joint_state(n), 1, timing_.tau());
+    o.type = RowType::kEquality;
+    add_objective(o, num_slices() - 1, num_slices() - 1);
+  }
+  // Pose continuity of every re-attached frame at its switch.
+  for (int i = 0; i < num_switches(); ++i) {
+    const SwitchInfo& sw = switches_[static_cast<std::size_t>(i)];
+    const std::string name = "switch" + std::to_string(i) + "(" + sw.spec.frame + ")";
+    add_instance(name, pose_equality(name, sw.frame, sw.frame, 0, 1), {{sw.slice, i}, {sw.slice, i + 1}},
+                 RowType::kEquality, 1.0, {}, sw.slice);
+  }
+  if (spec_.collisions.enabled) add_collisions();
+}
+
+PathProblem::~PathProblem() = default;
+
+void PathProblem::build_modes() {
+  const int T = num_slices();
+  std::vector<Switch> sorted = spec_.switches;
+  std::stable_sort(sorted.begin(), sorted.end(), [](const Switch& a, const Switch& b) { return a.time < b.time; });
+  auto mode0 = std::make_unique<Mode>();
+  mode0->tree = spec_.tree;
+  mode0->q_ref = spec_.start;
+  modes_.push_back(std::move(mode0));
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    SwitchInfo info;
+    info.spec = sorted[i];
+    if (info.spec.name.empty()) info.spec.name = "sw" + std::to_string(i);
+    info.slice = std::clamp(timing_.slice(info.spec.time), 0, T - 1);
+    const Mode& prev = *modes_.back();
+    info.frame = prev.tree.frame_index(info.spec.frame);
+    const int parent = prev.tree.frame_index(info.spec.parent);
+    auto next = std::make_unique<Mode>();
+    next->tree = prev.tree;
+    next->q_ref = prev.q_ref;
+    info.joint = info.spec.name + ":" + info.spec.frame;
+    const geometry::SwitchResult r = next->tree.switch_frame(info.frame, parent, info.spec.type, next->q_ref, info.joint);
+    info.dof = r.dof;
+    if (info.spec.initial && r.dof > 0) {
+      const Eigen::Isometry3d& rel = *info.spec.initial;
+      const geometry::Frame& f = next->tree.frame(info.frame);
+      if (info.spec.type == JointType::kFree) {
+        next->q_ref.segment<3>(r.first_coordinate) = rel.translation();
+        next->q_ref.segment<3>(r.first_coordinate + 3) =
+            geometry::so3_log(f.reference_rotation.transpose() * rel.linear());
+      } else if (info.spec.type == JointType::kPlanar) {
+        const Eigen::Matrix3d m = rel.linear() * f.reference_rotation.transpose();
+        next->q_ref[r.first_coordinate] = rel.translation().x();
+        next->q_ref[r.first_coordinate + 1] = rel.translation().y();
+        next->q_ref[r.first_coordinate + 2] = std::atan2(m(1, 0), m(0, 0));
+      }
+    }
+    switches_.push_back(info);
+    modes_.push_back(std::move(next));
+  }
+  for (std::size_t m = 0; m < modes_.size(); ++m) {
+    Mode& mode = *modes_[m];
+    const int nq = mode.tree.num_coordinates();
+    max_coordinates_ = std::max(max_coordinates_, nq);
+    mode.active_of.assign(static_cast<std::size_t>(nq), -1);
+    mode.switch_of.assign(static_cast<std::size_t>(nq), -1);
+    mode.switch_offset.assign(static_cast<std::size_t>(nq), -1);
+    for (const std::string& name : spec_.active) {
+      const auto c = mode.tree.find_coordinate(name);
+      if (!c) {
+        throw core::InputError({"", 0, 0, "active"},
+                               "unknown joint coordinate '" + name + "'" + (m ? " (removed by a switch?)" : ""));
+      }
+      mode.active_of[static_cast<std::size_t>(*c)] = static_cast<int>(mode.active.size());
+      mode.active.push_back(*c);
+    }
+    for (int c = 0; c < nq; ++c) {
+      const geometry::Frame& f = mode.tree.frame(mode.tree.coordinate(c).frame);
+      for (std::size_t i = 0; i < m; ++i) {
+        if (f.joint_name == switches_[i].joint) {
+          mode.switch_of[static_cast<std::size_t>(c)] = static_cast<int>(i);
+          mode.switch_offset[static_cast<std::size_t>(c)] = c - f.q_index;
+        }
+      }
+    }
+  }
+}
+
+void PathProblem::build_variables() {
+  const Mode& m0 = *modes_[0];
+  first_slice_variable_ = program_.num_variables();
+  for (int t = num_fixed_slices(); t < num_slices(); ++t) {
+    for (int j = 0; j < num_active(); ++j) {
+      const geometry::Coordinate& c = m0.tree.coordinate(m0.active[static_cast<std::size_t>(j)]);
+      program_.add_variable("q" + std::to_string(t) + "/" + c.name, c.lower, c.upper);
+    }
+  }
+  for (std::size_t i = 0; i < switches_.size(); ++i) {
+    SwitchInfo& sw = switches_[i];
+    if (sw.dof == 0) continue;
+    auto it = fixed_.switches.find(static_cast<int>(i));
+    if (it != fixed_.switches.end()) {
+      DVR_DEMAND(it->second.size() == sw.dof, "fixed switch " << i << " has " << it->second.size() << " values");
+      continue;
+    }
+    const Mode& m = *modes_[i + 1];
+    const int first = m.tree.frame(sw.frame).q_index;
+    sw.first_variable = program_.num_variables();
+    for (int d = 0; d < sw.dof; ++d) {
+      const geometry::Coordinate& c = m.tree.coordinate(first + d);
+      program_.add_variable(sw.spec.name + "/" + c.name, c.lower, c.upper);
+    }
+  }
+}
+
+int PathProblem::mode_of_slice(int t) const {
+  int m = 0;
+  for (const SwitchInfo& sw : switches_) {
+    if (sw.slice <= t) ++m;
+  }
+  return m;
+}
+
+const KinematicTree& PathProblem::mode_tree(int m) const { return modes_[static_cast<std::size_t>(m)]->tree; }
+
+int PathProblem::slice_variable(int t, int j) const {
+  if (t < num_fixed_slices()) return -1;
+  return first_slice_variable_ + (t - num_fixed_slices()) * num_active() + j;
+}
+
+int PathProblem::switch_variable(int i, int d) const {
+  const SwitchInfo& sw = switches_[static_cast<std::size_t>(i)];
+  return sw.first_variable < 0 ? -1 : sw.first_variable + d;
+}
+
+int PathProblem::switch_dof(int i) const { return switches_[static_cast<std::size_t>(i)].dof; }
+
+int PathProblem::variable_of(int slice, int mode, int c) const {
+  const Mode& m = *modes_[static_cast<std::size_t>(mode)];
+  const int j = m.active_of[static_cast<std::size_t>(c)];
+  if (j >= 0) return slice >= 0 ? slice_variable(slice, j) : -1;
+  const int i = m.switch_of[static_cast<std::size_t>(c)];
+  if (i >= 0) {
+    const int v = switch_variable(i, 0);
+    return v < 0 ? -1 : v + m.switch_offset[static_cast<std::size_t>(c)];
+  }
+  return -1;
+}
+
+double PathProblem::constant_of(int slice, int mode, int c) const {
+  const Mode& m = *modes_[static_cast<std::size_t>(mode)];
+  const int j = m.active_of[static_cast<std::size_t>(c)];
+  if (j >= 0) {
+    if (slice >= 0 && slice < num_fixed_slices()) return fixed_.slices[static_cast<std::size_t>(slice)][j];
+    return spec_.start[modes_[0]->active[static_cast<std::size_t>(j)]];
+  }
+  const int i = m.switch_of[static_cast<std::size_t>(c)];
+  if (i >= 0) {
+    auto it = fixed_.switches.find(i);
+    if (it != fixed_.switches.end()) return it->second[m.switch_offset[static_cast<std::size_t>(c)]];
+    // The switch's own mode holds its initial values.
+    const Mode& own = *modes_[static_cast<std::size_t>(i) + 1];
+    const int first = own.tree.frame(switches_[static_cast<std::size_t>(i)].frame).q_index;
+    return own.q_ref[first + m.switch_offset[static_cast<std::size_t>(c)]];
+  }
+  return m.q_ref[c];
+}
+
+SliceState& PathProblem::state(int slice, int mode) {
+  auto key = std::make_pair(slice, mode);
+  auto it = states_.find(key);
+  if (it != states_.end()) return *it->second;
+  auto s = std::make_unique<SliceState>();
+  const Mode& m = *modes_[static_cast<std::size_t>(mode)];
+  s->tree = m.tree;
+  s->q.resize(m.tree.num_coordinates());
+  for (int c = 0; c < s->q.size(); ++c) s->q[c] = constant_of(slice, mode, c);
+  s->active = m.active;
+  s->slice = slice;
+  s->mode = mode;
+  SliceState& ref = *s;
+  states_.emplace(key, std::move(s));
+  return ref;
+}
+
+void PathProblem::add_objective(const Objective& o, int t_first, int t_last) {
+  const int n = o.feature->num_states();
+  o.feature->reserve(max_coordinates_);
+  const std::string name = o.name.empty() ? o.feature->name() : o.name;
+  for (int t = t_first; t <= t_last; ++t) {
+    std::vector<std::pair<int, int>> keys;
+    for (int i = 0; i < n; ++i) {
+      const int s = t - n + 1 + i;
+      keys.emplace_back(s, s < 0 ? 0 : mode_of_slice(s));
+    }
+    add_instance(name, o.feature, keys, o.type, o.scale, o.target, t);
+  }
+}
+
+void PathProblem::add_instance(const std::string& name, const FeaturePtr& feature,
+                               const std::vector<std::pair<int, int>>& keys, RowType type, double scale,
+                               const Eigen::VectorXd& target, int label_slice) {
+  feature->reserve(max_coordinates_);
+  DVR_DEMAND(target.size() == 0 || target.size() == feature->dim(),
+             name << ": target of size " << target.size() << " for a feature of dimension " << feature->dim());
+  // Local variables: sorted union of every variable feeding the states.
+  std::set<int> vars;
+  for (const auto& [slice, mode] : keys) {
+    const int nq = modes_[static_cast<std::size_t>(mode)]->tree.num_coordinates();
+    for (int c = 0; c < nq; ++c) {
+      const int v = variable_of(slice, mode, c);
+      if (v >= 0) vars.insert(v);
+    }
+  }
+  if (vars.empty()) return;  // nothing to optimize (fixed by a bound level's prefix)
+  std::vector<int> variables(vars.begin(), vars.end());
+  auto local_of = [&](int v) {
+    return static_cast<int>(std::lower_bound(variables.begin(), variables.end(), v) - variables.begin());
+  };
+  std::vector<SliceState*> states;
+  std::vector<std::vector<FeatureEvaluator::Source>> sources;
+  for (const auto& [slice, mode] : keys) {
+    SliceState& s = state(slice, mode);
+    states.push_back(&s);
+    std::vector<FeatureEvaluator::Source> src;
+    for (int c = 0; c < s.num_coordinates(); ++c) {
+      const int v = variable_of(slice, mode, c);
+      if (v >= 0) src.push_back({c, local_of(v)});
+    }
+    sources.push_back(std::move(src));
+  }
+  std::vector<solvers::SparsityEntry> sparsity;
+  std::vector<FeatureEvaluator::Contribution> contributions;
+  std::map<std::pair<int, int>, int> entry_of;
+  std::vector<int> deps;
+  for (int r = 0; r < feature->dim(); ++r) {
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      deps.clear();
+      feature->dependencies(*states[i], static_cast<int>(i), r, deps);
+      for (int c : deps) {
+        const int v = variable_of(keys[i].first, keys[i].second, c);
+        if (v < 0) continue;
+        const auto key = std::make_pair(r, local_of(v));
+        auto [it, inserted] = entry_of.emplace(key, static_cast<int>(sparsity.size()));
+        if (inserted) sparsity.push_back(key);
+        contributions.push_back({it->second, static_cast<int>(i), r, c});
+      }
+    }
+  }
+  program_.add(std::make_unique<FeatureEvaluator>(name + "@" + std::to_string(label_slice), type, feature,
+                                                   std::move(states), std::move(sources), std::move(variables),
+                                                   std::move(sparsity), std::move(contributions), scale, target,
+                                                   label_slice));
+}
+
+void PathProblem::add_collisions() {
+  const CollisionSpec& cs = spec_.collisions;
+  std::vector<std::shared_ptr<CollisionFeature>> per_mode(modes_.size());
+  CollisionShapeCache cache;
+  const int t_first = cs.from < 0.0 ? num_slices() - 1 : timing_.slice(cs.from);
+  const int t_last = timing_.slice(cs.to);
+  for (int t = t_first; t <= t_last; ++t) {
+    const int m = mode_of_slice(t);
+    auto& f = per_mode[static_cast<std::size_t>(m)];
+    if (!f) f = make_collision_feature(modes_[static_cast<std::size_t>(m)]->tree, cs, cache);
+    if (f->dim() == 0) continue;
+    add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t);
+  }
+}
+
+std::vector<double> PathProblem::initial_guess() const { return interpolated_guess({}, {}); }
+
+std::vector<double> PathProblem::interpolated_guess(const std::vector<Eigen::VectorXd>& keys,
+                                                    const std::map<int, Eigen::VectorXd>& switches) const {
+  std::vector<double> x(static_cast<std::size_t>(program_.num_variables()), 0.0);
+  const Mode& m0 = *modes_[0];
+  Eigen::VectorXd start(num_active());
+  for (int j = 0; j < num_active(); ++j) start[j] = spec_.start[m0.active[static_cast<std::size_t>(j)]];
+  const int S = timing_.steps_per_phase;
+  for (int t = num_fixed_slices(); t < num_slices(); ++t) {
+    Eigen::VectorXd q = start;
+    if (!keys.empty()) {
+      const int p = std::min(t / S, static_cast<int>(keys.size()) - 1);
+      const Eigen::VectorXd& from = p == 0 ? start : keys[static_cast<std::size_t>(p - 1)];
+      const Eigen::VectorXd& to = keys[static_cast<std::size_t>(p)];
+      const double a = std::min(1.0, (t - p * S + 1.0) / S);
+      q = (1.0 - a) * from + a * to;
+    }
+    for (int j = 0; j < num_active(); ++j) x[static_cast<std::size_t>(slice_variable(t, j))] = q[j];
+  }
+  for (int i = 0; i < num_switches(); ++i) {
+    if (switch_variable(i, 0) < 0) continue;
+    auto it = switches.find(i);
+    const Mode& own = *modes_[static_cast<std::size_t>(i) + 1];
+    const int first = own.tree.frame(switches_[static_cast<std::size_t>(i)].frame).q_index;
+    for (int d = 0; d < switch_dof(i); ++d) {
+      x[static_cast<std::size_t>(switch_variable(i, d))] = it != switches.end() ? it->second[d] : own.q_ref[first + d];
+    }
+  }
+  return x;
+}
+
+Eigen::VectorXd PathProblem::joints(const std::vector<double>& x, int t) const {
+  Eigen::VectorXd q(num_active());
+  for (int j = 0; j < num_active(); ++j) {
+    const int v = t >= 0 ? slice_variable(t, j) : -1;
+    q[j] = v >= 0 ? x[static_cast<std::size_t>(v)] : constant_of(t, 0, modes_[0]->active[static_cast<std::size_t>(j)]);
+  }
+  return q;
+}
+
+Eigen::VectorXd PathProblem::switch_values(const std::vector<double>& x, int i) const {
+  Eigen::VectorXd v(switch_dof(i));
+  const Mode& own = *modes_[static_cast<std::size_t>(i) + 1];
+  const int first = own.tree.frame(switches_[static_cast<std::size_t>(i)].frame).q_index;
+  for (int d = 0; d < switch_dof(i); ++d) {
+    const int var = switch_variable(i, d);
+    v[d] = var >= 0 ? x[static_cast<std::size_t>(var)] : constant_of(0, i + 1, first + d);
+  }
+  return v;
+}
+
+void PathProblem::slice_kinematics(const std::vector<double>& x, int t, KinematicTree& tree, Eigen::VectorXd& q) const {
+  const int mode = t < 0 ? 0 : mode_of_slice(t);
+  const Mode& m = *modes_[static_cast<std::size_t>(mode)];
+  tree = m.tree;
+  q.resize(m.tree.num_coordinates());
+  for (int c = 0; c < q.size(); ++c) {
+    const int v = variable_of(t, mode, c);
+    q[c] = v >= 0 ? x[static_cast<std::size_t>(v)] : constant_of(t, mode, c);
+  }
+  tree.forward(q);
+}
+
+long PathProblem::forward_count() const {
+  long n = 0;
+  for (const auto& [key, s] : states_) n += s->forward_count;
+  return n;
+}
+
+int PathProblem::num_slice_states() const { return static_cast<int>(states_.size()); }
+
+}  // namespace dvr::motion

@@ -1,0 +1,179 @@
+// KOMO-style path optimization problem: a world (kinematic tree and start configuration), a
+// timing, objectives (feature x slice interval x row type x scale x target) and kinematic
+// switches, assembled into a solvers::Program.
+//
+// Variable layout (see docs/architecture.md): for every free slice t = F .. T-1 (F = number of
+// slices fixed by a FixedPrefix, 0 for a full problem) one block of the `active` joint
+// coordinates, slice-major ("q<t>/<joint>"); then one block per kinematic switch with the
+// coordinates of its new joint ("sw<i>/<coordinate>"), held constant over the whole mode (it is
+// one variable block, not a per-slice copy). The k prefix slices -k .. -1 hold the start.
+// Coordinates that are neither active nor created by a switch (objects at rest, fingers) are
+// constants at the start value.
+//
+// Modes: mode m is the tree after the first m switches (sorted by time); slice t is in mode
+// (number of switches whose first slice is <= t). At a switch the re-attached frame's world pose
+// is continuous: at the switch slice, its pose in the new mode equals its pose under the old
+// mode's joint (6 equality rows "switch<i>(<frame>)"), which is what makes a grasp pose or a
+// placement a function of the gripper configuration at the switch.
+//
+// Evaluation: one SliceState (tree copy + q) per (slice, mode) is shared by every evaluator that
+// reads it; its FK runs once per change of its variables. Not thread-safe: one solve at a time
+// per PathProblem. The Jacobian sparsity is exact: an entry exists only where a feature row's
+// frames depend on a variable (tree ancestry), so it follows the k-order Markov structure.
+// Throws core::InputError for unknown frame or coordinate names and invalid timings.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "geometry/kinematics.h"
+#include "motion/feature.h"
+#include "motion/features.h"
+#include "motion/timing.h"
+#include "solvers/program.h"
+
+namespace dvr::motion {
+
+struct Objective {
+  std::string name;             // evaluator / row label prefix; defaults to the feature's name
+  FeaturePtr feature;
+  double from = 0.0;            // phase time of the first slice
+  double to = -1.0;             // phase time of the last slice (< 0: the end)
+  solvers::RowType type = solvers::RowType::kSumOfSquares;
+  double scale = 1.0;           // row = scale * (feature - target)
+  Eigen::VectorXd target;       // empty: zero
+};
+
+struct Switch {
+  std::string name;             // defaults to "sw<i>"
+  double time = 1.0;            // phase time; slice(time) is the first slice of the new mode
+  std::string frame;            // the frame re-attached (with its subtree)
+  std::string parent;           // its new parent
+  geometry::JointType type = geometry::JointType::kFree;
+  // Initial guess for the new joint: the child's pose relative to the new parent. Without it the
+  // joint starts where the start configuration puts the frame (no jump).
+  std::optional<Eigen::Isometry3d> initial;
+};
+
+// Which shapes are checked against which (see motion/collisions.h for the policy).
+struct CollisionSpec {
+  bool enabled = false;
+  double margin = 0.01;   // m
+  double cutoff = 0.08;   // m; broadphase distance beyond which a pair is skipped
+  std::vector<std::string> robot_roots;  // one frame per robot (its base link)
+  std::vector<std::string> grippers;     // one frame per robot (the hand); its subtree is the gripper
+  std::vector<std::string> objects;      // movable objects (frames with shapes)
+  double from = 0.0, to = -1.0;          // phase interval
+};
+
+struct PathSpec {
+  geometry::KinematicTree tree;
+  Eigen::VectorXd start;                 // tree coordinates at the start
+  std::vector<std::string> active;       // coordinate names optimized at every slice
+  std::vector<Objective> objectives;
+  std::vector<Switch> switches;
+  double control_scale = 1.0;            // scale of the k-order control cost rows (0: none)
+  bool stop_at_end = true;               // zero velocity at the last slice (equality)
+  CollisionSpec collisions;
+
+  // Convenience: adds an objective and returns it for further edits.
+  Objective& add(std::string name, FeaturePtr feature, double from, double to, solvers::RowType type,
+                 double scale = 1.0, Eigen::VectorXd target = {});
+  int frame(const std::string& name) const { return tree.frame_index(name); }
+};
+
+// Slices and switch blocks held fixed (bound levels): active joints of slices 0 .. F-1 and the
+// coordinates of some switches' joints, by switch index.
+struct FixedPrefix {
+  std::vector<Eigen::VectorXd> slices;
+  std::map<int, Eigen::VectorXd> switches;
+};
+
+class PathProblem {
+ public:
+  PathProblem(const PathSpec& spec, const Timing& timing, const FixedPrefix& fixed = {});
+  ~PathProblem();
+  PathProblem(const PathProblem&) = delete;
+  PathProblem& operator=(const PathProblem&) = delete;
+
+  const solvers::Program& program() const { return program_; }
+  const Timing& timing() const { return timing_; }
+  const PathSpec& spec() const { return spec_; }
+  int num_slices() const { return timing_.num_slices(); }
+  int num_active() const { return static_cast<int>(spec_.active.size()); }
+  int num_fixed_slices() const { return static_cast<int>(fixed_.slices.size()); }
+  int num_switches() const { return static_cast<int>(switches_.size()); }
+  int num_modes() const { return static_cast<int>(modes_.size()); }
+  // First slice of switch i's mode (switches sorted by time), and its spec.
+  int switch_slice(int i) const { return switches_[static_cast<std::size_t>(i)].slice; }
+  const Switch& switch_spec(int i) const { return switches_[static_cast<std::size_t>(i)].spec; }
+  int mode_of_slice(int t) const;
+  const geometry::KinematicTree& mode_tree(int m) const;
+
+  // Global variable of active joint j at slice t (-1 when fixed), and of coordinate d of switch i.
+  int slice_variable(int t, int j) const;
+  int switch_variable(int i, int d) const;
+  int switch_dof(int i) const;
+
+  // Initial guess: every free slice at the start configuration (or `keys` interpolated, see
+  // below), switch blocks at their Switch::initial or no-jump values.
+  std::vector<double> initial_guess() const;
+  // Linear interpolation of key configurations: keys[p] (active joints) is reached at the end of
+  // phase p (phase p = 0 .. phases-1), starting from the start; switch blocks from `switches`
+  // (by switch index) where given.
+  std::vector<double> interpolated_guess(const std::vector<Eigen::VectorXd>& keys,
+                                         const std::map<int, Eigen::VectorXd>& switches) const;
+
+  // Active joints of slice t (t >= -order) under solution x, and switch i's coordinates.
+  Eigen::VectorXd joints(const std::vector<double>& x, int t) const;
+  Eigen::VectorXd switch_values(const std::vector<double>& x, int i) const;
+  // Full tree configuration of slice t in its mode; `tree` receives a copy of the mode tree with
+  // forward kinematics run.
+  void slice_kinematics(const std::vector<double>& x, int t, geometry::KinematicTree& tree,
+                        Eigen::VectorXd& q) const;
+  // Total FK sweeps over all cached slice states (for tests and benchmarks).
+  long forward_count() const;
+  int num_slice_states() const;
+
+ private:
+  struct Mode;
+  struct SwitchInfo {
+    Switch spec;
+    int slice = 0;
+    int frame = -1;
+    std::string joint;      // joint name in the mode trees
+    int dof = 0;
+    int first_variable = -1;  // -1 when fixed
+  };
+  struct StateSources;
+  class FeatureEvaluator;
+
+  void build_modes();
+  void build_variables();
+  void add_objective(const Objective& objective, int t_first, int t_last);
+  void add_instance(const std::string& name, const FeaturePtr& feature, const std::vector<std::pair<int, int>>& keys,
+                    solvers::RowType type, double scale, const Eigen::VectorXd& target, int label_slice);
+  void add_collisions();
+  SliceState& state(int slice, int mode);
+  // Variable (or -1) feeding coordinate c of the tree of `mode` at `slice`.
+  int variable_of(int slice, int mode, int c) const;
+  double constant_of(int slice, int mode, int c) const;
+
+  PathSpec spec_;
+  Timing timing_;
+  FixedPrefix fixed_;
+  solvers::Program program_;
+  std::vector<SwitchInfo> switches_;
+  std::vector<std::unique_ptr<Mode>> modes_;
+  std::map<std::pair<int, int>, std::unique_ptr<SliceState>> states_;
+  int first_slice_variable_ = 0;
+  int max_coordinates_ = 0;
+};
+
+}  // namespace dvr::motion

@@ -1,0 +1,513 @@
+// Backend "ipopt": Ipopt 3.11 (Debian coinor-libipopt) through its TNLP interface, with the
+// assembly's sparse constraint Jacobian and, by default, the assembly's Lagrangian Hessian
+// (Gauss-Newton 2 J^T J of the sum-of-squares rows plus evaluator-supplied second derivatives);
+// backend option hessian_approximation: limited-memory switches to Ipopt's L-BFGS.
+//
+// Thread safety: every solve runs behind one process-wide mutex. Ipopt 3.11 uses the sequential
+// MUMPS (libdmumps_seq), whose Fortran code keeps global state and is not re-entrant, so two
+// Ipopt solves must never overlap. Concurrent callers therefore queue; the time limit counts the
+// wait (it is a wall-clock budget from the call of solve()).
+//
+// Time limit: Ipopt 3.11 has only max_cpu_time (process CPU time, all threads), so the wall-clock
+// budget is also enforced here, checked once per iteration in intermediate_callback.
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <limits>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+#include <coin/IpoptConfig.h>
+
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/stopwatch.h"
+#include "solvers/assembly.h"
+#include "solvers/backends.h"
+
+namespace dvr::solvers {
+namespace {
+
+constexpr const char* kId = "ipopt";
+// Ipopt treats |bound| >= 1e19 as "no bound" (nlp_lower_bound_inf / nlp_upper_bound_inf).
+constexpr double kIpoptInf = 2e19;
+
+enum class OptionType { kInt, kDouble, kString };
+
+// Backend options passed through to Ipopt (after typed parsing; Ipopt then validates ranges and
+// enumerated values). tol, max_iter, max_cpu_time-by-default and print_level-by-default come from
+// the common options; hessian_approximation is interpreted here.
+const std::map<std::string, OptionType>& known_options() {
+  static const std::map<std::string, OptionType> options = {
+      {"hessian_approximation", OptionType::kString},  // exact (default) | gauss-newton | limited-memory
+      {"acceptable_tol", OptionType::kDouble},
+      {"acceptable_iter", OptionType::kInt},
+      {"acceptable_constr_viol_tol", OptionType::kDouble},
+      {"acceptable_dual_inf_tol", OptionType::kDouble},
+      {"acceptable_compl_inf_tol", OptionType::kDouble},
+      {"acceptable_obj_change_tol", OptionType::kDouble},
+      {"alpha_for_y", OptionType::kString},
+      {"bound_frac", OptionType::kDouble},
+      {"bound_push", OptionType::kDouble},
+      {"bound_relax_factor", OptionType::kDouble},
+      {"compl_inf_tol", OptionType::kDouble},
+      {"constr_viol_tol", OptionType::kDouble},
+      {"derivative_test", OptionType::kString},
+      {"derivative_test_tol", OptionType::kDouble},
+      {"derivative_test_print_all", OptionType::kString},
+      {"diverging_iterates_tol", OptionType::kDouble},
+      {"dual_inf_tol", OptionType::kDouble},
+      {"expect_infeasible_problem", OptionType::kString},
+      {"fixed_variable_treatment", OptionType::kString},
+      {"honor_original_bounds", OptionType::kString},
+      {"limited_memory_max_history", OptionType::kInt},
+      {"limited_memory_update_type", OptionType::kString},
+      {"linear_solver", OptionType::kString},
+      {"max_cpu_time", OptionType::kDouble},
+      {"max_soc", OptionType::kInt},
+      {"mehrotra_algorithm", OptionType::kString},
+      {"mu_init", OptionType::kDouble},
+      {"mu_oracle", OptionType::kString},
+      {"mu_strategy", OptionType::kString},
+      {"mumps_mem_percent", OptionType::kInt},
+      {"mumps_pivtol", OptionType::kDouble},
+      {"nlp_scaling_method", OptionType::kString},
+      {"obj_scaling_factor", OptionType::kDouble},
+      {"print_level", OptionType::kInt},
+      {"print_timing_statistics", OptionType::kString},
+      {"recalc_y", OptionType::kString},
+      {"start_with_resto", OptionType::kString},
+      {"tiny_step_tol", OptionType::kDouble},
+      {"watchdog_shortened_iter_trigger", OptionType::kInt},
+  };
+  return options;
+}
+
+// Keys users might try that are common options instead.
+const std::map<std::string, std::string>& common_option_hints() {
+  static const std::map<std::string, std::string> hints = {
+      {"tol", "tolerance"}, {"max_iter", "max_iterations"}, {"max_wall_time", "time_limit_seconds"}};
+  return hints;
+}
+
+struct ParsedOption {
+  OptionType type;
+  int int_value = 0;
+  double double_value = 0.0;
+  std::string string_value;
+};
+
+[[noreturn]] void option_error(const std::string& message) {
+  throw core::InputError(core::InputLocation{}, std::string(kId) + ": " + message);
+}
+
+std::string known_option_list() {
+  std::string out;
+  for (const auto& [key, type] : known_options()) out += (out.empty() ? "" : ", ") + key;
+  return out;
+}
+
+ParsedOption parse_option(const std::string& key, const std::string& text) {
+  auto it = known_options().find(key);
+  if (it == known_options().end()) {
+    std::string hint;
+    if (auto h = common_option_hints().find(key); h != common_option_hints().end()) {
+      hint = " (use the common option '" + h->second + "')";
+    }
+    option_error("unknown backend option '" + key + "'" + hint + " (known: " + known_option_list() + ")");
+  }
+  ParsedOption parsed;
+  parsed.type = it->second;
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  switch (parsed.type) {
+    case OptionType::kInt: {
+      errno = 0;
+      const long value = std::strtol(begin, &end, 10);
+      if (text.empty() || *end != '\0' || errno == ERANGE || value < -2147483647L || value > 2147483647L) {
+        option_error("backend option '" + key + "': " + core::expected_got("an integer", "\"" + text + "\""));
+      }
+      parsed.int_value = static_cast<int>(value);
+      break;
+    }
+    case OptionType::kDouble: {
+      errno = 0;
+      const double value = std::strtod(begin, &end);
+      if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(value)) {
+        option_error("backend option '" + key + "': " + core::expected_got("a number", "\"" + text + "\""));
+      }
+      parsed.double_value = value;
+      break;
+    }
+    case OptionType::kString:
+      if (text.empty()) option_error("backend option '" + key + "': " + core::expected_got("a value", "\"\""));
+      parsed.string_value = text;
+      break;
+  }
+  return parsed;
+}
+
+const char* return_status_name(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+  }
+  return "unknown Ipopt status";
+}
+
+// Ipopt's view of a ProgramAssembly. Evaluation errors thrown by evaluators are captured (Ipopt
+// would swallow them) and rethrown by solve() once Ipopt has returned.
+class ProgramTnlp : public Ipopt::TNLP {
+ public:
+  ProgramTnlp(ProgramAssembly& assembly, const std::vector<double>& x0, bool exact_hessian,
+              const core::Deadline& deadline)
+      : a_(assembly), x0_(x0), exact_hessian_(exact_hessian), deadline_(deadline), x_final_(x0) {}
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = a_.num_variables();
+    m = a_.num_constraints();
+    nnz_jac_g = static_cast<Ipopt::Index>(a_.constraint_jacobian_rows().size());
+    nnz_h_lag = exact_hessian_ ? static_cast<Ipopt::Index>(a_.hessian_rows().size()) : 0;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m, Ipopt::Number* g_l,
+                       Ipopt::Number* g_u) override {
+    for (Ipopt::Index i = 0; i < n; ++i) {
+      x_l[i] = std::max(a_.lower_bounds()[i], -kIpoptInf);
+      x_u[i] = std::min(a_.upper_bounds()[i], kIpoptInf);
+    }
+    const int m_eq = a_.num_equalities();
+    for (Ipopt::Index j = 0; j < m; ++j) {
+      g_l[j] = j < m_eq ? 0.0 : -kIpoptInf;
+      g_u[j] = 0.0;
+    }
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool init_lambda, Ipopt::Number*) override {
+    if (init_z || init_lambda) return false;  // no warm start of multipliers
+    if (init_x) std::copy(x0_.begin(), x0_.end(), x);
+    return true;
+  }
+
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj_value) override {
+    return guarded([&] {
+      // Values and Jacobians together: most trial points are accepted and then need both.
+      a_.evaluate(x, true);
+      obj_value = a_.objective();
+    });
+  }
+
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* grad_f) override {
+    return guarded([&] {
+      a_.evaluate(x, true);
+      a_.gradient(grad_f);
+    });
+  }
+
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
+    return guarded([&] {
+      a_.evaluate(x, true);
+      a_.constraints(g);
+    });
+  }
+
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele_jac, Ipopt::Index* iRow,
+                  Ipopt::Index* jCol, Ipopt::Number* values) override {
+    if (values == nullptr) {
+      const auto& rows = a_.constraint_jacobian_rows();
+      const auto& cols = a_.constraint_jacobian_cols();
+      for (Ipopt::Index k = 0; k < nele_jac; ++k) {
+        iRow[k] = rows[k];
+        jCol[k] = cols[k];
+      }
+      return true;
+    }
+    return guarded([&] {
+      a_.evaluate(x, true);
+      a_.constraint_jacobian(values);
+    });
+  }
+
+  bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
+              const Ipopt::Number* lambda, bool, Ipopt::Index nele_hess, Ipopt::Index* iRow, Ipopt::Index* jCol,
+              Ipopt::Number* values) override {
+    if (!exact_hessian_) return false;
+    if (values == nullptr) {
+      const auto& rows = a_.hessian_rows();
+      const auto& cols = a_.hessian_cols();
+      for (Ipopt::Index k = 0; k < nele_hess; ++k) {
+        iRow[k] = rows[k];
+        jCol[k] = cols[k];
+      }
+      return true;
+    }
+    return guarded([&] {
+      a_.evaluate(x, true);
+      a_.hessian(obj_factor, lambda, values);
+    });
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (x != nullptr) x_final_.assign(x, x + n);
+    have_final_ = true;
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    last_iteration_ = std::max(last_iteration_, static_cast<int>(iter));
+    if (deadline_.expired()) {
+      stopped_at_deadline_ = true;
+      return false;
+    }
+    if (core::interrupt_requested()) {
+      interrupted_ = true;
+      return false;
+    }
+    return true;
+  }
+
+  const std::vector<double>& final_x() const { return x_final_; }
+  bool have_final() const { return have_final_; }
+  int last_iteration() const { return last_iteration_; }
+  bool stopped_at_deadline() const { return stopped_at_deadline_; }
+  bool interrupted() const { return interrupted_; }
+  std::exception_ptr evaluator_error() const { return evaluator_error_; }
+
+ private:
+  template <typename F>
+  bool guarded(F&& body) {
+    try {
+      body();
+      return true;
+    } catch (...) {
+      if (!evaluator_error_) evaluator_error_ = std::current_exception();
+      // Ipopt turns a thrown non-Ipopt exception into NonIpopt_Exception_Thrown and stops.
+      throw;
+    }
+  }
+
+  ProgramAssembly& a_;
+  const std::vector<double>& x0_;
+  bool exact_hessian_;
+  const core::Deadline& deadline_;
+  std::vector<double> x_final_;
+  bool have_final_ = false;
+  int last_iteration_ = 0;
+  bool stopped_at_deadline_ = false;
+  bool interrupted_ = false;
+  std::exception_ptr evaluator_error_;
+};
+
+std::mutex& ipopt_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+int print_level_for(int verbosity) {
+  if (verbosity <= 0) return 0;
+  if (verbosity == 1) return 3;
+  return std::min(12, 5 + (verbosity - 2));
+}
+
+class IpoptSolver : public Solver {
+ public:
+  std::string id() const override { return kId; }
+  std::string version() const override { return IPOPT_VERSION; }
+  Capabilities capabilities() const override {
+    Capabilities c;
+    c.equalities = true;
+    c.inequalities = true;
+    c.bounds = true;
+    c.needs_gradients = true;
+    c.exploits_sum_of_squares = true;
+    c.notes =
+        "interior point with MUMPS; Hessian: Gauss-Newton + supplied (default) or limited-memory; "
+        "solves serialized process-wide (MUMPS is not thread-safe); time limit checked per iteration";
+    return c;
+  }
+
+  Result solve(const Program& program, const std::vector<double>& x0, const Options& options) override {
+    core::Deadline deadline(options.time_limit_seconds > 0 ? options.time_limit_seconds
+                                                           : std::numeric_limits<double>::infinity());
+    core::Stopwatch watch;
+    DVR_DEMAND(static_cast<int>(x0.size()) == program.num_variables(),
+               "x0 has " << x0.size() << " values, program " << program.name() << " has " << program.num_variables()
+                         << " variables");
+
+    // Parse every backend option before any work so that a typo never costs a solve.
+    std::map<std::string, ParsedOption> parsed;
+    for (const auto& [key, value] : options.backend) parsed.emplace(key, parse_option(key, value));
+    bool exact_hessian = true;
+    if (auto it = parsed.find("hessian_approximation"); it != parsed.end()) {
+      const std::string& v = it->second.string_value;
+      if (v == "limited-memory") {
+        exact_hessian = false;
+      } else if (v != "exact" && v != "gauss-newton") {
+        option_error("backend option 'hessian_approximation': " +
+                     core::expected_got("exact, gauss-newton or limited-memory", "\"" + v + "\""));
+      }
+      parsed.erase(it);
+    }
+
+    Result result;
+    result.solver_id = kId;
+    result.solver_version = version();
+    ProgramAssembly assembly(program);
+
+    std::lock_guard<std::mutex> lock(ipopt_mutex());
+    if (program.num_variables() == 0) {
+      // Nothing to optimize (Ipopt rejects n = 0): the program is what its constant rows say.
+      result.status = Status::kSuccess;
+      result.message = "no variables";
+      finalize_result(assembly, x0, options, result);
+      result.wall_seconds = watch.seconds();
+      return result;
+    }
+    if (deadline.expired()) {
+      result.status = Status::kTimeLimit;
+      result.message = "time limit reached before Ipopt started (waiting for the Ipopt mutex)";
+      finalize_result(assembly, x0, options, result);
+      result.wall_seconds = watch.seconds();
+      return result;
+    }
+
+    int print_level = print_level_for(options.verbosity);
+    if (auto it = parsed.find("print_level"); it != parsed.end()) print_level = it->second.int_value;
+    // Without a console journalist nothing is printed at all, not even Ipopt's banner (which is
+    // insuppressible on the console in 3.11).
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(print_level > 0);
+    Ipopt::SmartPtr<Ipopt::OptionsList> ipopt_options = app->Options();
+    auto set_or_fail = [&](const std::string& key, const ParsedOption& option, const std::string& text) {
+      bool ok = false;
+      switch (option.type) {
+        case OptionType::kInt: ok = ipopt_options->SetIntegerValue(key, option.int_value); break;
+        case OptionType::kDouble: ok = ipopt_options->SetNumericValue(key, option.double_value); break;
+        case OptionType::kString: ok = ipopt_options->SetStringValue(key, option.string_value); break;
+      }
+      if (!ok) option_error("backend option '" + key + "': Ipopt rejected the value \"" + text + "\"");
+    };
+
+    ipopt_options->SetNumericValue("tol", options.tolerance);
+    ipopt_options->SetIntegerValue("max_iter", std::max(0, options.max_iterations));
+    if (options.time_limit_seconds > 0) ipopt_options->SetNumericValue("max_cpu_time", options.time_limit_seconds);
+    ipopt_options->SetIntegerValue("print_level", std::max(0, std::min(12, print_level_for(options.verbosity))));
+    // Aim Ipopt's own feasibility tests at the shared re-check, so that a converged run is not
+    // downgraded afterwards (Ipopt's defaults are 1e-4 and, for "acceptable", 1e-2).
+    ipopt_options->SetNumericValue("constr_viol_tol", std::min(1e-4, options.feasibility_tolerance));
+    ipopt_options->SetNumericValue("acceptable_constr_viol_tol", std::min(1e-2, options.feasibility_tolerance));
+    ipopt_options->SetStringValue("hessian_approximation", exact_hessian ? "exact" : "limited-memory");
+    for (const auto& [key, option] : parsed) set_or_fail(key, option, options.backend.at(key));
+
+    // Initialize("") skips reading an ipopt.opt file from the working directory.
+    Ipopt::ApplicationReturnStatus status = app->Initialize("");
+    if (status != Ipopt::Solve_Succeeded) {
+      result.status = Status::kSolverError;
+      result.message = std::string("Ipopt initialization failed: ") + return_status_name(status);
+      finalize_result(assembly, x0, options, result);
+      result.wall_seconds = watch.seconds();
+      return result;
+    }
+
+    Ipopt::SmartPtr<ProgramTnlp> tnlp = new ProgramTnlp(assembly, x0, exact_hessian, deadline);
+    try {
+      status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+    } catch (const std::exception& e) {
+      if (tnlp->evaluator_error()) std::rethrow_exception(tnlp->evaluator_error());
+      status = Ipopt::Unrecoverable_Exception;
+      result.message = std::string("exception from Ipopt: ") + e.what() + "; ";
+    } catch (...) {
+      if (tnlp->evaluator_error()) std::rethrow_exception(tnlp->evaluator_error());
+      status = Ipopt::Unrecoverable_Exception;
+      result.message = "unknown exception from Ipopt; ";
+    }
+    // An evaluator that throws is a programming error, not a numerical failure: pass it on.
+    if (tnlp->evaluator_error()) std::rethrow_exception(tnlp->evaluator_error());
+
+    result.evaluations = assembly.evaluation_count();
+    result.iterations = tnlp->last_iteration();
+    if (Ipopt::IsValid(app->Statistics())) result.iterations = app->Statistics()->IterationCount();
+    result.message += return_status_name(status);
+
+    const std::vector<double>& x = tnlp->final_x();
+    const double violation = assembly.max_violation(x.data());
+    switch (status) {
+      case Ipopt::Solve_Succeeded:
+      case Ipopt::Solved_To_Acceptable_Level:
+      case Ipopt::Feasible_Point_Found:
+      // Steps below machine precision at a feasible point: as converged as Ipopt can get; the
+      // shared re-check turns it into kInfeasible when constraints are violated.
+      case Ipopt::Search_Direction_Becomes_Too_Small:
+        result.status = Status::kSuccess;
+        break;
+      case Ipopt::Infeasible_Problem_Detected:
+        result.status = Status::kInfeasible;
+        break;
+      case Ipopt::Restoration_Failed:
+        result.status = violation > options.feasibility_tolerance ? Status::kInfeasible : Status::kSolverError;
+        break;
+      case Ipopt::Maximum_Iterations_Exceeded:
+        result.status = Status::kIterationLimit;
+        break;
+      case Ipopt::Maximum_CpuTime_Exceeded:
+        result.status = Status::kTimeLimit;
+        break;
+      case Ipopt::User_Requested_Stop:
+        if (tnlp->stopped_at_deadline()) {
+          result.status = Status::kTimeLimit;
+          result.message += " (wall-clock time limit)";
+        } else {
+          result.status = Status::kSolverError;
+          result.message += tnlp->interrupted() ? " (interrupted)" : "";
+        }
+        break;
+      default:
+        result.status = Status::kSolverError;
+        break;
+    }
+    finalize_result(assembly, x, options, result);
+    result.wall_seconds = watch.seconds();
+    return result;
+  }
+};
+
+}  // namespace
+
+void register_ipopt_backend(SolverRegistry& registry) {
+  registry.add(kId, [] { return std::make_unique<IpoptSolver>(); }, "Ipopt " IPOPT_VERSION " interior point");
+}
+
+}  // namespace dvr::solvers

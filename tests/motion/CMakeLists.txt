@@ -1,0 +1,4 @@
+dvr_test(motion_test
+  SOURCES
+    path_problem_test.cc
+  DEPS dvr_motion)

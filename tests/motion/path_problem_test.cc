@@ -1,0 +1,143 @@
+#include "motion/path_problem.h"
+
+#include <gtest/gtest.h>
+
+#include "core/rng.h"
+#include "solvers/assembly.h"
+#include "solvers/solver.h"
+#include "tests/motion/toy_world.h"
+#include "tests/testing/jacobian_check.h"
+
+namespace dvr::motion {
+namespace {
+
+using solvers::RowType;
+
+std::vector<double> random_point(const PathProblem& p, std::uint64_t seed) {
+  core::Rng rng(seed);
+  std::vector<double> x = p.initial_guess();
+  for (double& v : x) v += rng.uniform(-0.3, 0.3);
+  return x;
+}
+
+TEST(PathProblemTest, VariableLayoutHasOneBlockPerSliceAndPerSwitch) {
+  PathSpec spec = testing::toy_spec();
+  Switch sw;
+  sw.time = 1.0;
+  sw.frame = "box";
+  sw.parent = "tip";
+  spec.switches.push_back(sw);
+  Timing timing{2, 5, 1.0, 2};
+  PathProblem p(spec, timing);
+  // 10 slices x 3 joints + one 6-dof free joint block (not a copy per slice).
+  EXPECT_EQ(p.program().num_variables(), 10 * 3 + 6);
+  EXPECT_EQ(p.slice_variable(0, 0), 0);
+  EXPECT_EQ(p.slice_variable(9, 2), 29);
+  EXPECT_EQ(p.switch_variable(0, 0), 30);
+  EXPECT_EQ(p.switch_slice(0), 4);
+  EXPECT_EQ(p.mode_of_slice(3), 0);
+  EXPECT_EQ(p.mode_of_slice(4), 1);
+  EXPECT_EQ(p.program().variable(7).name, "q2/j1");
+}
+
+TEST(PathProblemTest, JacobianIsExactlyAsSparseAsTheMarkovStructure) {
+  PathSpec spec = testing::toy_spec();
+  const int tip = spec.frame("tip");
+  spec.add("reach", frame_position("tip_pos", tip), 2.0, 2.0, RowType::kEquality, 1.0,
+           Eigen::Vector3d(0.5, 0.3, 0.0));
+  Timing timing{2, 5, 1.0, 2};
+  PathProblem p(spec, timing);
+  solvers::ProgramAssembly a(p.program());
+  // Acceleration rows of joint j at slice t touch slices max(0, t-2) .. t: 1 + 2 + 8 * 3 = 27 per
+  // joint; zero velocity at the end: 3 rows x 2; the tip position: 3 rows x 3 joints.
+  EXPECT_EQ(a.num_residuals(), 30);
+  EXPECT_EQ(static_cast<int>(a.residual_jacobian_rows().size()), 3 * 27);
+  EXPECT_EQ(a.num_equalities(), 3 + 3);
+  EXPECT_EQ(static_cast<int>(a.constraint_jacobian_rows().size()), 3 * 2 + 3 * 3);
+}
+
+TEST(PathProblemTest, FirstOrderTimingHalvesTheControlStencil) {
+  PathSpec spec = testing::toy_spec();
+  spec.stop_at_end = false;
+  Timing timing{3, 4, 1.0, 1};
+  PathProblem p(spec, timing);
+  solvers::ProgramAssembly a(p.program());
+  EXPECT_EQ(a.num_residuals(), 12 * 3);
+  EXPECT_EQ(static_cast<int>(a.residual_jacobian_rows().size()), 3 * (1 + 11 * 2));
+  EXPECT_EQ(a.num_constraints(), 0);
+}
+
+TEST(PathProblemTest, AssembledJacobianMatchesFiniteDifferences) {
+  PathSpec spec = testing::toy_spec();
+  const int tip = spec.frame("tip"), box = spec.frame("box");
+  Switch sw;
+  sw.time = 1.0;
+  sw.frame = "box";
+  sw.parent = "tip";
+  spec.switches.push_back(sw);
+  spec.add("grasp", position_difference("tip_box", tip, box), 1.0, 1.0, RowType::kEquality);
+  spec.add("carry", frame_position("box_pos", box), 2.0, 2.0, RowType::kEquality, 1.0, Eigen::Vector3d(0.2, 0.5, 0));
+  spec.add("box_vel", difference(frame_position("box_pos", box), 1, 0.2), 0.0, -1.0, RowType::kSumOfSquares, 0.1);
+  spec.collisions.enabled = true;
+  spec.collisions.robot_roots = {"link0"};
+  spec.collisions.objects = {"box"};
+  spec.collisions.cutoff = 10.0;  // no culling: every pair row is differentiated
+  Timing timing{2, 4, 1.0, 2};
+  PathProblem p(spec, timing);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    EXPECT_TRUE(dvr::testing::derivatives_match_finite_differences(p.program(), random_point(p, seed)));
+  }
+}
+
+TEST(PathProblemTest, ForwardKinematicsRunsOncePerSlicePerEvaluation) {
+  PathSpec spec = testing::toy_spec();
+  const int tip = spec.frame("tip");
+  spec.add("pos", frame_position("tip_pos", tip), 0.0, -1.0, RowType::kSumOfSquares);
+  spec.add("vel", difference(frame_position("tip_pos", tip), 1, 0.1), 0.0, -1.0, RowType::kSumOfSquares);
+  Timing timing{2, 5, 1.0, 2};
+  PathProblem p(spec, timing);
+  solvers::ProgramAssembly a(p.program());
+  std::vector<double> x = random_point(p, 7);
+  a.evaluate(x.data(), true);
+  // 10 slices + the constant prefix slice -1 (computed once, never again).
+  EXPECT_EQ(p.forward_count(), 11);
+  for (double& v : x) v += 0.01;
+  a.evaluate(x.data(), true);
+  EXPECT_EQ(p.forward_count(), 21);
+  x[0] += 0.01;  // only slice 0 changes
+  a.evaluate(x.data(), false);
+  EXPECT_EQ(p.forward_count(), 22);
+}
+
+TEST(PathProblemTest, SwitchCarriesTheBoxToItsTarget) {
+  if (!solvers::solver_available("ipopt")) GTEST_SKIP() << "ipopt: not available in this build";
+  PathSpec spec = testing::toy_spec();
+  const int tip = spec.frame("tip"), box = spec.frame("box");
+  Switch sw;
+  sw.time = 1.0;
+  sw.frame = "box";
+  sw.parent = "tip";
+  spec.switches.push_back(sw);
+  spec.add("grasp", position_difference("tip_box", tip, box), 1.0, 1.0, RowType::kEquality);
+  const Eigen::Vector3d goal(-0.2, 0.5, 0.0);
+  spec.add("carry", frame_position("box_pos", box), 2.0, 2.0, RowType::kEquality, 1.0, goal);
+  Timing timing{2, 10, 1.0, 2};
+  PathProblem p(spec, timing);
+  auto solver = solvers::make_solver("ipopt");
+  solvers::Options options;
+  options.feasibility_tolerance = 1e-6;
+  const solvers::Result r = solver->solve(p.program(), p.initial_guess(), options);
+  ASSERT_TRUE(r.success()) << r.message << " max violation " << r.max_violation;
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  p.slice_kinematics(r.x, 19, tree, q);
+  EXPECT_NEAR((tree.pose(box).translation() - goal).norm(), 0.0, 1e-5);
+  // The box does not move before the grasp and rides with the tip afterwards.
+  p.slice_kinematics(r.x, 2, tree, q);
+  EXPECT_NEAR((tree.pose(box).translation() - Eigen::Vector3d(0.4, 0.4, 0.0)).norm(), 0.0, 1e-9);
+  p.slice_kinematics(r.x, 9, tree, q);
+  EXPECT_NEAR((tree.pose(tip).translation() - Eigen::Vector3d(0.4, 0.4, 0.0)).norm(), 0.0, 1e-5);
+}
+
+}  // namespace
+}  // namespace dvr::motion

@@ -1,0 +1,519 @@
+// The "ipopt" backend on problems written against the Evaluator API: published optima (HS071),
+// Gauss-Newton sum-of-squares problems, active bounds, an infeasible program, option plumbing,
+// limits, and the shared finite-difference checker on every evaluator used here.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/error.h"
+#include "solvers/solver.h"
+#include "tests/testing/jacobian_check.h"
+#include "tests/testing/scalable_problems.h"
+
+namespace dvr::solvers {
+namespace {
+
+// ---- HS071 (Hock & Schittkowski 71): min x0 x3 (x0 + x1 + x2) + x2
+//      s.t. x0 x1 x2 x3 >= 25, sum x_i^2 = 40, 1 <= x <= 5; x0 = (1, 5, 5, 1).
+class Hs071Objective : public Evaluator {
+ public:
+  Hs071Objective() : Evaluator("hs071_objective", RowType::kCost, 1, {0, 1, 2, 3}) {}
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2];
+    if (jac) {
+      jac[0] = x[3] * (2 * x[0] + x[1] + x[2]);
+      jac[1] = x[0] * x[3];
+      jac[2] = x[0] * x[3] + 1;
+      jac[3] = x[0] * (x[0] + x[1] + x[2]);
+    }
+  }
+  bool has_hessian() const override { return true; }
+  std::vector<SparsityEntry> hessian_sparsity() const override {
+    return {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 1}, {3, 2}};
+  }
+  void hessian(const double* x, const double* w, double* v) const override {
+    v[0] = w[0] * 2 * x[3];
+    v[1] = w[0] * x[3];
+    v[2] = w[0] * x[3];
+    v[3] = w[0] * (2 * x[0] + x[1] + x[2]);
+    v[4] = w[0] * x[0];
+    v[5] = w[0] * x[0];
+  }
+};
+
+// 25 - x0 x1 x2 x3 <= 0
+class Hs071Product : public Evaluator {
+ public:
+  Hs071Product() : Evaluator("hs071_product", RowType::kInequality, 1, {0, 1, 2, 3}) {}
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = 25 - x[0] * x[1] * x[2] * x[3];
+    if (jac) {
+      jac[0] = -x[1] * x[2] * x[3];
+      jac[1] = -x[0] * x[2] * x[3];
+      jac[2] = -x[0] * x[1] * x[3];
+      jac[3] = -x[0] * x[1] * x[2];
+    }
+  }
+  bool has_hessian() const override { return true; }
+  std::vector<SparsityEntry> hessian_sparsity() const override {
+    return {{1, 0}, {2, 0}, {3, 0}, {2, 1}, {3, 1}, {3, 2}};
+  }
+  void hessian(const double* x, const double* w, double* v) const override {
+    v[0] = -w[0] * x[2] * x[3];
+    v[1] = -w[0] * x[1] * x[3];
+    v[2] = -w[0] * x[1] * x[2];
+    v[3] = -w[0] * x[0] * x[3];
+    v[4] = -w[0] * x[0] * x[2];
+    v[5] = -w[0] * x[0] * x[1];
+  }
+};
+
+// sum x_i^2 - 40 = 0
+class Hs071Sphere : public Evaluator {
+ public:
+  Hs071Sphere() : Evaluator("hs071_sphere", RowType::kEquality, 1, {0, 1, 2, 3}) {}
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3] - 40;
+    if (jac) {
+      for (int i = 0; i < 4; ++i) jac[i] = 2 * x[i];
+    }
+  }
+  bool has_hessian() const override { return true; }
+  std::vector<SparsityEntry> hessian_sparsity() const override { return {{0, 0}, {1, 1}, {2, 2}, {3, 3}}; }
+  void hessian(const double*, const double* w, double* v) const override {
+    for (int i = 0; i < 4; ++i) v[i] = 2 * w[0];
+  }
+};
+
+Program hs071() {
+  Program p("hs071");
+  p.add_variables("x", 4, 1.0, 5.0);
+  p.emplace<Hs071Objective>();
+  p.emplace<Hs071Product>();
+  p.emplace<Hs071Sphere>();
+  return p;
+}
+const std::vector<double> kHs071Start = {1, 5, 5, 1};
+
+// ---- Bound-active: min (x0 - 2)^2 + (x1 + 1)^2 on [0, 1]^2 -> x* = (1, 0), f* = 2.
+class ShiftedSquares : public Evaluator {
+ public:
+  ShiftedSquares() : Evaluator("shifted", RowType::kSumOfSquares, 2, {0, 1}) {}
+  std::vector<SparsityEntry> jacobian_sparsity() const override { return {{0, 0}, {1, 1}}; }
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = x[0] - 2;
+    rows[1] = x[1] + 1;
+    if (jac) jac[0] = jac[1] = 1;
+  }
+};
+
+Program bound_active() {
+  Program p("bound_active");
+  p.add_variables("x", 2, 0.0, 1.0);
+  p.emplace<ShiftedSquares>();
+  return p;
+}
+
+// ---- Infeasible: x0^2 + x1^2 <= 1 and x0 + x1 >= 3 (the disc reaches only sqrt(2)).
+class UnitDisc : public Evaluator {
+ public:
+  UnitDisc() : Evaluator("unit_disc", RowType::kInequality, 1, {0, 1}) {}
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = x[0] * x[0] + x[1] * x[1] - 1;
+    if (jac) {
+      jac[0] = 2 * x[0];
+      jac[1] = 2 * x[1];
+    }
+  }
+  bool has_hessian() const override { return true; }
+  std::vector<SparsityEntry> hessian_sparsity() const override { return {{0, 0}, {1, 1}}; }
+  void hessian(const double*, const double* w, double* v) const override { v[0] = v[1] = 2 * w[0]; }
+};
+
+class SumAtLeastThree : public Evaluator {
+ public:
+  SumAtLeastThree() : Evaluator("sum_at_least_3", RowType::kInequality, 1, {0, 1}) {}
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = 3 - x[0] - x[1];
+    if (jac) jac[0] = jac[1] = -1;
+  }
+  bool has_hessian() const override { return true; }
+};
+
+// A linear cost x0 + x1, to give the infeasible program an objective.
+class SumCost : public Evaluator {
+ public:
+  SumCost() : Evaluator("sum_cost", RowType::kCost, 1, {0, 1}) {}
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = x[0] + x[1];
+    if (jac) jac[0] = jac[1] = 1;
+  }
+  bool has_hessian() const override { return true; }
+};
+
+Program infeasible() {
+  Program p("infeasible");
+  p.add_variables("x", 2);
+  p.emplace<SumCost>();
+  p.emplace<UnitDisc>();
+  p.emplace<SumAtLeastThree>();
+  return p;
+}
+
+// A cost row with a constant value and no variables (zero-variable programs).
+class ConstantRow : public Evaluator {
+ public:
+  ConstantRow(RowType type, double value) : Evaluator("constant", type, 1, {}), value_(value) {}
+  void evaluate(const double*, double* rows, double*) const override { rows[0] = value_; }
+
+ private:
+  double value_;
+};
+
+// 2-D Rosenbrock whose evaluation sleeps, so that a solve surely outlasts a short time budget.
+class SlowRosenbrock : public testing::ChainedRosenbrockRows {
+ public:
+  SlowRosenbrock() : ChainedRosenbrockRows(0, 2) {}
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ChainedRosenbrockRows::evaluate(x, rows, jac);
+  }
+};
+
+// An evaluator that fails like a programming error.
+class Throwing : public Evaluator {
+ public:
+  Throwing() : Evaluator("throwing", RowType::kCost, 1, {0}) {}
+  void evaluate(const double*, double*, double*) const override { DVR_DEMAND(false, "deliberate failure"); }
+};
+
+std::unique_ptr<Solver> ipopt_or_skip() {
+  if (!solver_available("ipopt")) return nullptr;
+  return make_solver("ipopt");
+}
+#define IPOPT_OR_SKIP(var)                                                         \
+  auto var = ipopt_or_skip();                                                      \
+  if (!var) GTEST_SKIP() << "ipopt: Ipopt not available in this build"
+
+TEST(IpoptSolver, SolvesHs071ToPublishedOptimum) {
+  IPOPT_OR_SKIP(solver);
+  Program p = hs071();
+  Result r = solver->solve(p, kHs071Start, Options{});
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_NEAR(r.cost, 17.0140173, 1e-6);
+  const double x_star[4] = {1.0, 4.7429996, 3.8211500, 1.3794083};
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.x[i], x_star[i], 1e-6) << i;
+  EXPECT_LE(r.max_violation, 1e-6);
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_GT(r.evaluations, r.iterations);
+  EXPECT_EQ(r.solver_id, "ipopt");
+  EXPECT_EQ(r.solver_version, "3.11.9");
+  EXPECT_GE(r.wall_seconds, 0.0);
+  EXPECT_NE(r.message.find("Solve_Succeeded"), std::string::npos) << r.message;
+}
+
+TEST(IpoptSolver, SolvesHs071WithLimitedMemoryHessian) {
+  IPOPT_OR_SKIP(solver);
+  Program p = hs071();
+  Options o;
+  o.backend["hessian_approximation"] = "limited-memory";
+  Result r = solver->solve(p, kHs071Start, o);
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_NEAR(r.cost, 17.0140173, 1e-6);
+}
+
+TEST(IpoptSolver, SolvesRosenbrockSumOfSquaresWithGaussNewton) {
+  IPOPT_OR_SKIP(solver);
+  auto problem = testing::chained_rosenbrock(2, /*gauss_newton_only=*/true);
+  Result r = solver->solve(problem.program, problem.x0, Options{});
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_NEAR(r.x[0], 1.0, 1e-6);
+  EXPECT_NEAR(r.x[1], 1.0, 1e-6);
+  EXPECT_LT(r.cost, 1e-12);
+}
+
+TEST(IpoptSolver, SolvesChainedRosenbrockAndBandedProblemsToKnownOptima) {
+  IPOPT_OR_SKIP(solver);
+  std::vector<testing::ScalableProblem> problems;
+  problems.push_back(testing::chained_rosenbrock(50));
+  problems.push_back(testing::banded_equality(50));
+  for (auto& problem : problems) {
+    Result r = solver->solve(problem.program, problem.x0, Options{});
+    ASSERT_EQ(r.status, Status::kSuccess) << problem.program.name() << ": " << r.message;
+    EXPECT_NEAR(r.cost, problem.f_star, 1e-7) << problem.program.name();
+    for (std::size_t i = 0; i < r.x.size(); ++i) EXPECT_NEAR(r.x[i], problem.x_star[i], 1e-5) << i;
+  }
+}
+
+TEST(IpoptSolver, StopsOnActiveBounds) {
+  IPOPT_OR_SKIP(solver);
+  Program p = bound_active();
+  Result r = solver->solve(p, {0.5, 0.5}, Options{});
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_NEAR(r.x[0], 1.0, 1e-7);
+  EXPECT_NEAR(r.x[1], 0.0, 1e-7);
+  EXPECT_NEAR(r.cost, 2.0, 1e-6);
+  EXPECT_LE(r.x[0], 1.0);  // honour_original_bounds: never outside the box
+  EXPECT_GE(r.x[1], 0.0);
+}
+
+TEST(IpoptSolver, ReportsInfeasibleProblemWithViolatedConstraintsByName) {
+  IPOPT_OR_SKIP(solver);
+  Program p = infeasible();
+  Result r = solver->solve(p, {0.0, 0.0}, Options{});
+  EXPECT_EQ(r.status, Status::kInfeasible) << r.message;
+  // Whatever point Ipopt stops at, the two rows cannot hold together: (x0 + x1)^2 <= 2 (x0^2 + x1^2).
+  EXPECT_GT(r.max_violation, 1e-3);
+  ASSERT_FALSE(r.violations.empty());
+  for (const auto& v : r.violations) {
+    EXPECT_TRUE(v.label == "unit_disc" || v.label == "sum_at_least_3") << v.label;
+    EXPECT_EQ(v.type, RowType::kInequality);
+    EXPECT_GT(v.value, 1e-6);
+  }
+}
+
+TEST(IpoptSolver, MaxIterationsReachesIpopt) {
+  IPOPT_OR_SKIP(solver);
+  Program p = hs071();
+  Options o;
+  o.max_iterations = 2;
+  Result r = solver->solve(p, kHs071Start, o);
+  EXPECT_EQ(r.status, Status::kIterationLimit) << r.message;
+  EXPECT_EQ(r.iterations, 2);
+}
+
+TEST(IpoptSolver, AcceptableTolReachesIpopt) {
+  IPOPT_OR_SKIP(solver);
+  auto problem = testing::chained_rosenbrock(20);
+  Result strict = solver->solve(problem.program, problem.x0, Options{});
+  Options loose;
+  loose.backend["acceptable_tol"] = "1e-1";
+  loose.backend["acceptable_iter"] = "1";
+  Result early = solver->solve(problem.program, problem.x0, loose);
+  ASSERT_EQ(strict.status, Status::kSuccess) << strict.message;
+  ASSERT_EQ(early.status, Status::kSuccess) << early.message;
+  EXPECT_NE(early.message.find("Solved_To_Acceptable_Level"), std::string::npos) << early.message;
+  EXPECT_LT(early.iterations, strict.iterations);
+}
+
+TEST(IpoptSolver, GaussNewtonNeedsFewerIterationsThanLimitedMemory) {
+  IPOPT_OR_SKIP(solver);
+  auto problem = testing::chained_rosenbrock(30, /*gauss_newton_only=*/true);
+  Result gn = solver->solve(problem.program, problem.x0, Options{});
+  Options o;
+  o.backend["hessian_approximation"] = "limited-memory";
+  Result lm = solver->solve(problem.program, problem.x0, o);
+  ASSERT_EQ(gn.status, Status::kSuccess) << gn.message;
+  ASSERT_EQ(lm.status, Status::kSuccess) << lm.message;
+  EXPECT_LT(gn.iterations, lm.iterations);
+}
+
+TEST(IpoptSolver, UnknownBackendOptionIsAnInputErrorNamingIt) {
+  IPOPT_OR_SKIP(solver);
+  Program p = hs071();
+  Options o;
+  o.backend["foo"] = "1";
+  try {
+    solver->solve(p, kHs071Start, o);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("ipopt: unknown backend option 'foo' (known: "), std::string::npos) << what;
+    EXPECT_NE(what.find("mu_strategy"), std::string::npos) << what;
+  }
+  o.backend = {{"tol", "1e-3"}};
+  try {
+    solver->solve(p, kHs071Start, o);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("use the common option 'tolerance'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(IpoptSolver, MalformedBackendOptionValuesAreInputErrors) {
+  IPOPT_OR_SKIP(solver);
+  Program p = hs071();
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"max_soc", "abc"},           // not an integer
+      {"max_soc", "2.5"},           // not an integer either
+      {"acceptable_tol", "1e-3x"},  // trailing garbage
+      {"mu_strategy", "bogus"},     // Ipopt rejects the enumerated value
+      {"acceptable_tol", "-1"},     // Ipopt rejects the range (must be > 0)
+      {"hessian_approximation", "newton"},
+  };
+  for (const auto& [key, value] : bad) {
+    Options o;
+    o.backend[key] = value;
+    try {
+      solver->solve(p, kHs071Start, o);
+      ADD_FAILURE() << key << " = " << value << ": no error";
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + key + "'"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(IpoptSolver, MuStrategyReachesIpopt) {
+  IPOPT_OR_SKIP(solver);
+  // The barrier parameter matters only with bounds: a box that cuts off x* = 1 keeps many active.
+  auto problem = testing::chained_rosenbrock(30);
+  for (int i = 0; i < 30; ++i) problem.program.set_bounds(i, -0.5, 0.9);
+  Options monotone, adaptive;
+  monotone.backend["mu_strategy"] = "monotone";
+  adaptive.backend["mu_strategy"] = "adaptive";
+  Result a = solver->solve(problem.program, problem.x0, monotone);
+  Result b = solver->solve(problem.program, problem.x0, adaptive);
+  ASSERT_EQ(a.status, Status::kSuccess) << a.message;
+  ASSERT_EQ(b.status, Status::kSuccess) << b.message;
+  EXPECT_NEAR(a.cost, b.cost, 1e-6);
+  EXPECT_NE(a.iterations, b.iterations);
+}
+
+TEST(IpoptSolver, TinyTimeLimitOnBigProblemIsTimeLimit) {
+  IPOPT_OR_SKIP(solver);
+  auto problem = testing::chained_rosenbrock(20000);
+  Options o;
+  o.time_limit_seconds = 1e-3;
+  Result r = solver->solve(problem.program, problem.x0, o);
+  EXPECT_EQ(r.status, Status::kTimeLimit) << r.message;
+  EXPECT_EQ(r.x.size(), 20000u);
+}
+
+TEST(IpoptSolver, WallClockLimitStopsBetweenIterations) {
+  IPOPT_OR_SKIP(solver);
+  Program p("slow");
+  p.add_variables("x", 2);
+  p.emplace<SlowRosenbrock>();
+  Options o;
+  // Each evaluation sleeps 5 ms and Rosenbrock needs well over ten of them: the budget surely
+  // expires inside Ipopt, whose own max_cpu_time does not see sleeping.
+  o.time_limit_seconds = 0.03;
+  Result r = solver->solve(p, {-1.2, 1.0}, o);
+  EXPECT_EQ(r.status, Status::kTimeLimit) << r.message;
+  EXPECT_NE(r.message.find("wall-clock"), std::string::npos) << r.message;
+}
+
+TEST(IpoptSolver, VerbosityZeroPrintsNothing) {
+  IPOPT_OR_SKIP(solver);
+  Program p = hs071();
+  ::testing::internal::CaptureStdout();
+  Result r = solver->solve(p, kHs071Start, Options{});
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(r.status, Status::kSuccess);
+  EXPECT_EQ(out, "");
+}
+
+TEST(IpoptSolver, ZeroVariableProgramsWork) {
+  IPOPT_OR_SKIP(solver);
+  Program empty("empty");
+  Result r = solver->solve(empty, {}, Options{});
+  EXPECT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_EQ(r.cost, 0.0);
+
+  Program constant("constant");
+  constant.emplace<ConstantRow>(RowType::kCost, 4.5);
+  constant.emplace<ConstantRow>(RowType::kEquality, 0.0);
+  r = solver->solve(constant, {}, Options{});
+  EXPECT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_EQ(r.cost, 4.5);
+
+  Program violated("violated");
+  violated.emplace<ConstantRow>(RowType::kEquality, 1.0);
+  r = solver->solve(violated, {}, Options{});
+  EXPECT_EQ(r.status, Status::kInfeasible) << r.message;
+  ASSERT_EQ(r.violations.size(), 1u);
+  EXPECT_EQ(r.violations[0].label, "constant");
+}
+
+TEST(IpoptSolver, AllVariablesFixedByBounds) {
+  IPOPT_OR_SKIP(solver);
+  Program p("fixed");
+  p.add_variable("a", 2.0, 2.0);
+  p.add_variable("b", -1.0, -1.0);
+  p.emplace<ShiftedSquares>();
+  Result r = solver->solve(p, {0.0, 0.0}, Options{});
+  EXPECT_EQ(r.status, Status::kSuccess) << r.message;
+  EXPECT_NEAR(r.x[0], 2.0, 1e-12);
+  EXPECT_NEAR(r.x[1], -1.0, 1e-12);
+  EXPECT_NEAR(r.cost, 0.0, 1e-12);
+}
+
+TEST(IpoptSolver, EvaluatorExceptionsPropagateAsTheirOwnType) {
+  IPOPT_OR_SKIP(solver);
+  Program p("throwing");
+  p.add_variable("x");
+  p.emplace<Throwing>();
+  EXPECT_THROW(solver->solve(p, {0.0}, Options{}), core::InternalError);
+  // The mutex was released: the next solve works.
+  Program q = hs071();
+  EXPECT_EQ(solver->solve(q, kHs071Start, Options{}).status, Status::kSuccess);
+}
+
+TEST(IpoptSolver, ConcurrentSolvesAreSerializedAndCorrect) {
+  IPOPT_OR_SKIP(solver);
+  std::vector<Result> results(4);
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < results.size(); ++t) {
+    threads.emplace_back([&results, t] {
+      auto local = make_solver("ipopt");
+      Program p = hs071();
+      results[t] = local->solve(p, kHs071Start, Options{});
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (const Result& r : results) {
+    EXPECT_EQ(r.status, Status::kSuccess) << r.message;
+    EXPECT_NEAR(r.cost, 17.0140173, 1e-6);
+  }
+}
+
+TEST(IpoptSolver, CapabilitiesDeclareEverything) {
+  IPOPT_OR_SKIP(solver);
+  const Capabilities c = solver->capabilities();
+  EXPECT_TRUE(c.equalities && c.inequalities && c.bounds && c.needs_gradients && c.exploits_sum_of_squares);
+  EXPECT_NE(c.notes.find("serialized"), std::string::npos);
+}
+
+// The checker on every evaluator of this file, at points away from special values.
+TEST(IpoptSolverTestProblems, DerivativesMatchFiniteDifferences) {
+  const std::vector<double> x4 = {1.3, 4.1, 3.7, 1.9};
+  Program h = hs071();
+  EXPECT_TRUE(testing::derivatives_match_finite_differences(h, x4));
+  Program b = bound_active();
+  EXPECT_TRUE(testing::derivatives_match_finite_differences(b, {0.3, 0.8}));
+  Program inf = infeasible();
+  EXPECT_TRUE(testing::derivatives_match_finite_differences(inf, {0.4, -0.7}));
+  for (int n : {2, 3, 7}) {
+    auto rosen = testing::chained_rosenbrock(n);
+    auto gn = testing::chained_rosenbrock(n, true);
+    std::vector<double> x;
+    for (int i = 0; i < n; ++i) x.push_back(0.3 + 0.17 * i);
+    EXPECT_TRUE(testing::derivatives_match_finite_differences(rosen.program, x));
+    EXPECT_TRUE(testing::derivatives_match_finite_differences(gn.program, x));
+    if (n >= 3) {
+      auto band = testing::banded_equality(n);
+      EXPECT_TRUE(testing::derivatives_match_finite_differences(band.program, x));
+    }
+  }
+}
+
+TEST(IpoptSolverTestProblems, BandedOptimumSatisfiesKkt) {
+  // Independent check of the constructed optimum: g(x*) = 0 and f(x*) = f_star.
+  auto band = testing::banded_equality(6);
+  std::vector<double> rows(4), shift(6);
+  band.program.evaluators()[1]->evaluate(band.x_star.data(), rows.data(), nullptr);
+  for (double r : rows) EXPECT_DOUBLE_EQ(r, 0.0);
+  band.program.evaluators()[0]->evaluate(band.x_star.data(), shift.data(), nullptr);
+  double f = 0.0;
+  for (double s : shift) f += s * s;
+  EXPECT_NEAR(f, band.f_star, 1e-14);
+  // (J^T lambda) for n = 6, lambda = 0.1: columns receive 3, 2+3, 1+2+3, 1+2+3, 1+2, 1 tenths.
+  EXPECT_NEAR(band.f_star, 0.25 * 0.01 * (9 + 25 + 36 + 36 + 9 + 1), 1e-14);
+}
+
+}  // namespace
+}  // namespace dvr::solvers

@@ -1,0 +1,294 @@
+// The NLopt backends (solvers/nlopt_solver.cc) on programs with known optima, infeasible programs,
+// capability refusals and option plumbing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "solvers/solver.h"
+#include "tests/solvers/backend_test_problems.h"
+#include "tests/testing/jacobian_check.h"
+
+namespace dvr::solvers {
+namespace {
+
+namespace tp = test_problems;
+
+const std::vector<std::string> kAll = {"nlopt/slsqp", "nlopt/auglag", "nlopt/mma", "nlopt/ccsaq", "nlopt/cobyla"};
+const std::vector<std::string> kWithEqualities = {"nlopt/slsqp", "nlopt/auglag", "nlopt/cobyla"};
+
+// Documented per-backend accuracy on the small test programs (|f - f*| and max |x - x*|).
+double tolerance_for(const std::string& id) {
+  if (id == "nlopt/slsqp") return 1e-6;
+  if (id == "nlopt/cobyla") return 1e-4;
+  return 1e-4;  // auglag, mma, ccsaq
+}
+
+std::unique_ptr<Solver> solver_or_skip(const std::string& id) {
+  if (!solver_available(id)) return nullptr;
+  return make_solver(id);
+}
+
+#define SKIP_IF_UNAVAILABLE(solver, id) \
+  if (!(solver)) GTEST_SKIP() << (id) << ": NLopt not available in this build"
+
+Options default_options() {
+  Options o;
+  o.max_iterations = 20000;  // NLopt: evaluations
+  return o;
+}
+
+void expect_optimum(const Result& r, const tp::TestProgram& t, double tol) {
+  ASSERT_EQ(r.status, Status::kSuccess) << r.solver_id << ": " << r.message;
+  EXPECT_NEAR(r.cost, t.f_star, tol * std::max(1.0, std::abs(t.f_star))) << r.solver_id;
+  ASSERT_EQ(r.x.size(), t.x_star.size());
+  for (std::size_t i = 0; i < r.x.size(); ++i) EXPECT_NEAR(r.x[i], t.x_star[i], std::sqrt(tol) * 10) << r.solver_id << " x" << i;
+  EXPECT_LE(r.max_violation, 1e-6) << r.solver_id;
+  EXPECT_TRUE(r.violations.empty());
+}
+
+TEST(NloptTestProblems, DerivativesMatchFiniteDifferences) {
+  for (auto make : {tp::hs071, tp::hs071_sum_of_squares, tp::bound_active, tp::active_inequality, tp::hs035}) {
+    tp::TestProgram t = make();
+    EXPECT_TRUE(testing::derivatives_match_finite_differences(t.program, t.x0)) << t.program.name();
+    EXPECT_TRUE(testing::derivatives_match_finite_differences(t.program, t.x_star)) << t.program.name();
+  }
+  tp::TestProgram r = tp::chained_rosenbrock(5);
+  EXPECT_TRUE(testing::derivatives_match_finite_differences(r.program, r.x0));
+  for (bool eq : {false, true}) {
+    tp::TestProgram t = tp::infeasible(eq);
+    EXPECT_TRUE(testing::derivatives_match_finite_differences(t.program, t.x0));
+  }
+}
+
+TEST(NloptSolver, RegistersEveryBackendWithItsCapabilities) {
+  for (const auto& id : kAll) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    EXPECT_EQ(s->id(), id);
+    EXPECT_EQ(s->version().rfind("NLopt 2.", 0), 0u) << s->version();
+    const Capabilities c = s->capabilities();
+    EXPECT_TRUE(c.inequalities && c.bounds) << id;
+    EXPECT_EQ(c.equalities, id != "nlopt/mma" && id != "nlopt/ccsaq") << id;
+    EXPECT_EQ(c.needs_gradients, id != "nlopt/cobyla") << id;
+    EXPECT_FALSE(c.notes.empty());
+  }
+}
+
+TEST(NloptSolver, SolvesHs071ToKnownOptimum) {
+  for (const auto& id : kWithEqualities) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::hs071();
+    Result r = s->solve(t.program, t.x0, default_options());
+    expect_optimum(r, t, tolerance_for(id));
+    EXPECT_EQ(r.solver_id, id);
+    EXPECT_GT(r.evaluations, 0);
+  }
+}
+
+TEST(NloptSolver, MmaAndCcsaqRefuseEqualitiesWithAReason) {
+  for (const std::string id : {"nlopt/mma", "nlopt/ccsaq"}) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::hs071();
+    Result r = s->solve(t.program, t.x0, default_options());
+    EXPECT_EQ(r.status, Status::kUnsupported);
+    EXPECT_NE(r.message.find("MMA/CCSAQ handle only inequality constraints; use nlopt/slsqp or nlopt/auglag"),
+              std::string::npos)
+        << r.message;
+    EXPECT_EQ(r.evaluations, 0);
+  }
+}
+
+TEST(NloptSolver, SolvesInequalityProgramHs035) {
+  for (const auto& id : kAll) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::hs035();
+    expect_optimum(s->solve(t.program, t.x0, default_options()), t, tolerance_for(id));
+  }
+}
+
+TEST(NloptSolver, SolvesRosenbrock) {
+  for (const auto& id : kAll) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::chained_rosenbrock(2);
+    Options o = default_options();
+    if (id == "nlopt/cobyla") o.backend["initial_step"] = "0.5";
+    expect_optimum(s->solve(t.program, t.x0, o), t, tolerance_for(id));
+  }
+}
+
+TEST(NloptSolver, StopsAtActiveBounds) {
+  for (const auto& id : kAll) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::bound_active();
+    expect_optimum(s->solve(t.program, t.x0, default_options()), t, tolerance_for(id));
+    tp::TestProgram a = tp::active_inequality();
+    expect_optimum(s->solve(a.program, a.x0, default_options()), a, tolerance_for(id));
+  }
+}
+
+TEST(NloptSolver, ReportsInfeasibleInequalitiesAsInfeasible) {
+  for (const auto& id : kAll) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::infeasible(false);
+    Options o = default_options();
+    o.max_iterations = 3000;
+    Result r = s->solve(t.program, t.x0, o);
+    EXPECT_EQ(r.status, Status::kInfeasible) << id << ": " << to_string(r.status) << ": " << r.message;
+    // The disc and the half-plane are 3/sqrt(2) - 1 apart: some row must stay violated.
+    EXPECT_GT(r.max_violation, 0.1) << id;
+    EXPECT_FALSE(r.violations.empty()) << id;
+  }
+}
+
+TEST(NloptSolver, StallTestEndsCyclingAtAnInfeasiblePoint) {
+  // SLSQP cycles on the disjoint circle and line; without the stall test it runs to the cap.
+  auto s = solver_or_skip("nlopt/slsqp");
+  SKIP_IF_UNAVAILABLE(s, "nlopt/slsqp");
+  tp::TestProgram t = tp::infeasible(true);
+  Options o;
+  o.max_iterations = 3000;
+  o.backend["stall_evaluations"] = "0";
+  EXPECT_EQ(s->solve(t.program, t.x0, o).status, Status::kIterationLimit);
+  o.backend["stall_evaluations"] = "100";
+  Result r = s->solve(t.program, t.x0, o);
+  EXPECT_EQ(r.status, Status::kInfeasible) << r.message;
+  EXPECT_LT(r.evaluations, 3000);
+  EXPECT_NE(r.message.find("without reducing the constraint violation"), std::string::npos) << r.message;
+}
+
+TEST(NloptSolver, ReportsInfeasibleEqualitiesAsInfeasible) {
+  for (const auto& id : kWithEqualities) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::infeasible(true);
+    Options o = default_options();
+    o.max_iterations = 3000;
+    Result r = s->solve(t.program, t.x0, o);
+    EXPECT_EQ(r.status, Status::kInfeasible) << id << ": " << to_string(r.status) << ": " << r.message;
+    EXPECT_GT(r.max_violation, 0.1) << id;
+  }
+}
+
+TEST(NloptSolver, UnknownOptionIsAnInputErrorListingKnownOptions) {
+  for (const auto& id : kAll) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::bound_active();
+    Options o;
+    o.backend["ftol_rell"] = "1e-6";
+    try {
+      s->solve(t.program, t.x0, o);
+      FAIL() << id << " accepted an unknown option";
+    } catch (const core::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("unknown option 'ftol_rell'"), std::string::npos) << what;
+      EXPECT_NE(what.find("ftol_rel"), std::string::npos) << what;
+      EXPECT_NE(what.find(id), std::string::npos) << what;
+    }
+  }
+}
+
+TEST(NloptSolver, MalformedOptionValueIsAnInputError) {
+  auto s = solver_or_skip("nlopt/slsqp");
+  SKIP_IF_UNAVAILABLE(s, "nlopt/slsqp");
+  tp::TestProgram t = tp::bound_active();
+  Options o;
+  o.backend["ftol_rel"] = "abc";
+  try {
+    s->solve(t.program, t.x0, o);
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "ftol_rel: expected a number, got \"abc\"");
+  }
+  // An AUGLAG-only option is not silently accepted by SLSQP.
+  Options local;
+  local.backend["local_ftol_rel"] = "1e-6";
+  EXPECT_THROW(s->solve(t.program, t.x0, local), core::InputError);
+}
+
+TEST(NloptSolver, MaxIterationsCapsEvaluations) {
+  for (const auto& id : kAll) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::chained_rosenbrock(4);
+    Options o;
+    o.max_iterations = 7;
+    Result r = s->solve(t.program, t.x0, o);
+    EXPECT_EQ(r.status, Status::kIterationLimit) << id << ": " << r.message;
+    // AUGLAG evaluates the objective once per outer iteration outside its inner solver (documented).
+    const int slack = id == "nlopt/auglag" ? 2 : 0;
+    EXPECT_GE(r.evaluations, 7) << id;
+    EXPECT_LE(r.evaluations, 7 + slack) << id;
+    EXPECT_EQ(r.iterations, r.evaluations);
+    // The backend option overrides the common one.
+    o.backend["max_evaluations"] = "12";
+    Result r12 = s->solve(t.program, t.x0, o);
+    EXPECT_EQ(r12.status, Status::kIterationLimit) << id;
+    EXPECT_GE(r12.evaluations, 12) << id;
+    EXPECT_LE(r12.evaluations, 12 + slack) << id;
+  }
+}
+
+TEST(NloptSolver, ToleranceOptionReachesTheBackend) {
+  for (const auto& id : kAll) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    tp::TestProgram t = tp::chained_rosenbrock(2);
+    Options tight = default_options();
+    Options loose = tight;
+    loose.backend["ftol_rel"] = "1e-2";
+    loose.backend["xtol_rel"] = "1e-2";
+    if (id == "nlopt/auglag") {
+      loose.backend["local_ftol_rel"] = "1e-2";
+      loose.backend["local_xtol_rel"] = "1e-2";
+    }
+    Result rt = s->solve(t.program, t.x0, tight);
+    Result rl = s->solve(t.program, t.x0, loose);
+    EXPECT_LT(rl.evaluations, rt.evaluations) << id;
+    EXPECT_LT(std::abs(rt.cost - t.f_star), std::max(std::abs(rl.cost - t.f_star), 1e-12)) << id;
+  }
+}
+
+TEST(NloptSolver, TinyTimeLimitIsReportedAsTimeLimit) {
+  auto s = solver_or_skip("nlopt/cobyla");
+  SKIP_IF_UNAVAILABLE(s, "nlopt/cobyla");
+  // Derivative-free in 1000 variables: the first simplex alone takes 1001 evaluations and each
+  // iteration works on dense n x n matrices; it cannot finish within 20 ms.
+  tp::TestProgram t = tp::chained_rosenbrock(1000);
+  Options o;
+  o.max_iterations = 1000000000;
+  o.time_limit_seconds = 0.02;
+  Result r = s->solve(t.program, t.x0, o);
+  EXPECT_EQ(r.status, Status::kTimeLimit) << r.message;
+  EXPECT_EQ(r.x.size(), 1000u);
+}
+
+TEST(NloptSolver, RefusesProgramsTooLargeForDenseStorage) {
+  auto s = solver_or_skip("nlopt/slsqp");
+  SKIP_IF_UNAVAILABLE(s, "nlopt/slsqp");
+  tp::TestProgram t = tp::chained_rosenbrock(50);
+  Options o;
+  o.backend["max_dense_entries"] = "1000";  // SLSQP keeps n (n + 1) / 2 = 1275 entries here
+  Result r = s->solve(t.program, t.x0, o);
+  EXPECT_EQ(r.status, Status::kUnsupported);
+  EXPECT_NE(r.message.find("max_dense_entries"), std::string::npos) << r.message;
+}
+
+TEST(NloptSolver, StartOutsideBoundsIsMovedInside) {
+  auto s = solver_or_skip("nlopt/slsqp");
+  SKIP_IF_UNAVAILABLE(s, "nlopt/slsqp");
+  tp::TestProgram t = tp::bound_active();
+  expect_optimum(s->solve(t.program, {-3.0, 7.0}, default_options()), t, tolerance_for("nlopt/slsqp"));
+}
+
+}  // namespace
+}  // namespace dvr::solvers
