@@ -47,7 +47,10 @@ void run_count(const CountOptions& options, CommandContext& context) {
     if (options.domain == "pushing") out["faces"] = options.faces;
     out["max_length"] = options.max_length;
     nlohmann::ordered_json counts = nlohmann::ordered_json::object();
-    for (std::size_t l = 1; l < result.per_length.size(); ++l) counts[std::to_string(l)] = result.per_length[l];
+    // Only lengths that have sequences, as in {"2": 8, "3": 32}.
+    for (std::size_t l = 0; l < result.per_length.size(); ++l) {
+      if (result.per_length[l] > 0) counts[std::to_string(l)] = result.per_length[l];
+    }
     out["counts"] = counts;
     out["total"] = result.total();
     out["nodes_visited"] = result.nodes_visited;

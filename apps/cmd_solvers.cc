@@ -38,6 +38,7 @@ struct CompareArgs {
   std::vector<std::string> options;
   int max_iterations = -1;
   double time_limit = -1.0;
+  bool no_sum_of_squares = false;
 };
 
 // A shipped data file: relative to the working directory if it exists there, else to the source
@@ -216,7 +217,9 @@ void run_compare(CompareArgs args, CommandContext& context) {
   }
   std::vector<solvers::TestProblem> problems;
   for (const auto& file : args.problem_files) {
-    for (auto& p : solvers::load_problem_file(file)) problems.push_back(std::move(p));
+    solvers::ProblemFileOptions load_options;
+    load_options.detect_sum_of_squares = !args.no_sum_of_squares;
+    for (auto& p : solvers::load_problem_file(file, load_options)) problems.push_back(std::move(p));
   }
 
   std::vector<Record> records;
@@ -265,24 +268,37 @@ std::string yes_no(bool b) { return b ? "yes" : "no"; }
 
 void run_list(CommandContext& context) {
   const auto& registry = solvers::solver_registry();
-  std::size_t wid = 2;
-  for (const auto& id : registry.names()) wid = std::max(wid, id.size());
-  char line[512];
-  std::snprintf(line, sizeof line, "%-*s  %-10s  %-4s  %-6s  %-6s  %-9s  %-14s  %s\n", static_cast<int>(wid), "id",
-                "version", "eq", "ineq", "bounds", "gradients", "sum-of-squares", "notes");
-  std::cout << line;
+  struct Row {
+    std::string id, version, rest;
+  };
+  std::vector<Row> rows;
+  std::size_t wid = 2, wversion = 7;
   for (const auto& id : registry.names()) {
     const auto solver = registry.create(id);
+    Row row{id, "", ""};
     if (!solvers::solver_available(id)) {
-      std::snprintf(line, sizeof line, "%-*s  %s\n", static_cast<int>(wid), id.c_str(), "not available in this build");
-      std::cout << line;
-      continue;
+      row.version = "-";
+      row.rest = "not available in this build";
+    } else {
+      const solvers::Capabilities c = solver->capabilities();
+      row.version = solver->version();
+      char rest[1024];
+      std::snprintf(rest, sizeof rest, "%-4s  %-4s  %-6s  %-9s  %-14s  %s", yes_no(c.equalities).c_str(),
+                    yes_no(c.inequalities).c_str(), yes_no(c.bounds).c_str(), c.needs_gradients ? "needed" : "unused",
+                    c.exploits_sum_of_squares ? "exploited" : "-", c.notes.c_str());
+      row.rest = rest;
     }
-    const solvers::Capabilities c = solver->capabilities();
-    std::snprintf(line, sizeof line, "%-*s  %-10s  %-4s  %-6s  %-6s  %-9s  %-14s  %s\n", static_cast<int>(wid), id.c_str(),
-                  solver->version().c_str(), yes_no(c.equalities).c_str(), yes_no(c.inequalities).c_str(),
-                  yes_no(c.bounds).c_str(), c.needs_gradients ? "needed" : "unused",
-                  c.exploits_sum_of_squares ? "exploited" : "-", c.notes.c_str());
+    wid = std::max(wid, row.id.size());
+    wversion = std::max(wversion, row.version.size());
+    rows.push_back(std::move(row));
+  }
+  char line[1400];
+  std::snprintf(line, sizeof line, "%-*s  %-*s  %-4s  %-4s  %-6s  %-9s  %-14s  %s\n", static_cast<int>(wid), "id",
+                static_cast<int>(wversion), "version", "eq", "ineq", "bounds", "gradients", "sum-of-squares", "notes");
+  std::cout << line;
+  for (const Row& row : rows) {
+    std::snprintf(line, sizeof line, "%-*s  %-*s  %s\n", static_cast<int>(wid), row.id.c_str(), static_cast<int>(wversion),
+                  row.version.c_str(), row.rest.c_str());
     std::cout << line;
   }
   context.exit_code = 0;
@@ -309,6 +325,8 @@ void add_solvers_command(CLI::App& root, CommandContext& context) {
   compare->add_option("--max-iterations", args->max_iterations, "iteration limit per solve")->check(CLI::Range(1, 1000000000));
   compare->add_option("--time-limit", args->time_limit, "wall-time limit per solve, seconds (0: none)")
       ->check(CLI::NonNegativeNumber);
+  compare->add_flag("--no-sum-of-squares", args->no_sum_of_squares,
+                    "keep every objective as one scalar cost row (default: sums of squares become residual rows)");
   compare->callback([args, &context] { run_compare(*args, context); });
 }
 

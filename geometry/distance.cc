@@ -7,10 +7,8 @@
 #include <limits>
 
 #include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "geometry/distance_impl.h"
@@ -77,13 +75,11 @@ PreparedPart prepare_part(const Shape& shape, const Eigen::Isometry3d& pose) {
     part.fcl = fcl_prism(prism->polygon(), prism->height());
     set_prism_core(&part, prism->polygon(), prism->height());
   } else if (const auto* sphere = dynamic_cast<const Sphere*>(&shape)) {
-    part.fcl = std::make_shared<fcl::Sphered>(sphere->radius());
     part.kind = PreparedPart::Kind::kSphere;
     part.radius = sphere->radius();
     part.core_points = {Eigen::Vector3d::Zero()};
     part.core_radius = sphere->radius();
   } else if (const auto* capsule = dynamic_cast<const Capsule*>(&shape)) {
-    part.fcl = std::make_shared<fcl::Capsuled>(capsule->radius(), capsule->length());
     part.kind = PreparedPart::Kind::kCapsule;
     part.radius = capsule->radius();
     part.half_length = 0.5 * capsule->length();
@@ -103,8 +99,6 @@ PreparedPart prepare_part(const Shape& shape, const Eigen::Isometry3d& pose) {
     // A user shape without a dedicated FCL type: its polytope vertices if it has them.
     DVR_DEMAND(shape.is_polytope(), "shape type '" << shape.type()
                                                    << "' has no FCL mapping: it must be a polytope or a known type");
-    auto vertices = std::make_shared<std::vector<fcl::Vector3d>>();
-    for (const auto& v : shape.vertices()) vertices->push_back(v);
     part.core_points = shape.vertices();
     for (const auto& h : shape.half_spaces()) part.face_normals.push_back(h.normal);
     // Edge directions: every pair of face normals' cross product covers the edges.
@@ -114,14 +108,23 @@ PreparedPart prepare_part(const Shape& shape, const Eigen::Isometry3d& pose) {
         if (e.norm() > 1e-9) part.edge_dirs.push_back(e.normalized());
       }
     }
-    // FCL's GJK only needs vertices; faces are not used by the distance query.
+    return part;
+  }
+  if (part.kind != PreparedPart::Kind::kOther) {
+    auto vertices = std::make_shared<std::vector<fcl::Vector3d>>(part.core_points);
     part.fcl = std::make_shared<fcl::Convexd>(vertices, 0, std::make_shared<std::vector<int>>());
   }
-  part.fcl->computeLocalAABB();
+  if (part.fcl) part.fcl->computeLocalAABB();
   return part;
 }
 
+// Support value along dir of the part's FCL geometry (the core for spheres and capsules).
 double world_support(const PreparedPart& part, const Eigen::Isometry3d& pose, const Eigen::Vector3d& dir) {
+  if (part.kind != PreparedPart::Kind::kOther) {
+    double m = -std::numeric_limits<double>::infinity();
+    for (const auto& p : part.core_points) m = std::max(m, dir.dot(pose * p));
+    return m;
+  }
   return dir.dot(pose * part.shape->support(pose.linear().transpose() * dir));
 }
 
@@ -229,8 +232,10 @@ PartDistance exact_distance(const PreparedPart& a, const Eigen::Isometry3d& wa, 
       if (overlap < best) best = overlap, best_axis = u;
     }
   }
-  if (best < -1e-12) {
-    // Some axis separates the cores: they are apart, and the exact distance needs CGAL.
+  if (best < -kTouching) {
+    // Some axis separates the cores by more than a touching gap: the exact distance needs CGAL.
+    // (Resting contact, |best| <= kTouching, keeps the separating-axis answer: it is within
+    // kTouching of the truth and avoids the slow exact solver on every query.)
     Eigen::Vector3d qa, qb;
     const double s = exact_hull_distance(ca, cb, &qa, &qb);
     if (s > 1e-12) {
@@ -242,27 +247,58 @@ PartDistance exact_distance(const PreparedPart& a, const Eigen::Isometry3d& wa, 
     }
   }
   out.normal = best_axis;
-  out.distance = -std::max(best, 0.0) - a.core_radius - b.core_radius;
-  // Deepest point of B's core along -n, then A's witness one signed distance back along n.
-  Eigen::Vector3d deepest = cb.front();
-  for (const auto& p : cb) {
-    if (p.dot(best_axis) < deepest.dot(best_axis)) deepest = p;
+  const double core_distance = -best;
+  out.distance = core_distance - a.core_radius - b.core_radius;
+  // Witnesses: the contact features are the cores' support sets along n (A) and -n (B). A
+  // vertex on either side fixes the pair; two edges meet at their closest points. This choice
+  // makes the pose gradient exact for vertex-face and edge-edge contacts.
+  const double feature_tol = 1e-9 * (1.0 + std::abs(best));
+  auto support_set = [&](const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& u) {
+    std::vector<Eigen::Vector3d> set;
+    const double top = support(pts, u);
+    for (const auto& p : pts) {
+      if (u.dot(p) >= top - feature_tol) set.push_back(p);
+    }
+    return set;
+  };
+  const auto fa = support_set(ca, best_axis), fb = support_set(cb, -best_axis);
+  Eigen::Vector3d qa, qb;  // core witnesses, qb - qa = core_distance * n
+  if (fa.size() == 1) {
+    qa = fa.front();
+    qb = qa + core_distance * best_axis;
+  } else if (fb.size() == 1) {
+    qb = fb.front();
+    qa = qb - core_distance * best_axis;
+  } else if (fa.size() == 2 && fb.size() == 2) {
+    double s_param, t_param;
+    closest_segment_points(fa[0], fa[1] - fa[0], fb[0], fb[1] - fb[0], &s_param, &t_param);
+    const Eigen::Vector3d pa = fa[0] + s_param * (fa[1] - fa[0]), pb = fb[0] + t_param * (fb[1] - fb[0]);
+    // Both lie on their support planes; centre them so that the pair is exactly along n.
+    const Eigen::Vector3d mid = 0.5 * (pa + pb);
+    qa = mid - 0.5 * core_distance * best_axis;
+    qb = mid + 0.5 * core_distance * best_axis;
+  } else {
+    // Face contact (degenerate for the gradient): the centroid of B's face.
+    qb = Eigen::Vector3d::Zero();
+    for (const auto& p : fb) qb += p / static_cast<double>(fb.size());
+    qa = qb - core_distance * best_axis;
   }
-  out.point_b = deepest - b.core_radius * out.normal;
-  out.point_a = out.point_b - out.distance * out.normal;
+  out.point_a = qa + a.core_radius * out.normal;
+  out.point_b = qb - b.core_radius * out.normal;
   return out;
 }
 
 // ------------------------------------------------------------------------------------- FCL
 
 bool fcl_distance(const PreparedPart& a, const Eigen::Isometry3d& wa, const PreparedPart& b,
-                  const Eigen::Isometry3d& wb, PartDistance* out) {
+                  const Eigen::Isometry3d& wb, PartDistance* out, fcl::GJKSolverType solver = fcl::GST_LIBCCD) {
   // Signed distance stays off: FCL 0.7's EPA can fail an assert() inside libccd_extension
   // (ComputeVisiblePatch) and abort the process. GJK only detects the overlap; the depth comes
   // from the separating-axis computation.
   fcl::DistanceRequestd request(true, false);
-  request.gjk_solver_type = fcl::GST_LIBCCD;
-  request.distance_tolerance = 1e-9;
+  request.gjk_solver_type = solver;
+  request.distance_tolerance = 1e-12;
+  if (!a.fcl || !b.fcl) return false;
   fcl::DistanceResultd result;
   try {
     fcl::distance(a.fcl.get(), wa, b.fcl.get(), wb, request, result);
@@ -305,6 +341,9 @@ PartDistance part_distance(const PreparedPart& a, const Eigen::Isometry3d& world
   if (options.mode == Mode::kFclOnly) {
     PartDistance out;
     if (!fcl_distance(a, world_a, b, world_b, &out)) out.fcl_rejected = true;
+    out.point_a += a.core_radius * out.normal;
+    out.point_b -= b.core_radius * out.normal;
+    out.distance -= a.core_radius + b.core_radius;
     return out;
   }
   const bool round_a = a.kind != PreparedPart::Kind::kOther, round_b = b.kind != PreparedPart::Kind::kOther;
@@ -313,7 +352,24 @@ PartDistance part_distance(const PreparedPart& a, const Eigen::Isometry3d& world
   const bool answered = fcl_distance(a, world_a, b, world_b, &out);
   if (answered && out.distance > kTouching &&
       fcl_answer_consistent(a, world_a, b, world_b, out, options.check_tolerance)) {
+    // Sweep the cores by their radii (exact: the distance of sphere-swept sets shifts by r).
+    out.point_a += a.core_radius * out.normal;
+    out.point_b -= b.core_radius * out.normal;
+    out.distance -= a.core_radius + b.core_radius;
     return out;
+  }
+  if (answered && out.distance > kTouching) {
+    // libccd's GJK sometimes stops early on parallel faces (an error of millimetres); FCL's own
+    // GJK usually gets those right and is far cheaper than the exact solver.
+    PartDistance second;
+    if (fcl_distance(a, world_a, b, world_b, &second, fcl::GST_INDEP) && second.distance > kTouching &&
+        fcl_answer_consistent(a, world_a, b, world_b, second, options.check_tolerance)) {
+      second.point_a += a.core_radius * second.normal;
+      second.point_b -= b.core_radius * second.normal;
+      second.distance -= a.core_radius + b.core_radius;
+      second.fcl_rejected = true;
+      return second;
+    }
   }
   PartDistance exact = exact_distance(a, world_a, b, world_b);
   // A reported overlap (distance <= 0) is FCL's normal answer, not a failure.

@@ -1,9 +1,11 @@
 // Signed distance between two posed shapes (meters): negative under penetration (minus the
 // penetration depth), with world witness points, the unit normal and the gradient with respect
-// to both poses. FCL 0.7 (libccd GJK/EPA) does the general case; its answer is checked against
-// the shapes' support functions and replaced by an exact computation (CGAL polytope distance
-// when separated, separating axes when penetrating) when the check fails, so that a wrong number
-// is never returned silently. Sphere/capsule pairs are computed analytically.
+// to both poses. Separated pairs: FCL 0.7 GJK (libccd, nearest points on), its answer checked
+// against the shapes' support functions; a failed check retries FCL's own GJK, then falls back
+// to CGAL's exact polytope distance, so that a wrong number is never returned silently.
+// Penetrating pairs: separating axes (exact for polytopes and sphere-swept shapes; cylinders use
+// an inscribed 64-gon and report kApproximate with a bound). FCL's EPA is not used: in FCL 0.7
+// it can fail an assert() and abort the process. Sphere/capsule pairs are analytic.
 // Compounds: the minimum over all pairs of parts.
 //
 // Gradient convention (twist = [v; w], world coordinates): a pose T = (R, t) is perturbed as

@@ -15,6 +15,9 @@ namespace dvr::geometry::detail {
 struct PreparedPart {
   const Shape* shape = nullptr;                           // convex, owned by the DistanceShape
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // in the owning shape's frame
+  // The FCL geometry used for the query: for spheres and capsules their core (a point or a
+  // segment as an fcl::Convex, so that GJK terminates exactly; the radius is added after);
+  // null for user polytopes, which go to the exact path.
   std::shared_ptr<fcl::CollisionGeometryd> fcl;
   enum class Kind { kSphere, kCapsule, kOther } kind = Kind::kOther;
   double radius = 0.0;       // sphere / capsule radius

@@ -327,10 +327,25 @@ void KinematicTree::resize_buffers() {
   world_.resize(frames_.size(), Eigen::Isometry3d::Identity());
   joint_rotation_.resize(frames_.size(), Eigen::Matrix3d::Identity());
   free_omega_.resize(frames_.size(), Eigen::Matrix3d::Identity());
-  axis_code_.resize(frames_.size());
-  axis_sign_.resize(frames_.size());
-  for (std::size_t i = 0; i < frames_.size(); ++i) {
-    axis_code_[i] = axis_code(frames_[i].axis, &axis_sign_[i]);
+  steps_.clear();
+  for (std::size_t k = 1; k < order_.size(); ++k) {
+    const Frame& f = frames_[order_[k]];
+    FkStep step;
+    step.origin_rotation = f.origin.linear();
+    step.origin_translation = f.origin.translation();
+    step.axis = f.axis;
+    step.reference_rotation = f.reference_rotation;
+    step.index = order_[k];
+    step.parent = f.parent;
+    step.q_index = f.q_index;
+    step.mimic_source = f.mimic_source;
+    step.mimic_multiplier = f.mimic_multiplier;
+    step.mimic_offset = f.mimic_offset;
+    step.type = f.type;
+    step.axis_code = axis_code(f.axis, &step.axis_sign);
+    step.rotation_identity = step.origin_rotation == Eigen::Matrix3d::Identity();
+    step.translation_zero = step.origin_translation == Eigen::Vector3d::Zero();
+    steps_.push_back(step);
   }
 }
 
@@ -338,23 +353,25 @@ void KinematicTree::forward(const Eigen::Ref<const Eigen::VectorXd>& q) {
   DVR_DEMAND(q.size() == num_coordinates(),
              "q has " << q.size() << " entries, the tree has " << num_coordinates() << " coordinates");
   world_[kRoot].setIdentity();
-  const std::size_t n = order_.size();
-  for (std::size_t k = 1; k < n; ++k) {
-    const int index = order_[k];
-    const Frame& f = frames_[index];
+  for (const FkStep& f : steps_) {
     const Eigen::Isometry3d& parent = world_[f.parent];
-    Eigen::Isometry3d& out = world_[index];
-    Eigen::Matrix3d rotation = parent.linear() * f.origin.linear();
-    Eigen::Vector3d translation = parent.linear() * f.origin.translation() + parent.translation();
+    Eigen::Isometry3d& out = world_[f.index];
+    Eigen::Matrix3d rotation;
+    Eigen::Vector3d translation = parent.translation();
+    if (!f.translation_zero) translation.noalias() += parent.linear() * f.origin_translation;
+    if (f.rotation_identity) {
+      rotation = parent.linear();
+    } else {
+      rotation.noalias() = parent.linear() * f.origin_rotation;
+    }
     switch (f.type) {
       case JointType::kFixed:
         break;
       case JointType::kRevolute: {
         const double value = f.q_index >= 0 ? q[f.q_index]
                                             : f.mimic_multiplier * q[f.mimic_source] + f.mimic_offset;
-        const int code = axis_code_[index];
-        if (code < 3) {
-          rotate_about_unit_axis(rotation, code, axis_sign_[index] * value);
+        if (f.axis_code < 3) {
+          rotate_about_unit_axis(rotation, f.axis_code, f.axis_sign * value);
         } else {
           rotation = rotation * Eigen::AngleAxisd(value, f.axis).toRotationMatrix();
         }
@@ -363,12 +380,12 @@ void KinematicTree::forward(const Eigen::Ref<const Eigen::VectorXd>& q) {
       case JointType::kPrismatic: {
         const double value = f.q_index >= 0 ? q[f.q_index]
                                             : f.mimic_multiplier * q[f.mimic_source] + f.mimic_offset;
-        translation += rotation * (f.axis * value);
+        translation.noalias() += rotation * (f.axis * value);
         break;
       }
       case JointType::kPlanar: {
         const int i = f.q_index;
-        joint_rotation_[index] = rotation;
+        joint_rotation_[f.index] = rotation;
         translation += rotation.col(0) * q[i] + rotation.col(1) * q[i + 1];
         rotate_about_unit_axis(rotation, 2, q[i + 2]);
         rotation = rotation * f.reference_rotation;
@@ -376,11 +393,11 @@ void KinematicTree::forward(const Eigen::Ref<const Eigen::VectorXd>& q) {
       }
       case JointType::kFree: {
         const int i = f.q_index;
-        joint_rotation_[index] = rotation;
-        translation += rotation * q.segment<3>(i);
+        joint_rotation_[f.index] = rotation;
+        translation.noalias() += rotation * q.segment<3>(i);
         const Eigen::Vector3d w = q.segment<3>(i + 3);
         rotation = rotation * f.reference_rotation;
-        free_omega_[index] = rotation * so3_left_jacobian(w);
+        free_omega_[f.index].noalias() = rotation * so3_left_jacobian(w);
         rotation = rotation * so3_exp(w);
         break;
       }
@@ -575,6 +592,7 @@ void KinematicTree::recentre_free_joint(int frame, Eigen::VectorXd& q) {
   const Eigen::Vector3d w = q.segment<3>(f.q_index + 3);
   f.reference_rotation = f.reference_rotation * so3_exp(w);
   q.segment<3>(f.q_index + 3).setZero();
+  resize_buffers();
 }
 
 }  // namespace dvr::geometry

@@ -190,8 +190,20 @@ class KinematicTree {
   std::vector<Eigen::Isometry3d> world_;
   std::vector<Eigen::Matrix3d> joint_rotation_;  // world rotation of the joint frame (planar/free)
   std::vector<Eigen::Matrix3d> free_omega_;      // d(omega_world)/dw of free joints
-  std::vector<int> axis_code_;      // 0/1/2: revolute axis is +-x/y/z (fast path), 3: general
-  std::vector<double> axis_sign_;
+  // The forward sweep as a compact array in topological order (rebuilt on structural change),
+  // so the hot loop reads contiguous memory and skips identity parts of origins.
+  struct FkStep {
+    Eigen::Matrix3d origin_rotation;
+    Eigen::Vector3d origin_translation;
+    Eigen::Vector3d axis;
+    Eigen::Matrix3d reference_rotation;
+    int index, parent, q_index, mimic_source;
+    double mimic_multiplier, mimic_offset, axis_sign;
+    JointType type;
+    int axis_code;  // 0/1/2: revolute axis is +-x/y/z (fast path), 3: general
+    bool rotation_identity, translation_zero;
+  };
+  std::vector<FkStep> steps_;
 };
 
 // SO(3) helpers (exposed for tests and for the motion layer).

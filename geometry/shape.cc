@@ -554,8 +554,11 @@ void add_builtin_shapes(ShapeRegistry& registry) {
     node.require_only_keys({"type", "size"});
     const core::ConfigNode size = node["size"];
     const auto v = size.as_vector<double>(3);
-    for (double x : v) {
-      if (!(std::isfinite(x) && x > 0.0)) size.fail(core::expected_got("three positive extents", std::to_string(x)));
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!(std::isfinite(v[i]) && v[i] > 0.0)) {
+        size.fail(core::expected_got("three positive extents", "[" + size[0].scalar_text() + ", " +
+                                                                   size[1].scalar_text() + ", " + size[2].scalar_text() + "]"));
+      }
     }
     return std::make_unique<Box>(Eigen::Vector3d(v[0], v[1], v[2]));
   }, "box with full extents size: [x, y, z], centred");

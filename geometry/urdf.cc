@@ -13,7 +13,6 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/log.h"
 
 namespace dvr::geometry {
 namespace {

@@ -6,5 +6,8 @@ dvr_library(dvr_motion
     features.cc
     path_problem.cc
     collisions.cc
+    skills.cc
+    bounds.cc
+    scene.cc
   PUBLIC_DEPS dvr_solvers dvr_kinematics dvr_geometry Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

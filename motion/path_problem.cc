@@ -371,6 +371,8 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
     for (std::size_t i = 0; i < keys.size(); ++i) {
       deps.clear();
       feature->dependencies(*states[i], static_cast<int>(i), r, deps);
+      std::sort(deps.begin(), deps.end());
+      deps.erase(std::unique(deps.begin(), deps.end()), deps.end());
       for (int c : deps) {
         const int v = variable_of(keys[i].first, keys[i].second, c);
         if (v < 0) continue;

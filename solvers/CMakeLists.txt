@@ -28,4 +28,4 @@ else()
   list(APPEND DVR_SOLVERS_SOURCES ceres_solver_stub.cc)
 endif()
 
-dvr_library(dvr_solvers SOURCES ${DVR_SOLVERS_SOURCES} PUBLIC_DEPS dvr_core PRIVATE_DEPS ${DVR_SOLVERS_DEPS})
+dvr_library(dvr_solvers SOURCES ${DVR_SOLVERS_SOURCES} PUBLIC_DEPS dvr_core Eigen3::Eigen PRIVATE_DEPS ${DVR_SOLVERS_DEPS})

@@ -2,9 +2,12 @@
 // least-squares solver.
 //
 // Structure: every program variable is its own Ceres parameter block of size 1 (bounds through
-// SetParameterLower/UpperBound), and every evaluator becomes one residual block over the blocks
-// of its own variables, so Ceres sees the program's sparsity and can use a sparse linear solver.
-// Within an evaluator the Jacobian is handed over dense (its declared sparsity is scattered).
+// SetParameterLower/UpperBound), and every row of the program (each residual and each
+// constraint row) is its own residual block over exactly the variables of its non-zero Jacobian
+// entries, so Ceres sees the full sparsity, also inside one large evaluator. The evaluators run
+// once per Ceres evaluation, through ProgramAssembly, in a ceres::EvaluationCallback; the row
+// cost functions only read the stacked values (so evaluators need not be thread-safe even with
+// num_threads > 1).
 //
 // Residuals (Ceres minimizes 1/2 ||F||^2, so every row is scaled to make that equal to the
 // augmented Lagrangian of f = sum r^2, whose multipliers are then the program's own):
@@ -47,125 +50,125 @@ namespace {
 
 constexpr const char* kId = "ceres/auglag";
 
-struct PenaltyState {
+// What the row cost functions share: the stacked values at the current point, the penalty and
+// the multipliers (constraints in assembly order: equalities first).
+struct SharedState {
+  ProgramAssembly* assembly = nullptr;
+  const double* x = nullptr;  // the user memory Ceres evaluates at
+  std::vector<double> residuals, constraints, residual_jac, constraint_jac;
+  std::vector<double> lambda;
+  int m_eq = 0;
   double mu = 10.0;
-  // First exception thrown by an evaluator inside Ceres (Evaluate then reports failure).
+  bool failed = false;  // evaluation at the current point threw
   std::exception_ptr error;
   std::string error_message;
 };
 
-// One evaluator as one residual block. Scratch buffers are per block: Ceres evaluates a residual
-// block from one thread at a time, so they need no locking.
-class EvaluatorCost : public ceres::CostFunction {
+// Ceres calls this before every evaluation, with the candidate point already in user memory.
+class AssemblyCallback : public ceres::EvaluationCallback {
  public:
-  EvaluatorCost(const Evaluator& evaluator, std::vector<int> block_of_local, int num_blocks, PenaltyState* state)
-      : evaluator_(evaluator),
-        type_(evaluator.row_type()),
-        block_of_local_(std::move(block_of_local)),
-        sparsity_(evaluator.jacobian_sparsity()),
-        state_(state),
-        x_local_(static_cast<std::size_t>(evaluator.num_local_variables())),
-        rows_(static_cast<std::size_t>(evaluator.num_rows())),
-        jac_(sparsity_.size()),
-        row_scale_(static_cast<std::size_t>(evaluator.num_rows())),
-        lambda_(static_cast<std::size_t>(evaluator.num_rows()), 0.0) {
-    set_num_residuals(evaluator.num_rows());
-    mutable_parameter_block_sizes()->assign(static_cast<std::size_t>(num_blocks), 1);
-  }
-
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    for (std::size_t j = 0; j < x_local_.size(); ++j) x_local_[j] = parameters[block_of_local_[j]][0];
+  explicit AssemblyCallback(SharedState* state) : state_(state) {}
+  void PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) override {
+    SharedState& s = *state_;
     try {
-      evaluator_.evaluate(x_local_.data(), rows_.data(), jacobians ? jac_.data() : nullptr);
+      s.assembly->evaluate(s.x, evaluate_jacobians);
+      s.assembly->residuals(s.residuals.data());
+      s.assembly->constraints(s.constraints.data());
+      if (evaluate_jacobians) {
+        s.assembly->residual_jacobian(s.residual_jac.data());
+        s.assembly->constraint_jacobian(s.constraint_jac.data());
+      }
+      s.failed = false;
     } catch (...) {
-      if (!state_->error) {
-        state_->error = std::current_exception();
+      s.failed = true;
+      if (!s.error) {
+        s.error = std::current_exception();
         try {
           throw;
         } catch (const std::exception& e) {
-          state_->error_message = e.what();
+          s.error_message = e.what();
         } catch (...) {
-          state_->error_message = "unknown exception";
+          s.error_message = "unknown exception";
         }
       }
-      return false;
     }
-    const int m = num_residuals();
-    const double mu = state_->mu;
-    const double s = type_ == RowType::kSumOfSquares ? std::sqrt(2.0) : std::sqrt(mu);
-    for (int r = 0; r < m; ++r) {
-      double scale = s;
-      switch (type_) {
-        case RowType::kSumOfSquares:
-          residuals[r] = s * rows_[r];
-          break;
-        case RowType::kEquality:
-          residuals[r] = s * (rows_[r] + lambda_[r] / mu);
-          break;
-        case RowType::kInequality: {
-          const double t = rows_[r] + lambda_[r] / mu;
-          residuals[r] = t > 0 ? s * t : 0.0;
-          if (t <= 0) scale = 0.0;
-          break;
-        }
-        case RowType::kCost:
-          return false;  // refused before the solve
+  }
+
+ private:
+  SharedState* state_;
+};
+
+// One row of the program as one residual block. `entries` lists, per parameter block, the
+// indices of the Jacobian triplets of this row that fall on that variable (several when an
+// evaluator reads the same variable twice).
+class RowCost : public ceres::CostFunction {
+ public:
+  enum class Kind { kResidual, kEquality, kInequality };
+  RowCost(const SharedState* state, Kind kind, int row, std::vector<int> block_begin, std::vector<int> entries)
+      : state_(state), kind_(kind), row_(row), block_begin_(std::move(block_begin)), entries_(std::move(entries)) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->assign(block_begin_.size() - 1, 1);
+  }
+
+  bool Evaluate(double const* const*, double* residual, double** jacobians) const override {
+    const SharedState& s = *state_;
+    if (s.failed) return false;
+    double value = 0.0, scale = 0.0;
+    switch (kind_) {
+      case Kind::kResidual:
+        scale = std::sqrt(2.0);
+        value = scale * s.residuals[row_];
+        break;
+      case Kind::kEquality:
+        scale = std::sqrt(s.mu);
+        value = scale * s.constraints[row_] + s.lambda[row_] / scale;
+        break;
+      case Kind::kInequality: {
+        const double t = s.constraints[row_] + s.lambda[row_] / s.mu;
+        scale = t > 0 ? std::sqrt(s.mu) : 0.0;
+        value = scale * t;
+        break;
       }
-      if (!std::isfinite(residuals[r])) return false;
-      row_scale_[r] = scale;
     }
+    if (!std::isfinite(value)) return false;
+    residual[0] = value;
     if (jacobians) {
-      const int blocks = static_cast<int>(parameter_block_sizes().size());
-      for (int u = 0; u < blocks; ++u) {
-        if (jacobians[u]) std::fill(jacobians[u], jacobians[u] + m, 0.0);
-      }
-      for (std::size_t k = 0; k < sparsity_.size(); ++k) {
-        const auto [r, c] = sparsity_[k];
-        double* column = jacobians[block_of_local_[c]];
-        if (column) column[r] += row_scale_[r] * jac_[k];
-      }
-      for (int u = 0; u < blocks; ++u) {
+      const std::vector<double>& jac = kind_ == Kind::kResidual ? s.residual_jac : s.constraint_jac;
+      for (std::size_t u = 0; u + 1 < block_begin_.size(); ++u) {
         if (!jacobians[u]) continue;
-        for (int r = 0; r < m; ++r) {
-          if (!std::isfinite(jacobians[u][r])) return false;
-        }
+        double d = 0.0;
+        for (int k = block_begin_[u]; k < block_begin_[u + 1]; ++k) d += jac[static_cast<std::size_t>(entries_[k])];
+        jacobians[u][0] = scale * d;
+        if (!std::isfinite(jacobians[u][0])) return false;
       }
     }
     return true;
   }
 
-  // Multiplier update at the global point x; returns this block's V (see the file comment).
-  double update_multipliers(const std::vector<double>& x) {
-    const std::vector<int>& vars = evaluator_.variables();
-    for (std::size_t j = 0; j < vars.size(); ++j) x_local_[j] = x[static_cast<std::size_t>(vars[j])];
-    evaluator_.evaluate(x_local_.data(), rows_.data(), nullptr);
-    const double mu = state_->mu;
-    double v = 0.0;
-    for (std::size_t r = 0; r < rows_.size(); ++r) {
-      const double g = rows_[r];
-      if (!std::isfinite(g)) return HUGE_VAL;
-      if (type_ == RowType::kEquality) {
-        v = std::max(v, std::abs(g));
-        lambda_[r] = std::clamp(lambda_[r] + mu * g, -kMaxMultiplier, kMaxMultiplier);
-      } else {
-        v = std::max(v, std::abs(std::max(g, -lambda_[r] / mu)));
-        lambda_[r] = std::min(std::max(0.0, lambda_[r] + mu * g), kMaxMultiplier);
-      }
-    }
-    return v;
-  }
-
-  RowType type() const { return type_; }
-
  private:
-  static constexpr double kMaxMultiplier = 1e20;
-  const Evaluator& evaluator_;
-  RowType type_;
-  std::vector<int> block_of_local_;
-  std::vector<SparsityEntry> sparsity_;
-  PenaltyState* state_;
-  mutable std::vector<double> x_local_, rows_, jac_, row_scale_;
-  std::vector<double> lambda_;
+  const SharedState* state_;
+  Kind kind_;
+  int row_;
+  std::vector<int> block_begin_;  // size blocks + 1, offsets into entries_
+  std::vector<int> entries_;
+};
+
+// Groups Jacobian triplets by row, and within a row by column: for each row, its distinct
+// columns and the triplet indices of each.
+struct RowStructure {
+  std::vector<std::vector<std::pair<int, std::vector<int>>>> rows;  // set-up only
+  RowStructure(int num_rows, const std::vector<int>& trip_rows, const std::vector<int>& trip_cols)
+      : rows(static_cast<std::size_t>(num_rows)) {
+    for (std::size_t k = 0; k < trip_rows.size(); ++k) {
+      auto& cols = rows[static_cast<std::size_t>(trip_rows[k])];
+      auto it = std::find_if(cols.begin(), cols.end(), [&](const auto& c) { return c.first == trip_cols[k]; });
+      if (it == cols.end()) {
+        cols.push_back({trip_cols[k], {}});
+        it = cols.end() - 1;
+      }
+      it->second.push_back(static_cast<int>(k));
+    }
+  }
 };
 
 std::string upper(std::string s) {
@@ -209,9 +212,12 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
   const double max_penalty = bo.get_double("max_penalty", 1e10, 1e-12, 1e16);
   const double violation_decrease = bo.get_double("violation_decrease", 0.25, 0.0, 1.0);
   const long max_outer = bo.get_int("max_outer_iterations", 50, 1);
-  const double function_tolerance = bo.get_double("function_tolerance", options.tolerance, 0.0);
+  // Inner solves must be tighter than the outer tolerance: the multiplier update reads the
+  // constraint values at the inner solution, and Ceres' relative cost-change test fires early on
+  // an augmented Lagrangian whose remaining decrease is of order mu * violation^2.
+  const double function_tolerance = bo.get_double("function_tolerance", options.tolerance * 1e-4, 0.0);
   const double gradient_tolerance = bo.get_double("gradient_tolerance", options.tolerance * 1e-2, 0.0);
-  const double parameter_tolerance = bo.get_double("parameter_tolerance", options.tolerance, 0.0);
+  const double parameter_tolerance = bo.get_double("parameter_tolerance", options.tolerance * 1e-2, 0.0);
   const long num_threads = bo.get_int("num_threads", 1, 1, 256);
   const std::string linear_solver =
       bo.get_choice("linear_solver", "auto",
@@ -311,48 +317,95 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
     result.status = Status::kSuccess;
     result.message = "no residuals: nothing to minimize";
   }
-  for (long outer = 0; used_variables > 0 && outer < max_outer; ++outer) {
-    if (deadline.expired()) {
-      result.status = Status::kTimeLimit;
-      result.message = "time limit reached between outer iterations";
-      break;
+  // Ceres keeps bounds by projecting trust-region steps; while the unconstrained step points out
+  // of the box its model and actual decrease disagree and the inner solve can stop short. So a
+  // variable at a bound whose augmented-Lagrangian gradient points outwards is held constant for
+  // an inner solve, and the active set is re-derived at the inner solution until it settles.
+  std::vector<double*> blocks;
+  std::vector<int> block_var;
+  for (int i = 0; i < n; ++i) {
+    if (in_problem[static_cast<std::size_t>(i)]) {
+      blocks.push_back(&x[static_cast<std::size_t>(i)]);
+      block_var.push_back(i);
     }
-    if (result.iterations >= max_iterations) {
-      result.status = Status::kIterationLimit;
-      result.message = "max_iterations (" + std::to_string(max_iterations) + " inner iterations) reached";
-      break;
+  }
+  std::vector<char> fixed(blocks.size(), 0), previous_fixed;
+  std::vector<double> al_gradient;
+  ceres::Problem::EvaluateOptions evaluate_options;
+  evaluate_options.parameter_blocks = blocks;
+  evaluate_options.num_threads = static_cast<int>(num_threads);
+  auto derive_active_set = [&] {
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      if (fixed[k]) problem.SetParameterBlockVariable(blocks[k]);
+      fixed[k] = 0;
     }
-    so.max_num_iterations = max_iterations - result.iterations;
-    so.max_solver_time_in_seconds = std::isfinite(deadline.remaining()) ? std::max(deadline.remaining(), 1e-9) : 1e9;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    result.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
-    result.evaluations += std::max(0, summary.num_residual_evaluations) + std::max(0, summary.num_jacobian_evaluations);
-    if (options.verbosity >= 1) {
-      core::logger().info("{}: outer {} mu {:.3g}: {}", kId, outer, state.mu, summary.BriefReport());
-    }
-    if (state.error) {
-      try {
-        std::rethrow_exception(state.error);
-      } catch (const core::InternalError&) {
-        throw;
-      } catch (...) {
-        result.status = Status::kSolverError;
-        result.message = std::string(kId) + ": evaluation failed: " + state.error_message;
+    if (!program.has_bounds()) return;
+    double cost = 0.0;
+    if (!problem.Evaluate(evaluate_options, &cost, nullptr, &al_gradient, nullptr)) return;
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      const int i = block_var[k];
+      const double xi = x[static_cast<std::size_t>(i)];
+      if ((xi <= assembly.lower_bounds()[i] && al_gradient[k] > 0) ||
+          (xi >= assembly.upper_bounds()[i] && al_gradient[k] < 0)) {
+        fixed[k] = 1;
+        problem.SetParameterBlockConstant(blocks[k]);
       }
-      break;
     }
-    if (summary.termination_type == ceres::NO_CONVERGENCE) {
-      const bool out_of_time = deadline.expired() || summary.message.find("time") != std::string::npos;
-      result.status = out_of_time ? Status::kTimeLimit : Status::kIterationLimit;
-      result.message = "Ceres: " + summary.message;
-      break;
+  };
+  constexpr int kMaxActiveSetPasses = 8;
+
+  for (long outer = 0; used_variables > 0 && outer < max_outer; ++outer) {
+    bool stop = false;
+    ceres::Solver::Summary summary;
+    for (int pass = 0; pass < kMaxActiveSetPasses && !stop; ++pass) {
+      derive_active_set();
+      if (pass > 0 && fixed == previous_fixed) break;  // the last inner solve already had this set
+      previous_fixed = fixed;
+      if (deadline.expired()) {
+        result.status = Status::kTimeLimit;
+        result.message = "time limit reached between inner solves";
+        stop = true;
+        break;
+      }
+      if (result.iterations >= max_iterations) {
+        result.status = Status::kIterationLimit;
+        result.message = "max_iterations (" + std::to_string(max_iterations) + " inner iterations) reached";
+        stop = true;
+        break;
+      }
+      so.max_num_iterations = max_iterations - result.iterations;
+      so.max_solver_time_in_seconds = std::isfinite(deadline.remaining()) ? std::max(deadline.remaining(), 1e-9) : 1e9;
+      summary = ceres::Solver::Summary();
+      ceres::Solve(so, &problem, &summary);
+      // summary.iterations includes the initial evaluation (iteration 0), and is empty when every
+      // block is held constant.
+      result.iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
+      result.evaluations += std::max(0, summary.num_residual_evaluations) + std::max(0, summary.num_jacobian_evaluations);
+      if (options.verbosity >= 1) {
+        core::logger().info("{}: outer {} pass {} mu {:.3g}: {}", kId, outer, pass, state.mu, summary.BriefReport());
+      }
+      if (state.error) {
+        try {
+          std::rethrow_exception(state.error);
+        } catch (const core::InternalError&) {
+          throw;
+        } catch (...) {
+          result.status = Status::kSolverError;
+          result.message = std::string(kId) + ": evaluation failed: " + state.error_message;
+        }
+        stop = true;
+      } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
+        const bool out_of_time = deadline.expired() || summary.message.find("time") != std::string::npos;
+        result.status = out_of_time ? Status::kTimeLimit : Status::kIterationLimit;
+        result.message = "Ceres: " + summary.message;
+        stop = true;
+      } else if (summary.termination_type != ceres::CONVERGENCE && summary.termination_type != ceres::USER_SUCCESS) {
+        result.status = Status::kSolverError;
+        result.message = "Ceres: " + summary.message;
+        stop = true;
+      }
     }
-    if (summary.termination_type != ceres::CONVERGENCE && summary.termination_type != ceres::USER_SUCCESS) {
-      result.status = Status::kSolverError;
-      result.message = "Ceres: " + summary.message;
-      break;
-    }
+    if (stop) break;
     if (!has_constraints) {
       result.status = Status::kSuccess;
       result.message = "Ceres: " + summary.message;
@@ -379,7 +432,15 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
     if (stalled) state.mu = std::min(state.mu * penalty_growth, max_penalty);
     v_prev = v;
   }
-  finalize_result(assembly, x, options, result);
+  try {
+    finalize_result(assembly, x, options, result);
+  } catch (const core::InternalError&) {
+    throw;
+  } catch (const std::exception& e) {
+    result.status = Status::kSolverError;
+    result.message += std::string("; evaluation at the final point failed: ") + e.what();
+    result.x = x;
+  }
   return finish(result);
 }
 

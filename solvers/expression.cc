@@ -287,47 +287,53 @@ void add_cross(const std::set<int>& a, const std::set<int>& b, std::set<Sparsity
 
 }  // namespace
 
-Expression Expression::parse(const std::string& text, int num_variables, const core::InputLocation& where) {
-  std::vector<Node> nodes;
-  Parser parser(text, num_variables, where);
-  const int root = parser.parse_all(nodes);
+// Builds the bytecode, dependence analysis and Hessian passes of the subtree at `root`.
+struct ExpressionCompiler {
+  static Expression compile(std::vector<Node> nodes, int root, const std::string& text);
+};
+
+Expression ExpressionCompiler::compile(std::vector<Node> nodes, int root, const std::string& text) {
+  // Nodes reachable from the root, children before parents (iterative: deep trees cannot
+  // overflow the C++ stack). Folding and sum-of-squares splitting leave unreachable nodes.
+  std::vector<int> order;
+  {
+    std::vector<std::pair<int, bool>> todo{{root, false}};
+    while (!todo.empty()) {
+      auto [i, children_done] = todo.back();
+      todo.pop_back();
+      const Node& n = nodes[static_cast<std::size_t>(i)];
+      if (!children_done && (n.left >= 0 || n.right >= 0)) {
+        todo.push_back({i, true});
+        if (n.right >= 0) todo.push_back({n.right, false});
+        if (n.left >= 0) todo.push_back({n.left, false});
+        continue;
+      }
+      order.push_back(i);
+    }
+  }
 
   // Renumber referenced variables to local indices 0..k-1 in increasing global order.
   Expression e;
   e.text_ = text;
-  for (const Node& n : nodes) {
-    if (n.op == Op::kVar) e.variables_.push_back(n.index);
+  for (int i : order) {
+    if (nodes[static_cast<std::size_t>(i)].op == Op::kVar) e.variables_.push_back(nodes[static_cast<std::size_t>(i)].index);
   }
   std::sort(e.variables_.begin(), e.variables_.end());
   e.variables_.erase(std::unique(e.variables_.begin(), e.variables_.end()), e.variables_.end());
-  for (Node& n : nodes) {
-    if (n.op == Op::kVar) {
-      n.index = static_cast<int>(std::lower_bound(e.variables_.begin(), e.variables_.end(), n.index) - e.variables_.begin());
-    }
-  }
 
-  // Post-order emission (iterative, so deep trees cannot overflow the C++ stack) with depth and
-  // dependence tracking. Only nodes reachable from the root are emitted: folding leaves orphans.
+  // Post-order emission with stack-depth and dependence tracking.
   std::vector<Dependence> dep(nodes.size());
-  std::vector<std::pair<int, bool>> todo{{root, false}};
   int depth = 0;
-  while (!todo.empty()) {
-    auto [i, children_done] = todo.back();
-    todo.pop_back();
+  for (int i : order) {
     const Node& n = nodes[static_cast<std::size_t>(i)];
-    if (!children_done && (n.left >= 0 || n.right >= 0)) {
-      todo.push_back({i, true});
-      if (n.right >= 0) todo.push_back({n.right, false});
-      if (n.left >= 0) todo.push_back({n.left, false});
-      continue;
-    }
-    Instruction ins{n.op, n.index, n.constant};
+    Expression::Instruction ins{n.op, n.index, n.constant};
     Dependence& d = dep[static_cast<std::size_t>(i)];
     if (n.op == Op::kConst) {
       ++depth;
     } else if (n.op == Op::kVar) {
       ++depth;
-      d.vars.insert(n.index);
+      ins.index = static_cast<int>(std::lower_bound(e.variables_.begin(), e.variables_.end(), n.index) - e.variables_.begin());
+      d.vars.insert(ins.index);
     } else {
       Dependence& a = dep[static_cast<std::size_t>(n.left)];
       d.vars = a.vars;
@@ -357,10 +363,10 @@ Expression Expression::parse(const std::string& text, int num_variables, const c
 
   const int nv = e.num_local_variables();
   e.chunk_ = 1;
-  while (e.chunk_ < std::min(nv, kChunk)) e.chunk_ *= 2;
+  while (e.chunk_ < std::min(nv, Expression::kChunk)) e.chunk_ *= 2;
 
   // Group Hessian entries by (row chunk, column chunk) pass.
-  std::map<std::pair<int, int>, std::vector<HessianEntry>> by_pass;
+  std::map<std::pair<int, int>, std::vector<Expression::HessianEntry>> by_pass;
   for (std::size_t k = 0; k < e.hessian_sparsity_.size(); ++k) {
     const auto [r, c] = e.hessian_sparsity_[k];
     by_pass[{r / e.chunk_, c / e.chunk_}].push_back({static_cast<int>(k), r % e.chunk_, c % e.chunk_});
@@ -371,6 +377,80 @@ Expression Expression::parse(const std::string& text, int num_variables, const c
     e.hessian_passes_.push_back({chunks.first, chunks.second, begin, static_cast<int>(e.hessian_entries_.size())});
   }
   return e;
+}
+
+Expression Expression::parse(const std::string& text, int num_variables, const core::InputLocation& where) {
+  std::vector<Node> nodes;
+  Parser parser(text, num_variables, where);
+  const int root = parser.parse_all(nodes);
+  return ExpressionCompiler::compile(std::move(nodes), root, text);
+}
+
+namespace {
+
+// Splits `node` scaled by `factor` into residual subtrees (appended to `nodes`); false when a
+// term is not a non-negatively weighted even power.
+bool collect_squares(std::vector<Node>& nodes, int node, double factor, std::vector<int>& residuals) {
+  const Node n = nodes[static_cast<std::size_t>(node)];
+  auto constant_of = [&](int i) -> const double* {
+    return nodes[static_cast<std::size_t>(i)].op == Op::kConst ? &nodes[static_cast<std::size_t>(i)].constant : nullptr;
+  };
+  auto add = [&](Node m) {
+    nodes.push_back(m);
+    return static_cast<int>(nodes.size()) - 1;
+  };
+  switch (n.op) {
+    case Op::kAdd:
+      return collect_squares(nodes, n.left, factor, residuals) && collect_squares(nodes, n.right, factor, residuals);
+    case Op::kSub:
+      return collect_squares(nodes, n.left, factor, residuals) && collect_squares(nodes, n.right, -factor, residuals);
+    case Op::kNeg:
+      return collect_squares(nodes, n.left, -factor, residuals);
+    case Op::kMul:
+      if (const double* c = constant_of(n.left)) return collect_squares(nodes, n.right, factor * *c, residuals);
+      if (const double* c = constant_of(n.right)) return collect_squares(nodes, n.left, factor * *c, residuals);
+      return false;
+    case Op::kDiv:
+      if (const double* c = constant_of(n.right)) return *c != 0.0 && collect_squares(nodes, n.left, factor / *c, residuals);
+      return false;
+    case Op::kConst:
+      // Only a zero constant: a constant residual would be a row without variables.
+      return factor * n.constant == 0.0;
+    case Op::kPowInt: {
+      if (n.index < 2 || n.index % 2 != 0 || factor < 0.0 || !std::isfinite(factor)) return false;
+      if (factor == 0.0) return true;
+      int r = n.left;
+      if (n.index > 2) {
+        Node half{Op::kPowInt, n.left};
+        half.index = n.index / 2;
+        r = add(half);
+      }
+      if (factor != 1.0) {
+        Node w{Op::kConst};
+        w.constant = std::sqrt(factor);
+        const int wi = add(w);
+        r = add(Node{Op::kMul, wi, r});
+      }
+      residuals.push_back(r);
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
+std::optional<std::vector<Expression>> Expression::parse_sum_of_squares(const std::string& text, int num_variables,
+                                                                        const core::InputLocation& where) {
+  std::vector<Node> nodes;
+  Parser parser(text, num_variables, where);
+  const int root = parser.parse_all(nodes);
+  std::vector<int> residual_roots;
+  if (!collect_squares(nodes, root, 1.0, residual_roots)) return std::nullopt;
+  std::vector<Expression> out;
+  for (int r : residual_roots) out.push_back(ExpressionCompiler::compile(nodes, r, text));
+  return out;
 }
 
 template <int C>

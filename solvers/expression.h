@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -64,6 +65,15 @@ class Expression {
   // error, an unknown function, or an index out of range.
   static Expression parse(const std::string& text, int num_variables, const core::InputLocation& where = {});
 
+  // Recognizes an objective that is a sum of squares, sum_k w_k * e_k**(2 p_k) with constant
+  // w_k >= 0 (nested sums and constant factors allowed, e.g. 10.1*((x[1]-1)**2 + x[3]**4)),
+  // and returns residual expressions r_k = sqrt(w_k) * e_k**p_k with sum_k r_k^2 == the original.
+  // Returns nothing when the expression has any other term (a cross product, a linear term, a
+  // non-zero constant, ...).
+  // Throws like parse() for malformed text.
+  static std::optional<std::vector<Expression>> parse_sum_of_squares(const std::string& text, int num_variables,
+                                                                     const core::InputLocation& where = {});
+
   const std::string& text() const { return text_; }
   // Global indices (sorted, unique) of the variables the expression references; local index k
   // of the evaluation functions below is variables()[k].
@@ -92,6 +102,7 @@ class Expression {
   void hessian(const double* x_local, double weight, double* values) const;
 
  private:
+  friend struct ExpressionCompiler;
   template <int C>
   double gradient_chunked(const double* x, double* gradient) const;
   template <int C>

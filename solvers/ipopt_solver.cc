@@ -457,10 +457,21 @@ class IpoptSolver : public Solver {
     // An evaluator that throws is a programming error, not a numerical failure: pass it on.
     if (tnlp->evaluator_error()) std::rethrow_exception(tnlp->evaluator_error());
 
+    if (status == Ipopt::Invalid_Option && !options.backend.empty()) {
+      // Accepted by the option registry but unusable in this build, e.g. linear_solver ma27
+      // without the HSL library (the Debian package has MUMPS only).
+      std::string given;
+      for (const auto& [key, value] : options.backend) given += (given.empty() ? "" : ", ") + key + " = " + value;
+      option_error("Ipopt rejected the backend options at solve time (Invalid_Option; given: " + given +
+                   "; only linear_solver mumps is available in this build)");
+    }
     result.evaluations = assembly.evaluation_count();
     result.iterations = tnlp->last_iteration();
     if (Ipopt::IsValid(app->Statistics())) result.iterations = app->Statistics()->IterationCount();
     result.message += return_status_name(status);
+    if (exact_hessian && !assembly.hessian_complete()) {
+      result.message += " (Hessian without the curvature of evaluators that supply none)";
+    }
 
     const std::vector<double>& x = tnlp->final_x();
     const double violation = assembly.max_violation(x.data());

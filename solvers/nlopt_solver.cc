@@ -398,7 +398,16 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
     }
   }
   // nlopt_optimize leaves x at the best point it found (the last one for some failures).
-  finalize_result(assembly, x, options, result);
+  try {
+    finalize_result(assembly, x, options, result);
+  } catch (const core::InternalError&) {
+    throw;
+  } catch (const std::exception& e) {
+    result.status = Status::kSolverError;
+    result.message += std::string("; evaluation at the final point failed: ") + e.what();
+    result.x = x;
+    failure_may_be_infeasible = false;
+  }
   if (failure_may_be_infeasible && result.max_violation > options.feasibility_tolerance) {
     result.status = Status::kInfeasible;
   }

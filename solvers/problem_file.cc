@@ -76,7 +76,7 @@ class Reader {
   std::string problem_;
 };
 
-TestProblem read_problem(Reader& reader, const json& p, const std::string& path) {
+TestProblem read_problem(Reader& reader, const json& p, const std::string& path, const ProblemFileOptions& options) {
   if (!p.is_object()) reader.fail(path, core::expected_got("an object", describe(p)));
   TestProblem out;
   out.name = reader.string(reader.required(p, "name", path), path + ".name");
@@ -118,8 +118,18 @@ TestProblem read_problem(Reader& reader, const json& p, const std::string& path)
   const std::string where_prefix = "problem " + out.name + ": ";
   {
     const std::string text = reader.string(reader.required(p, "objective", path), path + ".objective");
-    Expression e = Expression::parse(text, n, core::InputLocation{reader.file(), 0, 0, where_prefix + "objective"});
-    out.program.emplace<ExpressionEvaluator>("objective", RowType::kCost, std::move(e));
+    const core::InputLocation where{reader.file(), 0, 0, where_prefix + "objective"};
+    std::optional<std::vector<Expression>> residuals;
+    if (options.detect_sum_of_squares) residuals = Expression::parse_sum_of_squares(text, n, where);
+    if (residuals && !residuals->empty()) {
+      out.objective_is_sum_of_squares = true;
+      for (std::size_t k = 0; k < residuals->size(); ++k) {
+        out.program.emplace<ExpressionEvaluator>("objective.residual[" + std::to_string(k) + "]", RowType::kSumOfSquares,
+                                                 std::move((*residuals)[k]));
+      }
+    } else {
+      out.program.emplace<ExpressionEvaluator>("objective", RowType::kCost, Expression::parse(text, n, where));
+    }
   }
 
   if (const auto it = p.find("constraints"); it != p.end() && !it->is_null()) {
@@ -201,7 +211,8 @@ TestProblem read_problem(Reader& reader, const json& p, const std::string& path)
 
 }  // namespace
 
-std::vector<TestProblem> parse_problem_file(const std::string& json_text, const std::string& file_label) {
+std::vector<TestProblem> parse_problem_file(const std::string& json_text, const std::string& file_label,
+                                            const ProblemFileOptions& options) {
   json root;
   try {
     root = json::parse(json_text);
@@ -217,15 +228,15 @@ std::vector<TestProblem> parse_problem_file(const std::string& json_text, const 
   std::set<std::string> names;
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const std::string path = "problems[" + std::to_string(i) + "]";
-    TestProblem problem = read_problem(reader, problems[i], path);
+    TestProblem problem = read_problem(reader, problems[i], path, options);
     if (!names.insert(problem.name).second) reader.fail(path + ".name", "duplicate problem name '" + problem.name + "'");
     out.push_back(std::move(problem));
   }
   return out;
 }
 
-std::vector<TestProblem> load_problem_file(const std::string& path) {
-  return parse_problem_file(core::read_file(path), path);
+std::vector<TestProblem> load_problem_file(const std::string& path, const ProblemFileOptions& options) {
+  return parse_problem_file(core::read_file(path), path, options);
 }
 
 }  // namespace dvr::solvers

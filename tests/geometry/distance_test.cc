@@ -224,3 +224,25 @@ TEST(Distance, CompoundIsTheMinimumOverItsParts) {
 
 }  // namespace
 }  // namespace dvr::geometry
+
+namespace dvr::geometry {
+namespace {
+
+TEST(Distance, GjkEarlyStopOnParallelFacesIsCaughtAndCorrected) {
+  // Upright box and square prism with parallel vertical faces: libccd's GJK returns a
+  // non-nearest pair here (several millimetres too far); the check must catch it.
+  const auto box = make_box({0.06, 0.05, 0.08});
+  const auto prism = make_regular_prism(4, 0.04, 0.06);
+  const Eigen::Isometry3d pa = testutil::yaw_pose(-0.3, 0.15, 0.04, 0.0);
+  const Eigen::Isometry3d pb = testutil::yaw_pose(-0.1, 0.15 * std::cos(3.0), 0.04, 0.7);
+  std::vector<Eigen::Vector3d> va, vb;
+  for (const auto& v : box->vertices()) va.push_back(pa * v);
+  for (const auto& v : prism->vertices()) vb.push_back(pb * v);
+  const double exact = exact_hull_distance(va, vb);
+  const DistanceResult r = signed_distance(box, pa, prism, pb);
+  EXPECT_NEAR(r.distance, exact, 1e-9);
+  EXPECT_NEAR((r.point_b - r.point_a).norm(), exact, 1e-9);
+}
+
+}  // namespace
+}  // namespace dvr::geometry

@@ -72,7 +72,7 @@ class FakeEvaluator : public SkeletonEvaluator {
 // its parent's state. The value comes from `score(sequence_text)`.
 class FakePredictor : public Predictor {
  public:
-  using Score = std::function<double(const std::string& text, bool is_leaf_hint)>;
+  using Score = std::function<double(const std::string& text)>;
 
   FakePredictor(Score score, PredictionKind kind = PredictionKind::kFeasibility) : score_(std::move(score)), kind_(kind) {}
 
@@ -92,7 +92,7 @@ class FakePredictor : public Predictor {
     auto sequence = *static_cast<const std::vector<ActionId>*>(parent.get());
     sequence.push_back(action);
     Prediction p;
-    p.value = score_(sequence_text(task, sequence), false);
+    p.value = score_(sequence_text(task, sequence));
     p.state = std::make_shared<const std::vector<ActionId>>(std::move(sequence));
     return p;
   }

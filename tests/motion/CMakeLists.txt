@@ -1,4 +1,5 @@
 dvr_test(motion_test
   SOURCES
     path_problem_test.cc
+    bounds_test.cc
   DEPS dvr_motion)

@@ -22,3 +22,11 @@ dvr_test(dvr_testing_jacobian_check_tests
 dvr_test(dvr_solvers_problem_file_tests
   SOURCES problem_file_test.cc
   DEPS dvr_solvers)
+
+dvr_test(dvr_solvers_problem_file_conformance_tests
+  SOURCES problem_file_conformance_test.cc
+  DEPS dvr_solvers)
+
+dvr_test(dvr_solvers_ceres_tests
+  SOURCES ceres_solver_test.cc
+  DEPS dvr_solvers)

@@ -207,6 +207,54 @@ TEST(ExpressionTest, EvaluatorExposesRowJacobianAndHessian) {
   EXPECT_DOUBLE_EQ(h, 6.0);
 }
 
+// sum of squared residuals at x (global values).
+double sum_of_squares(const std::vector<Expression>& residuals, const std::vector<double>& x) {
+  double total = 0.0;
+  for (const Expression& r : residuals) {
+    std::vector<double> local;
+    for (int i : r.variables()) local.push_back(x[static_cast<std::size_t>(i)]);
+    const double v = r.value(local.data());
+    total += v * v;
+  }
+  return total;
+}
+
+TEST(ExpressionTest, SplitsSumsOfSquaresIntoResiduals) {
+  const std::vector<std::vector<double>> points = {{-1.2, 1.0, 0.3, 2.0, -0.7}, {0.5, -2.0, 1.5, 0.1, 3.0}};
+  struct Case {
+    std::string text;
+    std::size_t residuals;
+  };
+  const std::vector<Case> cases = {
+      {"100*(x[1]-x[0]**2)**2 + (1-x[0])**2", 2},
+      {"(x[0]-x[1])**2 + (x[2]-1)**2 + (x[3]-1)**4 + (x[4]-1)**6", 4},
+      {"x[0]**2/4 + 10.1*((x[1]-1)**2 + x[0]**4) - -(x[2]**2) + 0", 4},
+      {"-(-3*(x[3]-x[4])**2)", 1},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    const auto residuals = Expression::parse_sum_of_squares(c.text, 5);
+    ASSERT_TRUE(residuals.has_value());
+    EXPECT_EQ(residuals->size(), c.residuals);
+    for (const auto& x : points) EXPECT_NEAR(sum_of_squares(*residuals, x), eval(c.text, x), 1e-12 * std::max(1.0, eval(c.text, x)));
+  }
+  // The Rosenbrock residuals are 10 (x1 - x0^2) and 1 - x0, in order.
+  const auto rosenbrock = Expression::parse_sum_of_squares("100*(x[1]-x[0]**2)**2 + (1-x[0])**2", 2);
+  const double x[] = {-1.2, 1.0};
+  EXPECT_NEAR((*rosenbrock)[0].value(x), 10 * (1.0 - 1.44), 1e-14);
+  EXPECT_EQ((*rosenbrock)[1].variables(), (std::vector<int>{0}));
+  EXPECT_NEAR((*rosenbrock)[1].value(x), 2.2, 1e-14);
+}
+
+TEST(ExpressionTest, RejectsObjectivesThatAreNotSumsOfSquares) {
+  for (const std::string text : {"(x[0]-1)*(x[1]-1) + x[0]**2", "x[0]**2 + 1", "-x[0]**2", "x[0]**2 - x[1]**2", "x[0]**3",
+                                 "x[0] + x[1]", "sin(x[0])**2 * x[1]", "(x[0]**2)/x[1]"}) {
+    EXPECT_FALSE(Expression::parse_sum_of_squares(text, 2).has_value()) << text;
+  }
+  EXPECT_NE(parse_error("(x[0]**2"), "");  // still a parse error, not "not a sum of squares"
+  EXPECT_THROW(Expression::parse_sum_of_squares("(x[0]**2", 2), core::InputError);
+}
+
 TEST(ExpressionTest, ErrorsNameLocationAndColumn) {
   EXPECT_EQ(parse_error("x[0] + (x[1]*2"), "p.json: problem P: objective: column 15: expected ')', got end of expression");
   EXPECT_EQ(parse_error("x[0] + x[9]"), "p.json: problem P: objective: column 10: x[9] is out of range: the problem has 4 variables (x[0]..x[3])");

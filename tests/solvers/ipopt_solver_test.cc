@@ -357,6 +357,21 @@ TEST(IpoptSolver, MalformedBackendOptionValuesAreInputErrors) {
   }
 }
 
+TEST(IpoptSolver, UnavailableLinearSolverIsAnInputError) {
+  IPOPT_OR_SKIP(solver);
+  Program p = hs071();
+  Options o;
+  o.backend["linear_solver"] = "ma27";  // a valid Ipopt value, but HSL is not in the Debian build
+  try {
+    solver->solve(p, kHs071Start, o);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("linear_solver = ma27"), std::string::npos) << e.what();
+  }
+  o.backend["linear_solver"] = "mumps";
+  EXPECT_EQ(solver->solve(p, kHs071Start, o).status, Status::kSuccess);
+}
+
 TEST(IpoptSolver, MuStrategyReachesIpopt) {
   IPOPT_OR_SKIP(solver);
   // The barrier parameter matters only with bounds: a box that cuts off x* = 1 keeps many active.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -281,6 +282,20 @@ TEST(NloptSolver, RefusesProgramsTooLargeForDenseStorage) {
   Result r = s->solve(t.program, t.x0, o);
   EXPECT_EQ(r.status, Status::kUnsupported);
   EXPECT_NE(r.message.find("max_dense_entries"), std::string::npos) << r.message;
+}
+
+TEST(NloptSolver, EvaluatorExceptionIsASolverError) {
+  for (const auto& id : kAll) {
+    auto s = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(s, id);
+    Program p("throws");
+    p.add_variables("x", 2);
+    p.emplace<tp::FunctionEvaluator>("bad", RowType::kSumOfSquares, 1, std::vector<int>{0, 1},
+                                     [](const double*, double*, double*) { throw std::runtime_error("boom"); });
+    Result r = s->solve(p, {0.0, 0.0}, Options{});
+    EXPECT_EQ(r.status, Status::kSolverError) << id;
+    EXPECT_NE(r.message.find("boom"), std::string::npos) << id << ": " << r.message;
+  }
 }
 
 TEST(NloptSolver, StartOutsideBoundsIsMovedInside) {

@@ -72,8 +72,31 @@ TEST(ProblemFileTest, NamedConstraintsLabelTheirRows) {
     if (p.name == "HS014") hs014 = &p;
   }
   ASSERT_NE(hs014, nullptr);
-  EXPECT_EQ(hs014->program.evaluators()[1]->row_label(0), "line");
-  EXPECT_EQ(hs014->program.evaluators()[2]->row_label(0), "ellipse");
+  std::vector<std::string> constraint_labels;
+  for (const auto& e : hs014->program.evaluators()) {
+    if (e->row_type() == RowType::kEquality || e->row_type() == RowType::kInequality) constraint_labels.push_back(e->row_label(0));
+  }
+  EXPECT_EQ(constraint_labels, (std::vector<std::string>{"line", "ellipse"}));
+}
+
+TEST(ProblemFileTest, SumOfSquaresObjectivesBecomeResidualRows) {
+  const auto split = load_problem_file(shipped("reference_problems.json"));
+  const auto whole = load_problem_file(shipped("reference_problems.json"), ProblemFileOptions{false});
+  // ROSENBROCK2: 100 (x1 - x0^2)^2 + (1 - x0)^2 -> two residuals; HS071 is not a sum of squares.
+  EXPECT_TRUE(split[0].objective_is_sum_of_squares);
+  EXPECT_EQ(split[0].program.num_rows(RowType::kSumOfSquares), 2);
+  EXPECT_EQ(split[0].program.num_rows(RowType::kCost), 0);
+  EXPECT_FALSE(split[7].objective_is_sum_of_squares);
+  EXPECT_EQ(split[7].program.num_rows(RowType::kCost), 1);
+  ASSERT_EQ(split.size(), whole.size());
+  for (std::size_t i = 0; i < split.size(); ++i) {
+    SCOPED_TRACE(split[i].name);
+    EXPECT_FALSE(whole[i].objective_is_sum_of_squares);
+    EXPECT_EQ(whole[i].program.num_rows(RowType::kSumOfSquares), 0);
+    // Same objective either way, at x0.
+    ProgramAssembly a(split[i].program), b(whole[i].program);
+    EXPECT_NEAR(a.cost_at(split[i].x0.data()), b.cost_at(whole[i].x0.data()), 1e-12 * std::max(1.0, std::fabs(b.cost_at(whole[i].x0.data()))));
+  }
 }
 
 class ShippedProblemTest : public ::testing::TestWithParam<std::string> {};

@@ -1,7 +1,7 @@
 // Scalable sparse test programs with known optima, written against the Evaluator API, shared by
 // the solver tests and bench/solvers. Header-only (no GoogleTest dependency).
 //   chained Rosenbrock:  f = sum_{i<n-1} 100 (x_{i+1} - x_i^2)^2 + (1 - x_i)^2  as 2(n-1)
-//                        sum-of-squares rows; f* = 0 at x* = 1 (start: GENROSE's x_i = i/(n+1)).
+//                        sum-of-squares rows; f* = 0 at x* = 1 (start 0.5).
 //   banded equality:     min sum_i (x_i - t_i)^2  s.t.  g_i = x_i^3 + x_{i+1}^2 + x_{i+2} - 3 = 0
 //                        (i < n-2), with t = 1 + J(1)^T lambda / 2 for lambda_i = 0.1 so that
 //                        x* = 1 is a strict local minimizer (KKT holds, Lagrangian Hessian
@@ -156,9 +156,10 @@ inline ScalableProblem chained_rosenbrock(int n, bool gauss_newton_only = false)
   } else {
     p.program.emplace<ChainedRosenbrockRows>(0, n);
   }
-  // GENROSE's start x_i = i / (n + 1) (1-based); (-1.2, 1, ...) leads to the local minimum
-  // f ~ 3.98662 near x_0 = -1 for n >= 4.
-  for (int i = 0; i < n; ++i) p.x0.push_back(static_cast<double>(i + 1) / (n + 1));
+  // x0 = 0.5: Ipopt needs the same number of iterations for every n, so times show the cost of
+  // an iteration. (-1.2, 1, ...) leads to the local minimum f ~ 3.98662 near x_0 = -1 for
+  // n >= 4; GENROSE's x_i = i / (n + 1) needs O(n) iterations (walking the curved valley).
+  p.x0.assign(static_cast<std::size_t>(n), 0.5);
   p.x_star.assign(static_cast<std::size_t>(n), 1.0);
   return p;
 }

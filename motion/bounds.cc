@@ -1,0 +1,145 @@
+#include "motion/bounds.h"
+
+#include <sstream>
+
+#include "core/error.h"
+#include "core/stopwatch.h"
+#include "solvers/assembly.h"
+
+namespace dvr::motion {
+
+const char* to_string(BoundLevel level) {
+  switch (level) {
+    case BoundLevel::kPose: return "pose";
+    case BoundLevel::kSequence: return "sequence";
+    case BoundLevel::kPath: return "path";
+  }
+  return "?";
+}
+
+std::string BoundResult::summary() const {
+  std::ostringstream out;
+  out << to_string(level) << " bound (" << num_actions << " actions): " << (feasible ? "feasible" : "infeasible")
+      << ", cost " << cost << ", max violation " << max_violation << ", " << solver.iterations << " iterations, "
+      << seconds * 1e3 << " ms, " << num_variables << " variables, " << jacobian_nonzeros << " Jacobian non-zeros ["
+      << solver.solver_id << ": " << solvers::to_string(solver.status) << "]";
+  for (std::size_t i = 0; i < violations.size() && i < 5; ++i) {
+    out << (i ? "; " : "\n  violated: ") << violations[i].label << " = " << violations[i].value;
+  }
+  if (violations.size() > 5) out << "; ... (" << violations.size() << " rows)";
+  return out.str();
+}
+
+BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0, BoundLevel level,
+                          int num_actions, const BoundOptions& options) {
+  core::Stopwatch watch;
+  BoundResult out;
+  out.level = level;
+  out.num_actions = num_actions;
+  out.num_variables = problem->program().num_variables();
+  {
+    solvers::ProgramAssembly a(problem->program());
+    out.jacobian_nonzeros = static_cast<int>(a.constraint_jacobian_rows().size() + a.residual_jacobian_rows().size());
+  }
+  solvers::Options so = options.solver_options;
+  so.feasibility_tolerance = options.feasibility_tolerance;
+  auto solver = solvers::make_solver(options.solver);
+  out.solver = solver->solve(problem->program(), x0, so);
+  out.feasible = out.solver.status == solvers::Status::kSuccess &&
+                 out.solver.max_violation <= options.feasibility_tolerance;
+  out.cost = out.solver.cost;
+  out.max_violation = out.solver.max_violation;
+  out.violations = out.solver.violations;
+  const std::vector<double>& x = out.solver.x.empty() ? x0 : out.solver.x;
+  const Timing& timing = problem->timing();
+  for (int p = 0; p < timing.phases; ++p) out.keys.push_back(problem->joints(x, timing.slice(p + 1.0)));
+  for (int i = 0; i < problem->num_switches(); ++i) out.switch_values[i] = problem->switch_values(x, i);
+  out.problem = std::move(problem);
+  out.seconds = watch.seconds();
+  return out;
+}
+
+namespace {
+
+void check_actions(int n) { DVR_DEMAND(n >= 1, "a bound needs at least one action, got " << n); }
+
+PathSpec level_spec(const SpecBuilder& build, int n, bool collisions) {
+  PathSpec spec = build(n);
+  spec.stop_at_end = false;
+  spec.collisions.enabled = spec.collisions.enabled && collisions;
+  return spec;
+}
+
+}  // namespace
+
+BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions& options, const BoundResult* parent) {
+  check_actions(n);
+  BoundResult computed_parent;
+  if (n > 1 && parent == nullptr) {
+    computed_parent = solve_pose_bound(build, n - 1, options, nullptr);
+    parent = &computed_parent;
+  }
+  core::Stopwatch watch;
+  // Key configurations only; collisions at the key (the only slice that moves).
+  PathSpec spec = level_spec(build, n, options.collisions);
+  Timing timing{n, 1, options.phase_duration, 1};
+  FixedPrefix fixed;
+  if (parent) {
+    DVR_DEMAND(parent->num_actions == n - 1, "pose bound parent has " << parent->num_actions << " actions, expected "
+                                                                   << n - 1);
+    fixed.slices = parent->keys;
+    fixed.switches = parent->switch_values;
+  }
+  auto problem = std::make_shared<PathProblem>(spec, timing, fixed);
+  std::vector<double> x0 = problem->initial_guess();
+  if (parent && !parent->keys.empty()) {
+    for (int j = 0; j < problem->num_active(); ++j) x0[static_cast<std::size_t>(problem->slice_variable(n - 1, j))] = parent->keys.back()[j];
+  }
+  BoundResult r = solve_problem(problem, x0, BoundLevel::kPose, n, options);
+  if (parent && !parent->feasible) {
+    r.feasible = false;
+    r.violations.insert(r.violations.begin(), parent->violations.begin(), parent->violations.end());
+  }
+  r.seconds = watch.seconds();
+  return r;
+}
+
+BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOptions& options) {
+  check_actions(n);
+  core::Stopwatch watch;
+  PathSpec spec = level_spec(build, n, options.collisions);
+  Timing timing{n, 1, options.phase_duration, 1};
+  auto problem = std::make_shared<PathProblem>(spec, timing);
+  BoundResult r = solve_problem(problem, problem->initial_guess(), BoundLevel::kSequence, n, options);
+  r.seconds = watch.seconds();
+  return r;
+}
+
+BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& options, const BoundResult* sequence) {
+  check_actions(n);
+  core::Stopwatch watch;
+  BoundResult computed;
+  if (sequence == nullptr) {
+    computed = solve_sequence_bound(build, n, options);
+    sequence = &computed;
+  }
+  PathSpec spec = build(n);
+  spec.collisions.enabled = spec.collisions.enabled && options.collisions;
+  Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};
+  auto problem = std::make_shared<PathProblem>(spec, timing);
+  const std::vector<double> x0 = problem->interpolated_guess(sequence->keys, sequence->switch_values);
+  BoundResult r = solve_problem(problem, x0, BoundLevel::kPath, n, options);
+  r.seconds = watch.seconds();
+  return r;
+}
+
+BoundResult solve_bound(BoundLevel level, const SpecBuilder& build, int n, const BoundOptions& options) {
+  switch (level) {
+    case BoundLevel::kPose: return solve_pose_bound(build, n, options);
+    case BoundLevel::kSequence: return solve_sequence_bound(build, n, options);
+    case BoundLevel::kPath: return solve_path(build, n, options);
+  }
+  return {};
+}
+
+}  // namespace dvr::motion

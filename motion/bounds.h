@@ -1,0 +1,71 @@
+// The three bound levels of an action sequence (logic-geometric programming):
+//   pose:     the key configuration of the newest action only, every earlier key and switch
+//             fixed at the parent's pose-bound solution (one free slice: fast, optimistic);
+//   sequence: one key configuration per action, jointly, with first-order (velocity-like)
+//             costs between consecutive keys;
+//   path:     the full trajectory (steps_per_phase slices per action, k-order control costs,
+//             collision avoidance), initialized by interpolating the sequence bound's keys.
+// Feasible = the solver converged (Status::kSuccess) and the largest constraint violation is at
+// most BoundOptions::feasibility_tolerance (1e-3 by default: millimeters and milliradians, the
+// accuracy of the kinematic model). Infeasible results list the violated rows as
+// "feature@slice". Solver errors come back as infeasible results, never as exceptions.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "motion/path_problem.h"
+#include "solvers/solver.h"
+
+namespace dvr::motion {
+
+enum class BoundLevel { kPose, kSequence, kPath };
+const char* to_string(BoundLevel level);
+
+struct BoundOptions {
+  std::string solver = "ipopt";
+  solvers::Options solver_options;     // feasibility_tolerance is overwritten by the one below
+  double feasibility_tolerance = 1e-3;
+  int steps_per_phase = 10;            // path level
+  double phase_duration = 1.0;         // s
+  int order = 2;                       // path level control costs
+  bool collisions = true;              // path (and sequence) level collision rows
+};
+
+struct BoundResult {
+  BoundLevel level = BoundLevel::kPath;
+  int num_actions = 0;
+  bool feasible = false;
+  double cost = 0.0;
+  double max_violation = 0.0;
+  std::vector<solvers::Violation> violations;
+  solvers::Result solver;
+  double seconds = 0.0;          // set-up plus solve
+  int num_variables = 0;
+  int jacobian_nonzeros = 0;     // constraint + residual Jacobian entries
+  std::vector<Eigen::VectorXd> keys;               // active joints at the end of each phase
+  std::map<int, Eigen::VectorXd> switch_values;    // by switch index
+  std::shared_ptr<PathProblem> problem;            // the solved problem (path level: trajectory)
+  std::string summary() const;
+};
+
+// Builds the spec of the first n actions (phase i + 1 ends action i).
+using SpecBuilder = std::function<PathSpec(int num_actions)>;
+
+BoundResult solve_pose_bound(const SpecBuilder& build, int num_actions, const BoundOptions& options,
+                             const BoundResult* parent = nullptr);
+BoundResult solve_sequence_bound(const SpecBuilder& build, int num_actions, const BoundOptions& options);
+BoundResult solve_path(const SpecBuilder& build, int num_actions, const BoundOptions& options,
+                       const BoundResult* sequence = nullptr);
+BoundResult solve_bound(BoundLevel level, const SpecBuilder& build, int num_actions, const BoundOptions& options);
+
+// Solves one assembled problem (any timing) and fills the common result fields.
+BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0, BoundLevel level,
+                          int num_actions, const BoundOptions& options);
+
+}  // namespace dvr::motion

@@ -1,0 +1,6 @@
+# Command-line tests: they run the built `dvr` binary (its path is a compile definition).
+dvr_test(dvr_apps_solvers_cli_tests
+  SOURCES cmd_solvers_test.cc
+  DEPS dvr_solvers nlohmann_json::nlohmann_json)
+target_compile_definitions(dvr_apps_solvers_cli_tests PRIVATE DVR_BINARY="$<TARGET_FILE:dvr>")
+add_dependencies(dvr_apps_solvers_cli_tests dvr)

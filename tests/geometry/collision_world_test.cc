@@ -1,0 +1,86 @@
+// Tests of geometry/collision_world.h: the broadphase answer equals brute force, exclusions,
+// pose updates, and that far pairs never reach the narrow phase.
+#include "geometry/collision_world.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/geometry/geometry_test_util.h"
+
+namespace dvr::geometry {
+namespace {
+
+using testutil::translation;
+
+void fill_random_world(CollisionWorld* world, core::Rng& rng, int n, double spread) {
+  for (int i = 0; i < n; ++i) {
+    ShapePtr shape;
+    switch (i % 4) {
+      case 0: shape = make_capsule(0.03, 0.2); break;
+      case 1: shape = make_box({0.1, 0.08, 0.06}); break;
+      case 2: shape = testutil::random_prism(rng, 0.06); break;
+      default: shape = make_sphere(0.04); break;
+    }
+    world->add("o" + std::to_string(i), shape, testutil::random_pose(rng, spread));
+  }
+}
+
+TEST(CollisionWorld, BroadphaseQueryEqualsBruteForce) {
+  core::Rng rng(8);
+  CollisionWorld world;
+  fill_random_world(&world, rng, 30, 0.6);
+  std::vector<CollisionWorld::PairDistance> fast, slow;
+  for (int step = 0; step < 10; ++step) {
+    for (double cutoff : {0.0, 0.05, 0.2}) {
+      world.query(cutoff, &fast);
+      world.query_brute_force(cutoff, &slow);
+      ASSERT_EQ(fast.size(), slow.size()) << "cutoff " << cutoff;
+      for (std::size_t i = 0; i < fast.size(); ++i) {
+        EXPECT_EQ(fast[i].a, slow[i].a);
+        EXPECT_EQ(fast[i].b, slow[i].b);
+        EXPECT_DOUBLE_EQ(fast[i].result.distance, slow[i].result.distance);
+        EXPECT_LT(fast[i].result.distance, cutoff);
+      }
+    }
+    // Move everything and ask again: poses are updated in place.
+    for (int i = 0; i < world.size(); ++i) world.set_pose(i, testutil::random_pose(rng, 0.6));
+  }
+}
+
+TEST(CollisionWorld, FarPairsNeverReachTheNarrowPhase) {
+  CollisionWorld world;
+  // A row of spheres 1 m apart, plus one pair 0.05 apart.
+  for (int i = 0; i < 10; ++i) world.add("s" + std::to_string(i), make_sphere(0.1), translation(i * 1.0, 0, 0));
+  world.add("near", make_sphere(0.1), translation(0, 0.25, 0));
+  std::vector<CollisionWorld::PairDistance> out;
+  world.query(0.1, &out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].a, 0);
+  EXPECT_EQ(out[0].b, world.find("near"));
+  EXPECT_NEAR(out[0].result.distance, 0.05, 1e-12);
+  EXPECT_EQ(world.last_narrow_phase_calls(), 1);
+  // With a cut-off of 0.85 neighbours in the row (gap 0.8) come in too.
+  world.query(0.85, &out);
+  EXPECT_EQ(out.size(), 1u + 9u + 1u);  // the near pair, 9 row neighbours, near-s1 (gap ~0.83)
+}
+
+TEST(CollisionWorld, ExcludedPairsAreNotReported) {
+  CollisionWorld world;
+  const int gripper = world.add("gripper", make_box({0.1, 0.1, 0.1}), translation(0, 0, 0));
+  const int object = world.add("object", make_sphere(0.05), translation(0.05, 0, 0));  // penetrating
+  const int table = world.add("table", make_box({1, 1, 0.02}), translation(0, 0, -0.1));
+  world.exclude_pair(object, gripper);
+  EXPECT_TRUE(world.is_excluded(gripper, object));
+  std::vector<CollisionWorld::PairDistance> out;
+  world.query(0.1, &out);
+  for (const auto& p : out) EXPECT_FALSE(p.a == gripper && p.b == object);
+  EXPECT_EQ(out.size(), 2u);  // gripper-table and object-table (gaps 0.04 and 0.04)
+  world.include_pair(gripper, object);
+  world.query(0.1, &out);
+  EXPECT_EQ(out.size(), 3u);
+  EXPECT_LT(out[0].result.distance, 0.0);
+  EXPECT_EQ(world.closest_pair().b, object);
+  EXPECT_EQ(world.name(table), "table");
+}
+
+}  // namespace
+}  // namespace dvr::geometry

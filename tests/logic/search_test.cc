@@ -1,0 +1,376 @@
+// Every search strategy on fake evaluators and predictors with known answers. The pushing task
+// with F = 4 has 8 leaves of length 3 and 64 of length 4 (see count_test.cc); action ids follow
+// the problem's object order: parts hook_shaft then hook_blade, faces o1_f1..o1_f4.
+#include "logic/search.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "domains/pick_place/problem.h"
+#include "domains/pushing/problem.h"
+#include "logic/count.h"
+#include "tests/logic/fakes.h"
+#include "tests/testing/test_paths.h"
+
+namespace dvr::logic {
+namespace {
+
+using testing::FakeEvaluator;
+using testing::FakePredictor;
+
+const char* kShortest = "(grasp hook) (push hook_blade o1 o1_f4) (final o1)";
+const char* kLong = "(grasp hook) (push hook_shaft o1 o1_f1) (push hook_blade o1 o1_f2) (final o1)";
+
+const Task& pushing4() {
+  static const Task task = domains::pushing::make_task({{"o1", 4}}, "o1");
+  return task;
+}
+
+const Task& pick_place(int boxes) {
+  static const Task one = domains::pick_place::make_task({"b1"}, "b1");
+  static const Task two = domains::pick_place::make_task({"b1", "b2"}, "b1");
+  return boxes == 1 ? one : two;
+}
+
+SearchOptions options_for(const std::string& strategy, int max_length) {
+  SearchOptions o;
+  o.strategy = strategy;
+  o.max_length = max_length;
+  return o;
+}
+
+SearchResult run(const SearchOptions& options, const Task& task, SkeletonEvaluator& evaluator,
+                 Predictor* predictor = nullptr) {
+  auto strategy = make_search_strategy(options);
+  SearchInputs inputs{&task, &evaluator, predictor};
+  return strategy->search(inputs);
+}
+
+std::string solution_text(const SearchResult& r, const Task& task, std::size_t i = 0) {
+  return testing::sequence_text(task, r.solutions.at(i).actions);
+}
+
+bool is_prefix(const std::string& prefix, const std::string& of) {
+  return prefix == of || of.compare(0, prefix.size() + 1, prefix + " ") == 0;
+}
+
+TEST(SearchRegistry, ListsTheBuiltInStrategies) {
+  EXPECT_EQ(search_strategies().names(), (std::vector<std::string>{"bfs", "classifier", "cost", "guided", "multibound"}));
+  EXPECT_THROW(make_search_strategy(options_for("dfs", 3)), core::InputError);
+}
+
+TEST(SearchOptionsConfig, ReadsAllKeysAndRejectsBadOnesWithTheirLine) {
+  auto config = core::ConfigNode::load_string(
+      "search:\n  strategy: guided\n  max_length: 4\n  threshold: 0.8\n  discount: 0.25\n  threshold_mode: fixed\n", "s.yaml");
+  SearchOptions o = parse_search_options(config["search"]);
+  EXPECT_EQ(o.strategy, "guided");
+  EXPECT_EQ(o.max_length, 4);
+  EXPECT_DOUBLE_EQ(o.threshold, 0.8);
+  EXPECT_DOUBLE_EQ(o.discount, 0.25);
+  EXPECT_EQ(o.threshold_mode, ThresholdMode::kFixed);
+
+  auto bad = core::ConfigNode::load_string("search:\n  max_length: 4\n  discount: 1.5\n", "s.yaml");
+  try {
+    parse_search_options(bad["search"]);
+    FAIL() << "discount 1.5 accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.location().line, 3);
+    EXPECT_NE(std::string(e.what()).find("discount"), std::string::npos) << e.what();
+  }
+  auto typo = core::ConfigNode::load_string("search:\n  max_length: 4\n  treshold: 0.5\n", "s.yaml");
+  EXPECT_THROW(parse_search_options(typo["search"]), core::InputError);
+  auto unknown = core::ConfigNode::load_string("search:\n  strategy: nope\n  max_length: 4\n", "s.yaml");
+  EXPECT_THROW(make_search_strategy(unknown["search"]), core::InputError);
+}
+
+// ---------------------------------------------------------------------------------------- bfs
+
+TEST(BfsSearch, ReturnsAShortestFeasibleSequence) {
+  // kShortest is the last of the 8 length-3 leaves (its push uses the last part and face), so
+  // bfs solves exactly the 8 length-3 path NLPs and never looks at length 4, where kLong is.
+  FakeEvaluator evaluator({{kShortest, 2.0}, {kLong, 1.0}});
+  SearchResult r = run(options_for("bfs", 4), pushing4(), evaluator);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pushing4()), kShortest);
+  EXPECT_EQ(r.counters.nlps[2], 8);
+  EXPECT_EQ(r.counters.nlps[0] + r.counters.nlps[1], 0);
+  for (const auto& call : evaluator.calls) EXPECT_EQ(std::count(call.first.begin(), call.first.end(), '('), 3) << call.first;
+  EXPECT_DOUBLE_EQ(r.solutions[0].cost, 2.0);
+}
+
+TEST(BfsSearch, WithAllSolutionsSolvesEveryLeafOnceInOrderOfLength) {
+  FakeEvaluator evaluator({{kShortest, 2.0}, {kLong, 1.0}});
+  SearchOptions o = options_for("bfs", 4);
+  o.max_solutions = 0;
+  SearchResult r = run(o, pushing4(), evaluator);
+  EXPECT_EQ(r.status, SearchStatus::kExhausted);
+  ASSERT_EQ(r.solutions.size(), 2u);
+  EXPECT_EQ(solution_text(r, pushing4(), 0), kShortest);
+  EXPECT_EQ(solution_text(r, pushing4(), 1), kLong);
+  EXPECT_EQ(r.counters.nlps[2], 72);  // 2F + (2F)^2 leaves
+  std::set<std::string> distinct;
+  for (const auto& call : evaluator.calls) distinct.insert(call.first);
+  EXPECT_EQ(distinct.size(), 72u);
+  EXPECT_EQ(r.counters.leaves, 72);
+}
+
+TEST(BfsSearch, ReportsExhaustionWhenNothingIsFeasible) {
+  FakeEvaluator evaluator({});
+  SearchResult r = run(options_for("bfs", 3), pick_place(1), evaluator);
+  EXPECT_EQ(r.status, SearchStatus::kExhausted);
+  EXPECT_TRUE(r.solutions.empty());
+  EXPECT_EQ(r.counters.nlps[2], 8 + 32);  // every leaf of length 2 and 3 (count_test.cc)
+}
+
+// Budget: a slow evaluator and a tree with thousands of leaves; each strategy must stop with
+// kBudgetExhausted long before it could have solved them all.
+TEST(AllStrategies, StopWhenTheTimeBudgetIsSpent) {
+  const Task& task = pick_place(2);
+  const std::uint64_t leaves = count_goal_sequences(task, 5).total();
+  ASSERT_GT(leaves, 1000u);
+  for (const std::string name : {"bfs", "multibound", "guided", "classifier", "cost"}) {
+    FakeEvaluator evaluator({});
+    evaluator.bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
+    evaluator.sleep_seconds = 0.005;
+    FakePredictor predictor([](const std::string&) { return 0.7; },
+                            name == "cost" ? PredictionKind::kCost : PredictionKind::kFeasibility);
+    SearchOptions o = options_for(name, 5);
+    o.time_budget = 0.1;
+    SearchResult r = run(o, task, evaluator, &predictor);
+    EXPECT_EQ(r.status, SearchStatus::kBudgetExhausted) << name;
+    const auto nlps = r.counters.nlps[0] + r.counters.nlps[1] + r.counters.nlps[2];
+    EXPECT_LT(nlps, static_cast<std::int64_t>(leaves) / 2) << name;
+    EXPECT_GT(nlps, 0) << name;
+  }
+}
+
+// -------------------------------------------------------------------------------- multibound
+
+TEST(MultiboundSearch, PrunesPoseInfeasibleSubtreesAndCountsEachBound) {
+  // One box, max length 3, path-feasible only for a handover. Pose bounds are feasible exactly
+  // for prefixes of it. By hand: the root's 8 grasps get pose bounds (7 pruned); the feasible
+  // grasp(right, m3) has 5 children on paths to leaves (4 handover grasps, place(right, goal));
+  // place(right, table) cannot reach the goal in one step and is never created), 4 of them pruned;
+  // grasp(left, m2) has one child, the leaf place(left, goal). Pose: 8 + 5 + 1 = 14. Sequence and
+  // path: 1 each.
+  const char* target = "(grasp right b1 m3) (grasp left b1 m2) (place left b1 goal)";
+  FakeEvaluator evaluator({{target, 3.0}});
+  SearchResult r = run(options_for("multibound", 3), pick_place(1), evaluator);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pick_place(1)), target);
+  EXPECT_EQ(r.counters.nlps[0], 14);
+  EXPECT_EQ(r.counters.nlps[1], 1);
+  EXPECT_EQ(r.counters.nlps[2], 1);
+  EXPECT_EQ(r.counters.infeasible[0], 7 + 4);
+  EXPECT_EQ(r.counters.pruned, 7 + 4);
+  // Nothing below a pose-infeasible node was ever evaluated.
+  std::set<std::string> infeasible;
+  for (const auto& call : evaluator.calls) {
+    for (const auto& bad : infeasible) EXPECT_FALSE(is_prefix(bad, call.first)) << call.first << " below " << bad;
+    if (call.second == BoundLevel::kPose && !evaluator.is_prefix_of_feasible(call.first)) infeasible.insert(call.first);
+  }
+}
+
+TEST(MultiboundSearch, SolvesPathOnlyForSequenceFeasibleLeavesAndStopsAfterKSolutions) {
+  const char* a = "(grasp left b1 m1) (place left b1 goal)";
+  const char* b = "(grasp right b1 m4) (place right b1 goal)";
+  FakeEvaluator evaluator({{a, 1.0}, {b, 2.0}});
+  // Pose bounds always feasible; sequence bounds feasible only for the two listed leaves.
+  evaluator.bound_rule = [&](const std::string& text, const std::vector<ActionId>&, BoundLevel level) {
+    return level == BoundLevel::kPose || evaluator.is_prefix_of_feasible(text);
+  };
+  SearchOptions o = options_for("multibound", 2);
+  o.max_solutions = 2;
+  SearchResult r = run(o, pick_place(1), evaluator);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  ASSERT_EQ(r.solutions.size(), 2u);
+  std::set<std::string> found{solution_text(r, pick_place(1), 0), solution_text(r, pick_place(1), 1)};
+  EXPECT_EQ(found, (std::set<std::string>{a, b}));
+  EXPECT_EQ(r.counters.nlps[2], 2);  // path NLPs only for the two sequence-feasible leaves
+  for (const auto& call : evaluator.calls) {
+    if (call.second == BoundLevel::kPath) {
+      EXPECT_TRUE(call.first == a || call.first == b) << call.first;
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------------ guided
+
+double prefix_score(const std::string& text, const std::string& target, double on_path, double off_path) {
+  return is_prefix(text, target) ? on_path : off_path;
+}
+
+TEST(GuidedSearch, AGoodPredictorNeedsOneNlp) {
+  // Predictions 0.9 on the way to kLong, 0.2 elsewhere, threshold 0.5. Expansions by hand: root,
+  // grasp, push(shaft, f1), push(blade, f2) = 4; created children 1 + 8 + 9 + 1 = 19, each
+  // predicted once from its parent's state.
+  FakeEvaluator evaluator({{kLong, 1.0}});
+  FakePredictor predictor([](const std::string& t) { return prefix_score(t, kLong, 0.9, 0.2); });
+  SearchResult r = run(options_for("guided", 4), pushing4(), evaluator, &predictor);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pushing4()), kLong);
+  EXPECT_EQ(r.counters.nlps[2], 1);
+  EXPECT_EQ(r.counters.nodes_expanded, 4);
+  EXPECT_EQ(r.counters.nodes_created, 19);
+  EXPECT_EQ(r.counters.predictor_queries, 19);
+  EXPECT_EQ(predictor.steps, 19);
+  EXPECT_EQ(predictor.initial_calls, 1);
+  EXPECT_EQ(predictor.missing_parent_states, 0);
+  EXPECT_EQ(r.counters.relaxations, 0);
+}
+
+// Completeness: the adversary scores the only feasible leaf (and its own prefixes) lowest, 0.
+TEST(GuidedSearch, WithRelaxationFindsTheLeafAnAdversarialPredictorScoresLowest) {
+  FakeEvaluator evaluator({{kLong, 1.0}});
+  FakePredictor predictor([](const std::string& t) {
+    return t != "(grasp hook)" && is_prefix(t, kLong) ? 0.0 : 0.6;
+  });
+  SearchOptions o = options_for("guided", 4);
+  o.threshold = 0.9;
+  o.discount = 0.5;
+  SearchResult r = run(o, pushing4(), evaluator, &predictor);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pushing4()), kLong);
+  EXPECT_EQ(r.counters.nlps[2], 72);  // every other leaf first, then the feasible one
+  EXPECT_EQ(evaluator.calls.back().first, kLong);
+  EXPECT_GE(r.counters.relaxations, 1);
+  EXPECT_LE(r.final_threshold, 0.0);
+}
+
+TEST(GuidedSearch, WithoutRelaxationTheAdversaryWins) {
+  FakeEvaluator evaluator({{kLong, 1.0}});
+  FakePredictor predictor([](const std::string& t) { return t != "(grasp hook)" && is_prefix(t, kLong) ? 0.0 : 0.6; });
+  SearchOptions o = options_for("guided", 4);
+  o.threshold = 0.5;
+  o.threshold_mode = ThresholdMode::kFixed;
+  SearchResult r = run(o, pushing4(), evaluator, &predictor);
+  EXPECT_EQ(r.status, SearchStatus::kExhausted);
+  EXPECT_TRUE(r.solutions.empty());
+  EXPECT_EQ(r.counters.nlps[2], 71);  // all leaves at 0.6, never the one at 0
+  EXPECT_EQ(r.counters.relaxations, 0);
+}
+
+TEST(GuidedSearch, NoThresholdSolvesLeavesAsSoonAsTheyAreBest) {
+  // With no threshold the first leaf created is solved right away: after expanding root, grasp
+  // and the best push, the length-3 leaf under it is the only leaf, so it is solved first.
+  FakeEvaluator evaluator({{kLong, 1.0}});
+  FakePredictor predictor([](const std::string& t) { return prefix_score(t, kLong, 0.9, 0.2); });
+  SearchOptions o = options_for("guided", 4);
+  o.threshold_mode = ThresholdMode::kNone;
+  SearchResult r = run(o, pushing4(), evaluator, &predictor);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pushing4()), kLong);
+  EXPECT_EQ(r.counters.nlps[2], 2);
+  EXPECT_EQ(evaluator.calls.front().first, "(grasp hook) (push hook_shaft o1 o1_f1) (final o1)");
+}
+
+TEST(GuidedSearch, NeedsAFeasibilityPredictor) {
+  FakeEvaluator evaluator({});
+  EXPECT_THROW(run(options_for("guided", 4), pushing4(), evaluator, nullptr), core::Error);
+  FakePredictor cost([](const std::string&) { return 1.0; }, PredictionKind::kCost);
+  EXPECT_THROW(run(options_for("guided", 4), pushing4(), evaluator, &cost), core::Error);
+}
+
+TEST(GuidedSearch, RejectsProbabilitiesOutsideTheUnitInterval) {
+  FakeEvaluator evaluator({});
+  FakePredictor predictor([](const std::string&) { return 1.5; });
+  EXPECT_THROW(run(options_for("guided", 4), pushing4(), evaluator, &predictor), core::InternalError);
+}
+
+// -------------------------------------------------------------------------------------- cost
+
+TEST(CostSearch, SolvesTheLeafWithTheLowestPredictedCostFirst) {
+  FakeEvaluator evaluator({{kLong, 1.0}});
+  FakePredictor predictor([](const std::string& t) { return prefix_score(t, kLong, 0.5, 5.0); }, PredictionKind::kCost);
+  SearchResult r = run(options_for("cost", 4), pushing4(), evaluator, &predictor);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pushing4()), kLong);
+  EXPECT_EQ(r.counters.nlps[2], 1);
+}
+
+TEST(CostSearch, WithRelaxationFindsTheLeafPredictedMostExpensive) {
+  FakeEvaluator evaluator({{kLong, 1.0}});
+  FakePredictor predictor([](const std::string& t) { return t != "(grasp hook)" && is_prefix(t, kLong) ? 100.0 : 2.0; },
+                          PredictionKind::kCost);
+  SearchResult r = run(options_for("cost", 4), pushing4(), evaluator, &predictor);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pushing4()), kLong);
+  EXPECT_EQ(r.counters.nlps[2], 72);
+  EXPECT_GE(r.final_threshold, 100.0);
+}
+
+// -------------------------------------------------------------------------------- classifier
+
+TEST(ClassifierSearch, PrunesLowPredictionsInsteadOfSolvingBounds) {
+  // 0.9 on the way to kLong, 0.1 elsewhere. By hand: of grasp's 8 pushes 7 are pruned; of
+  // push(shaft, f1)'s 9 children (final + 8 pushes) 8 are pruned; one path NLP, no pose or
+  // sequence NLPs.
+  FakeEvaluator evaluator({{kLong, 1.0}});
+  FakePredictor predictor([](const std::string& t) { return prefix_score(t, kLong, 0.9, 0.1); });
+  SearchResult r = run(options_for("classifier", 4), pushing4(), evaluator, &predictor);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pushing4()), kLong);
+  EXPECT_EQ(r.counters.nlps[0] + r.counters.nlps[1], 0);
+  EXPECT_EQ(r.counters.nlps[2], 1);
+  EXPECT_EQ(r.counters.pruned, 15);
+  EXPECT_EQ(predictor.missing_parent_states, 0);
+}
+
+TEST(ClassifierSearch, IsNotCompleteWhenTheClassifierIsWrong) {
+  FakeEvaluator evaluator({{kLong, 1.0}});
+  FakePredictor predictor([](const std::string& t) { return is_prefix(t, kLong) && t != "(grasp hook)" ? 0.1 : 0.9; });
+  SearchResult r = run(options_for("classifier", 4), pushing4(), evaluator, &predictor);
+  EXPECT_EQ(r.status, SearchStatus::kExhausted);
+  EXPECT_TRUE(r.solutions.empty());
+}
+
+// ------------------------------------------------------------------------------------- trace
+
+TEST(SearchTrace, JsonHasCountersEventsAndNamedSolutions) {
+  FakeEvaluator evaluator({{kLong, 1.5}});
+  FakePredictor predictor([](const std::string& t) { return prefix_score(t, kLong, 0.9, 0.2); });
+  SearchResult r = run(options_for("guided", 4), pushing4(), evaluator, &predictor);
+  const std::string path = dvr::testing::scratch_dir() + "/trace.json";
+  write_trace_json(path, r, pushing4());
+  std::ifstream in(path);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["strategy"], "guided");
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_EQ(j["counters"]["nlps"]["path"], 1);
+  EXPECT_EQ(j["counters"]["predictor_queries"], 19);
+  ASSERT_EQ(j["solutions"].size(), 1u);
+  EXPECT_EQ(j["solutions"][0]["actions"][3], "(final o1)");
+  EXPECT_DOUBLE_EQ(j["solutions"][0]["cost"].get<double>(), 1.5);
+  int expands = 0, predicts = 0, evaluates = 0;
+  for (const auto& e : j["events"]) {
+    expands += e["event"] == "expand";
+    predicts += e["event"] == "predict";
+    evaluates += e["event"] == "evaluate";
+  }
+  EXPECT_EQ(expands, 4);
+  EXPECT_EQ(predicts, 19);
+  EXPECT_EQ(evaluates, 1);
+}
+
+TEST(AllStrategies, FindTheSingleFeasibleSequenceOfALargerTree) {
+  // Two boxes, up to length 4: one feasible sequence that moves b2 out of the way first.
+  const char* target = "(grasp left b2 m1) (place left b2 table) (grasp right b1 m2) (place right b1 goal)";
+  for (const std::string name : {"bfs", "multibound", "guided", "classifier", "cost"}) {
+    FakeEvaluator evaluator({{target, 1.0}});
+    FakePredictor predictor(
+        [&](const std::string& t) {
+          if (name == "cost") return is_prefix(t, target) ? 0.1 : 3.0;
+          return is_prefix(t, target) ? 0.8 : 0.3;
+        },
+        name == "cost" ? PredictionKind::kCost : PredictionKind::kFeasibility);
+    SearchResult r = run(options_for(name, 4), pick_place(2), evaluator, &predictor);
+    ASSERT_EQ(r.status, SearchStatus::kSolved) << name;
+    EXPECT_EQ(solution_text(r, pick_place(2)), target) << name;
+  }
+}
+
+}  // namespace
+}  // namespace dvr::logic
