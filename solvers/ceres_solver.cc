@@ -49,6 +49,7 @@ namespace dvr::solvers {
 namespace {
 
 constexpr const char* kId = "ceres/auglag";
+constexpr double kMaxMultiplier = 1e20;
 
 // What the row cost functions share: the stacked values at the current point, the penalty and
 // the multipliers (constraints in assembly order: equalities first).
@@ -244,38 +245,55 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
   std::vector<double> x(x0);
   for (int i = 0; i < n; ++i) x[i] = std::clamp(x[i], assembly.lower_bounds()[i], assembly.upper_bounds()[i]);
 
-  PenaltyState state;
+  SharedState state;
+  state.assembly = &assembly;
+  state.x = x.data();
   state.mu = std::min(initial_penalty, max_penalty);
-  // Cost functions outlive the problem (declared first, destroyed last).
-  std::vector<std::unique_ptr<EvaluatorCost>> costs;
+  state.m_eq = assembly.num_equalities();
+  state.residuals.resize(static_cast<std::size_t>(assembly.num_residuals()));
+  state.constraints.resize(static_cast<std::size_t>(assembly.num_constraints()));
+  state.residual_jac.resize(assembly.residual_jacobian_rows().size());
+  state.constraint_jac.resize(assembly.constraint_jacobian_rows().size());
+  state.lambda.assign(static_cast<std::size_t>(assembly.num_constraints()), 0.0);
+  AssemblyCallback callback(&state);
+  // Cost functions and the callback outlive the problem (declared first, destroyed last).
+  std::vector<std::unique_ptr<RowCost>> costs;
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.evaluation_callback = &callback;
   ceres::Problem problem(problem_options);
   std::vector<bool> in_problem(static_cast<std::size_t>(n), false);
   int used_variables = 0;
-  bool has_constraints = false;
-  for (const auto& owned : program.evaluators()) {
-    const Evaluator& e = *owned;
-    if (e.num_rows() == 0 || e.num_local_variables() == 0) continue;  // constant: re-checked at the end
-    // Ceres forbids a parameter block twice in one residual block: map repeated variables.
-    std::vector<int> unique_vars, block_of_local;
-    for (int v : e.variables()) {
-      auto it = std::find(unique_vars.begin(), unique_vars.end(), v);
-      block_of_local.push_back(static_cast<int>(it - unique_vars.begin()));
-      if (it == unique_vars.end()) unique_vars.push_back(v);
-    }
-    costs.push_back(std::make_unique<EvaluatorCost>(e, std::move(block_of_local), static_cast<int>(unique_vars.size()),
-                                                    &state));
+  const bool has_constraints = assembly.num_constraints() > 0;
+  auto add_rows = [&](const RowStructure& structure, int first_row, int end_row, RowCost::Kind kind) {
     std::vector<double*> blocks;
-    for (int v : unique_vars) {
-      blocks.push_back(&x[static_cast<std::size_t>(v)]);
-      if (!in_problem[static_cast<std::size_t>(v)]) {
-        in_problem[static_cast<std::size_t>(v)] = true;
-        ++used_variables;
+    for (int row = first_row; row < end_row; ++row) {
+      const auto& cols = structure.rows[static_cast<std::size_t>(row)];
+      // A row without Jacobian entries is constant: it cannot be moved (re-checked at the end).
+      if (cols.empty()) continue;
+      std::vector<int> begin{0}, entries;
+      blocks.clear();
+      for (const auto& [col, triplets] : cols) {
+        entries.insert(entries.end(), triplets.begin(), triplets.end());
+        begin.push_back(static_cast<int>(entries.size()));
+        blocks.push_back(&x[static_cast<std::size_t>(col)]);
+        if (!in_problem[static_cast<std::size_t>(col)]) {
+          in_problem[static_cast<std::size_t>(col)] = true;
+          ++used_variables;
+        }
       }
+      costs.push_back(std::make_unique<RowCost>(&state, kind, row, std::move(begin), std::move(entries)));
+      problem.AddResidualBlock(costs.back().get(), nullptr, blocks);
     }
-    problem.AddResidualBlock(costs.back().get(), nullptr, blocks);
-    has_constraints = has_constraints || e.row_type() != RowType::kSumOfSquares;
+  };
+  {
+    const RowStructure residual_rows(assembly.num_residuals(), assembly.residual_jacobian_rows(),
+                                     assembly.residual_jacobian_cols());
+    add_rows(residual_rows, 0, assembly.num_residuals(), RowCost::Kind::kResidual);
+    const RowStructure constraint_rows(assembly.num_constraints(), assembly.constraint_jacobian_rows(),
+                                       assembly.constraint_jacobian_cols());
+    add_rows(constraint_rows, 0, state.m_eq, RowCost::Kind::kEquality);
+    add_rows(constraint_rows, state.m_eq, assembly.num_constraints(), RowCost::Kind::kInequality);
   }
   for (int i = 0; i < n; ++i) {
     if (!in_problem[static_cast<std::size_t>(i)]) continue;
@@ -380,7 +398,6 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
       // summary.iterations includes the initial evaluation (iteration 0), and is empty when every
       // block is held constant.
       result.iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-      result.evaluations += std::max(0, summary.num_residual_evaluations) + std::max(0, summary.num_jacobian_evaluations);
       if (options.verbosity >= 1) {
         core::logger().info("{}: outer {} pass {} mu {:.3g}: {}", kId, outer, pass, state.mu, summary.BriefReport());
       }
@@ -411,9 +428,30 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
       result.message = "Ceres: " + summary.message;
       break;
     }
+    // Multiplier update at the inner solution; V is the complementarity-aware violation.
     double v = 0.0;
-    for (auto& c : costs) {
-      if (c->type() != RowType::kSumOfSquares) v = std::max(v, c->update_multipliers(x));
+    try {
+      assembly.evaluate(x.data(), false);
+    } catch (const core::InternalError&) {
+      throw;
+    } catch (const std::exception& e) {
+      result.status = Status::kSolverError;
+      result.message = std::string(kId) + ": evaluation failed: " + e.what();
+      break;
+    }
+    assembly.constraints(state.constraints.data());
+    for (int i = 0; i < assembly.num_constraints(); ++i) {
+      const double g = state.constraints[static_cast<std::size_t>(i)];
+      double& lambda = state.lambda[static_cast<std::size_t>(i)];
+      if (!std::isfinite(g)) {
+        v = HUGE_VAL;
+      } else if (i < state.m_eq) {
+        v = std::max(v, std::abs(g));
+        lambda = std::clamp(lambda + state.mu * g, -kMaxMultiplier, kMaxMultiplier);
+      } else {
+        v = std::max(v, std::abs(std::max(g, -lambda / state.mu)));
+        lambda = std::min(std::max(0.0, lambda + state.mu * g), kMaxMultiplier);
+      }
     }
     if (options.verbosity >= 1) core::logger().info("{}: outer {}: violation {:.3g}", kId, outer, v);
     if (v <= options.feasibility_tolerance) {
@@ -432,6 +470,7 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
     if (stalled) state.mu = std::min(state.mu * penalty_growth, max_penalty);
     v_prev = v;
   }
+  result.evaluations = assembly.evaluation_count();
   try {
     finalize_result(assembly, x, options, result);
   } catch (const core::InternalError&) {
