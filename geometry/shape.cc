@@ -175,15 +175,8 @@ double polygon_area(const std::vector<Eigen::Vector2d>& polygon) {
 // ---------------------------------------------------------------------------------------- Shape
 
 Aabb Shape::aabb(const Eigen::Isometry3d& pose) const {
-  if (is_polytope()) {
-    Aabb box{Eigen::Vector3d::Constant(kInf), Eigen::Vector3d::Constant(-kInf)};
-    for (const auto& v : vertices()) {
-      const Eigen::Vector3d w = pose * v;
-      box.lo = box.lo.cwiseMin(w);
-      box.hi = box.hi.cwiseMax(w);
-    }
-    return box;
-  }
+  // Support points along the world axes give the tight box of any convex shape, without
+  // allocating (this runs on every pose update of a collision world).
   if (is_compound()) {
     Aabb box{Eigen::Vector3d::Constant(kInf), Eigen::Vector3d::Constant(-kInf)};
     for (const auto& part : parts()) {

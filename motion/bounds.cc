@@ -80,8 +80,9 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
     parent = &computed_parent;
   }
   core::Stopwatch watch;
-  // Key configurations only; collisions at the key (the only slice that moves).
-  PathSpec spec = level_spec(build, n, options.collisions);
+  // Key configurations only, without collision rows: a relaxation of the path, so its
+  // infeasibility proves the path's.
+  PathSpec spec = level_spec(build, n, false);
   Timing timing{n, 1, options.phase_duration, 1};
   FixedPrefix fixed;
   if (parent) {
@@ -107,7 +108,7 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
 BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOptions& options) {
   check_actions(n);
   core::Stopwatch watch;
-  PathSpec spec = level_spec(build, n, options.collisions);
+  PathSpec spec = level_spec(build, n, false);  // a relaxation, as the pose bound
   Timing timing{n, 1, options.phase_duration, 1};
   auto problem = std::make_shared<PathProblem>(spec, timing);
   BoundResult r = solve_problem(problem, problem->initial_guess(), BoundLevel::kSequence, n, options);

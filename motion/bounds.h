@@ -34,7 +34,8 @@ struct BoundOptions {
   int steps_per_phase = 10;            // path level
   double phase_duration = 1.0;         // s
   int order = 2;                       // path level control costs
-  bool collisions = true;              // path (and sequence) level collision rows
+  bool collisions = true;              // path level collision rows (pose and sequence never:
+                                       // they are relaxations of the path)
 };
 
 struct BoundResult {

@@ -63,13 +63,6 @@ std::shared_ptr<CollisionFeature> make_collision_feature(const geometry::Kinemat
       info.push_back(si);
     }
   }
-  // The gripper holding each object in this mode (-1 when none).
-  std::vector<int> holder(objects.size(), -1);
-  for (std::size_t o = 0; o < objects.size(); ++o) {
-    for (std::size_t r = 0; r < grippers.size(); ++r) {
-      if (tree.is_ancestor(grippers[r], objects[o])) holder[o] = static_cast<int>(r);
-    }
-  }
   std::vector<std::pair<int, int>> pairs;
   const int n = static_cast<int>(shapes.size());
   for (int i = 0; i < n; ++i) {
@@ -86,7 +79,7 @@ std::shared_ptr<CollisionFeature> make_collision_feature(const geometry::Kinemat
       } else if (a.owner == Owner::kRobot && b.owner == Owner::kRobot) {
         keep = a.index != b.index && a.moving_joints >= 3 && b.moving_joints >= 3;
       } else if (a.owner == Owner::kRobot && b.owner == Owner::kObject) {
-        keep = a.moving_joints >= 3 && !a.finger && !(a.gripper && holder[static_cast<std::size_t>(b.index)] == a.index);
+        keep = a.moving_joints >= 3 && !a.gripper;
       } else if (a.owner == Owner::kObject && b.owner == Owner::kObject) {
         keep = a.index != b.index;
       }

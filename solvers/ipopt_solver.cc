@@ -10,13 +10,18 @@
 //
 // Time limit: Ipopt 3.11 has only max_cpu_time (process CPU time, all threads), so the wall-clock
 // budget is also enforced here, checked once per iteration in intermediate_callback.
+//
+// Options: tolerance -> tol, max_iterations -> max_iter, time_limit_seconds -> max_cpu_time (plus
+// the wall-clock check), verbosity -> print_level (0: no console output at all). Backend options
+// are the typed whitelist in known_options() below; an unknown key, a malformed value or a value
+// Ipopt rejects is a core::InputError. Status mapping: see the switch at the end of solve().
+// Evaluator exceptions are rethrown after Ipopt returns; Ipopt's own failures never throw.
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
-#include <limits>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -388,7 +393,6 @@ class IpoptSolver : public Solver {
     result.solver_version = version();
     ProgramAssembly assembly(program);
 
-    std::lock_guard<std::mutex> lock(ipopt_mutex());
     if (program.num_variables() == 0) {
       // Nothing to optimize (Ipopt rejects n = 0): the program is what its constant rows say.
       result.status = Status::kSuccess;
@@ -397,6 +401,8 @@ class IpoptSolver : public Solver {
       result.wall_seconds = watch.seconds();
       return result;
     }
+
+    std::lock_guard<std::mutex> lock(ipopt_mutex());
     if (deadline.expired()) {
       result.status = Status::kTimeLimit;
       result.message = "time limit reached before Ipopt started (waiting for the Ipopt mutex)";

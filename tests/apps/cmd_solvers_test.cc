@@ -18,44 +18,20 @@
 #include "core/atomic_file.h"
 #include "solvers/problem_file.h"
 #include "solvers/solver.h"
+#include "tests/apps/dvr_cli.h"
 #include "tests/testing/test_paths.h"
 
 namespace dvr {
 namespace {
 
-struct DvrRun {
-  int exit_code = -1;
-  std::string out, err;
-};
+using testing::count_lines;
+using testing::expect_one_line_error;
+using testing::quoted;
+using testing::run_dvr;
+using testing::DvrRun;
+using testing::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Runs `dvr <args>` (args already shell-quoted where needed) from the scratch directory.
-DvrRun run_dvr(const std::string& args) {
-  const std::string dir = testing::scratch_dir();
-  const std::string out = dir + "/stdout", err = dir + "/stderr";
-  const std::string command = "cd '" + dir + "' && '" DVR_BINARY "' " + args + " > '" + out + "' 2> '" + err + "'";
-  const int status = std::system(command.c_str());
-  DvrRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
 std::string shipped(const std::string& name) { return testing::source_dir() + "/data/nlp/" + name; }
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
 
 // Up to two backends of this build, available ones first (so that solves really run).
 std::vector<std::string> two_solvers() {
@@ -67,14 +43,6 @@ std::vector<std::string> two_solvers() {
     if (ids.size() < 2 && (ids.empty() || ids[0] != id)) ids.push_back(id);
   }
   return ids;
-}
-
-void expect_one_line_error(const DvrRun& r, const std::string& fragment) {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(count_lines(r.err), 1) << r.err;
-  EXPECT_EQ(r.err.rfind("dvr: error: ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(fragment), std::string::npos) << "expected '" << fragment << "' in: " << r.err;
-  EXPECT_EQ(r.out, "") << "no partial output on error";
 }
 
 TEST(SolversCli, ListPrintsEveryBackendWithCapabilitiesOrUnavailability) {
