@@ -9,5 +9,6 @@ dvr_library(dvr_motion
     skills.cc
     bounds.cc
     scene.cc
+    trajectory.cc
   PUBLIC_DEPS dvr_solvers dvr_kinematics dvr_geometry Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -28,8 +28,9 @@ enum class BoundLevel { kPose, kSequence, kPath };
 const char* to_string(BoundLevel level);
 
 struct BoundOptions {
+  BoundOptions() { solver_options.tolerance = 1e-6; }
   std::string solver = "ipopt";
-  solvers::Options solver_options;     // feasibility_tolerance is overwritten by the one below
+  solvers::Options solver_options;     // tolerance 1e-6; feasibility_tolerance is overwritten below
   double feasibility_tolerance = 1e-3;
   int steps_per_phase = 10;            // path level
   double phase_duration = 1.0;         // s

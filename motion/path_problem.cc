@@ -175,18 +175,21 @@ void PathProblem::build_modes() {
     info.joint = info.spec.name + ":" + info.spec.frame;
     const geometry::SwitchResult r = next->tree.switch_frame(info.frame, parent, info.spec.type, next->q_ref, info.joint);
     info.dof = r.dof;
+    // Initial values of the new joint: no jump from the start, or Switch::initial. The mode's
+    // q_ref keeps the no-jump values: it is the reference of later switches (a planar joint
+    // takes its height and reference rotation from it).
+    info.initial = r.dof > 0 ? Eigen::VectorXd(next->q_ref.segment(r.first_coordinate, r.dof)) : Eigen::VectorXd();
     if (info.spec.initial && r.dof > 0) {
       const Eigen::Isometry3d& rel = *info.spec.initial;
       const geometry::Frame& f = next->tree.frame(info.frame);
       if (info.spec.type == JointType::kFree) {
-        next->q_ref.segment<3>(r.first_coordinate) = rel.translation();
-        next->q_ref.segment<3>(r.first_coordinate + 3) =
-            geometry::so3_log(f.reference_rotation.transpose() * rel.linear());
+        info.initial.head<3>() = rel.translation();
+        info.initial.segment<3>(3) = geometry::so3_log(f.reference_rotation.transpose() * rel.linear());
       } else if (info.spec.type == JointType::kPlanar) {
         const Eigen::Matrix3d m = rel.linear() * f.reference_rotation.transpose();
-        next->q_ref[r.first_coordinate] = rel.translation().x();
-        next->q_ref[r.first_coordinate + 1] = rel.translation().y();
-        next->q_ref[r.first_coordinate + 2] = std::atan2(m(1, 0), m(0, 0));
+        info.initial[0] = rel.translation().x();
+        info.initial[1] = rel.translation().y();
+        info.initial[2] = std::atan2(m(1, 0), m(0, 0));
       }
     }
     switches_.push_back(info);
@@ -292,10 +295,7 @@ double PathProblem::constant_of(int slice, int mode, int c) const {
   if (i >= 0) {
     auto it = fixed_.switches.find(i);
     if (it != fixed_.switches.end()) return it->second[m.switch_offset[static_cast<std::size_t>(c)]];
-    // The switch's own mode holds its initial values.
-    const Mode& own = *modes_[static_cast<std::size_t>(i) + 1];
-    const int first = own.tree.frame(switches_[static_cast<std::size_t>(i)].frame).q_index;
-    return own.q_ref[first + m.switch_offset[static_cast<std::size_t>(c)]];
+    return switches_[static_cast<std::size_t>(i)].initial[m.switch_offset[static_cast<std::size_t>(c)]];
   }
   return m.q_ref[c];
 }
@@ -427,10 +427,9 @@ std::vector<double> PathProblem::interpolated_guess(const std::vector<Eigen::Vec
   for (int i = 0; i < num_switches(); ++i) {
     if (switch_variable(i, 0) < 0) continue;
     auto it = switches.find(i);
-    const Mode& own = *modes_[static_cast<std::size_t>(i) + 1];
-    const int first = own.tree.frame(switches_[static_cast<std::size_t>(i)].frame).q_index;
+    const Eigen::VectorXd& init = switches_[static_cast<std::size_t>(i)].initial;
     for (int d = 0; d < switch_dof(i); ++d) {
-      x[static_cast<std::size_t>(switch_variable(i, d))] = it != switches.end() ? it->second[d] : own.q_ref[first + d];
+      x[static_cast<std::size_t>(switch_variable(i, d))] = it != switches.end() ? it->second[d] : init[d];
     }
   }
   return x;

@@ -150,6 +150,7 @@ class PathProblem {
     std::string joint;      // joint name in the mode trees
     int dof = 0;
     int first_variable = -1;  // -1 when fixed
+    Eigen::VectorXd initial;  // initial guess of the new joint's coordinates
   };
   struct StateSources;
   class FeatureEvaluator;

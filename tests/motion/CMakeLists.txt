@@ -2,5 +2,5 @@ dvr_test(motion_test
   SOURCES
     path_problem_test.cc
     bounds_test.cc
-    diag_test.cc
+    features_test.cc
   DEPS dvr_motion)

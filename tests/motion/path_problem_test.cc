@@ -138,8 +138,6 @@ TEST(PathProblemTest, SwitchCarriesTheBoxToItsTarget) {
   auto solver = solvers::make_solver("ipopt");
   solvers::Options options;
   options.feasibility_tolerance = 1e-6;
-  if (const char* h = std::getenv("DVR_HESS")) options.backend["hessian_approximation"] = h;
-  if (std::getenv("DVR_VERBOSE")) options.verbosity = 2;
   const solvers::Result r = solver->solve(p.program(), p.initial_guess(), options);
   ASSERT_TRUE(r.success()) << r.message << " max violation " << r.max_violation;
   geometry::KinematicTree tree;

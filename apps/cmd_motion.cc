@@ -1,0 +1,81 @@
+// `dvr motion solve SCENE` solves a motion scene (motion/scenes/*.yaml) at a bound level and
+// prints the verdict; `dvr motion render SCENE -o sheet.png` solves the path and writes the
+// contact sheet of top-down key frames with the gripper paths. Exit code 0 when feasible, 3 when
+// the scene is infeasible (a normal outcome, not an error), 2 for bad input.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <memory>
+
+#include "apps/command.h"
+#include "motion/bounds.h"
+#include "motion/scene.h"
+#include "motion/trajectory.h"
+
+namespace dvr::apps {
+namespace {
+
+struct MotionArgs {
+  std::string scene;
+  std::string level = "path";
+  std::string solver = "ipopt";
+  int steps = 10;
+  std::string json;
+  std::string png;
+  int tile = 160;
+};
+
+motion::BoundLevel parse_level(const std::string& s) {
+  if (s == "pose") return motion::BoundLevel::kPose;
+  if (s == "sequence") return motion::BoundLevel::kSequence;
+  if (s == "path") return motion::BoundLevel::kPath;
+  throw core::InputError({"", 0, 0, "--level"}, core::expected_got("pose, sequence or path", "'" + s + "'"));
+}
+
+int run(const MotionArgs& a, bool render) {
+  const motion::Scene scene = motion::load_scene(a.scene);
+  motion::BoundOptions options;
+  options.solver = a.solver;
+  options.steps_per_phase = a.steps;
+  const int n = static_cast<int>(scene.actions.size());
+  const motion::BoundLevel level = render ? motion::BoundLevel::kPath : parse_level(a.level);
+  const motion::BoundResult r = motion::solve_bound(level, scene.builder(), n, options);
+  std::cout << scene.name << ":";
+  for (const motion::Action& act : scene.actions) std::cout << ' ' << act.describe();
+  std::cout << '\n' << r.summary() << '\n';
+  if (!a.json.empty()) {
+    motion::make_trajectory(r, scene.world, scene.name).write_json(a.json);
+    std::cout << "trajectory: " << a.json << '\n';
+  }
+  if (!a.png.empty()) {
+    motion::render_contact_sheet(r, scene.world, a.png, a.tile);
+    std::cout << "contact sheet: " << a.png << '\n';
+  }
+  return r.feasible ? 0 : 3;
+}
+
+void add_motion(CLI::App& root, CommandContext& context) {
+  CLI::App* motion = root.add_subcommand("motion", "path optimization of motion scenes");
+  motion->require_subcommand(1);
+  auto args = std::make_shared<MotionArgs>();
+  auto common = [args](CLI::App* c) {
+    c->add_option("scene", args->scene, "scene file (motion/scenes/*.yaml)")->required()->check(CLI::ExistingFile);
+    c->add_option("--solver", args->solver, "NLP backend id (ipopt, nlopt/slsqp, ceres/auglag)");
+    c->add_option("--steps", args->steps, "slices per phase at the path level")->check(CLI::Range(1, 100));
+    c->add_option("--json", args->json, "write the trajectory as JSON");
+  };
+  CLI::App* solve = motion->add_subcommand("solve", "solve a scene at a bound level and print the verdict");
+  common(solve);
+  solve->add_option("--level", args->level, "pose, sequence or path");
+  solve->add_option("--render", args->png, "also write the contact sheet PNG (path level)");
+  solve->callback([args, &context] { context.exit_code = run(*args, false); });
+  CLI::App* render = motion->add_subcommand("render", "solve the path and write a contact sheet PNG");
+  common(render);
+  render->add_option("-o,--output", args->png, "PNG file")->required();
+  render->add_option("--tile", args->tile, "tile width in pixels")->check(CLI::Range(32, 1024));
+  render->callback([args, &context] { context.exit_code = run(*args, true); });
+}
+
+}  // namespace
+DVR_REGISTER_COMMAND(add_motion);
+}  // namespace dvr::apps

@@ -1,0 +1,85 @@
+// Path-optimization benchmark: solve time (median of --repeat runs), iterations, variables and
+// Jacobian non-zeros of the pick-place (2 actions) and handover (3 actions) scenes at several
+// steps per phase, per backend side by side; pose and sequence bound times.
+//   motion_bench [--repeat N] [--steps 5,10,20] [--solvers ipopt,nlopt/slsqp,ceres/auglag]
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "motion/bounds.h"
+#include "motion/scene.h"
+#include "solvers/solver.h"
+
+using namespace dvr;
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void row(const char* scene, const char* level, int steps, const std::string& solver, const motion::Scene& s, int n,
+         int repeat) {
+  motion::BoundOptions o;
+  o.solver = solver;
+  o.steps_per_phase = steps;
+  std::vector<double> times;
+  motion::BoundResult r;
+  for (int i = 0; i < repeat; ++i) {
+    if (std::string(level) == "path") {
+      const motion::BoundResult seq = motion::solve_sequence_bound(s.builder(), n, o);
+      r = motion::solve_path(s.builder(), n, o, &seq);  // path time excludes its sequence init
+    } else {
+      r = motion::solve_bound(std::string(level) == "pose" ? motion::BoundLevel::kPose : motion::BoundLevel::kSequence,
+                              s.builder(), n, o);
+    }
+    times.push_back(r.seconds);
+  }
+  std::printf("%-11s %-8s %5d %-13s %9.1f %6d %6d %8d  %s\n", scene, level, steps, solver.c_str(), median(times) * 1e3,
+              r.solver.iterations, r.num_variables, r.jacobian_nonzeros, r.feasible ? "feasible" : "INFEASIBLE");
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeat = 3;
+  std::vector<int> steps = {5, 10, 20};
+  std::vector<std::string> solvers = {"ipopt", "nlopt/slsqp", "ceres/auglag"};
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--repeat") repeat = std::stoi(v);
+    else if (k == "--steps") {
+      steps.clear();
+      for (const std::string& s : split(v)) steps.push_back(std::stoi(s));
+    } else if (k == "--solvers") solvers = split(v);
+  }
+  const std::string root = DVR_SOURCE_ROOT;
+  const motion::Scene pick = motion::load_scene(root + "/motion/scenes/pick_place.yaml");
+  const motion::Scene hand = motion::load_scene(root + "/motion/scenes/handover.yaml");
+  std::printf("%-11s %-8s %5s %-13s %9s %6s %6s %8s\n", "scene", "level", "steps", "solver", "ms(med)", "iters", "vars",
+              "nnz");
+  for (const std::string& solver : solvers) {
+    if (!solvers::solver_available(solver)) {
+      std::printf("%s: not available in this build\n", solver.c_str());
+      continue;
+    }
+    row("pick_place", "pose", 1, solver, pick, 2, repeat);
+    row("pick_place", "sequence", 1, solver, pick, 2, repeat);
+    row("handover", "pose", 1, solver, hand, 3, repeat);
+    row("handover", "sequence", 1, solver, hand, 3, repeat);
+    for (int s : steps) row("pick_place", "path", s, solver, pick, 2, repeat);
+    for (int s : steps) row("handover", "path", s, solver, hand, 3, repeat);
+  }
+  return 0;
+}

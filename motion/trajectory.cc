@@ -1,0 +1,160 @@
+#include "motion/trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "geometry/png.h"
+#include "geometry/raster.h"
+
+namespace dvr::motion {
+
+Trajectory make_trajectory(const BoundResult& result, const MotionWorld& world, const std::string& scene_name) {
+  DVR_DEMAND(result.problem != nullptr, "trajectory of a result without problem");
+  const PathProblem& p = *result.problem;
+  const std::vector<double>& x = result.solver.x;
+  DVR_DEMAND(static_cast<int>(x.size()) == p.program().num_variables(), "solution has " << x.size() << " values");
+  Trajectory t;
+  t.scene = scene_name;
+  t.tau = p.timing().tau();
+  t.steps_per_phase = p.timing().steps_per_phase;
+  t.joints = p.spec().active;
+  t.objects = world.objects;
+  for (const RobotInfo& r : world.robots) t.grippers.push_back(r.tcp);
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  for (int s = -1; s < p.num_slices(); ++s) {
+    t.q.push_back(p.joints(x, s));
+    p.slice_kinematics(x, s, tree, q);
+    std::vector<Eigen::Isometry3d> poses;
+    for (const std::string& o : t.objects) poses.push_back(tree.pose(tree.frame_index(o)));
+    t.object_poses.push_back(poses);
+    std::vector<Eigen::Vector3d> tcps;
+    for (const std::string& g : t.grippers) tcps.push_back(tree.pose(tree.frame_index(g)).translation());
+    t.tcp_positions.push_back(tcps);
+  }
+  for (int i = 0; i < p.num_switches(); ++i) {
+    const Switch& sw = p.switch_spec(i);
+    t.switches.push_back({sw.name, sw.frame, sw.parent, p.switch_slice(i)});
+  }
+  t.feasible = result.feasible;
+  t.cost = result.cost;
+  t.max_violation = result.max_violation;
+  for (const auto& v : result.violations) t.violations.push_back(v.label);
+  return t;
+}
+
+std::string Trajectory::to_json() const {
+  nlohmann::json j;
+  j["scene"] = scene;
+  j["tau"] = tau;
+  j["steps_per_phase"] = steps_per_phase;
+  j["feasible"] = feasible;
+  j["cost"] = cost;
+  j["max_violation"] = max_violation;
+  j["violations"] = violations;
+  j["joints"] = joints;
+  nlohmann::json slices = nlohmann::json::array();
+  for (std::size_t s = 0; s < q.size(); ++s) {
+    nlohmann::json e;
+    e["slice"] = static_cast<int>(s) - 1;
+    e["time"] = (static_cast<int>(s)) * tau;
+    e["q"] = std::vector<double>(q[s].data(), q[s].data() + q[s].size());
+    nlohmann::json objs = nlohmann::json::object();
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      const Eigen::Isometry3d& T = object_poses[s][o];
+      const Eigen::Quaterniond quat(T.linear());
+      objs[objects[o]] = {{"xyz", {T.translation().x(), T.translation().y(), T.translation().z()}},
+                          {"quat", {quat.w(), quat.x(), quat.y(), quat.z()}}};
+    }
+    e["objects"] = objs;
+    nlohmann::json tcps = nlohmann::json::object();
+    for (std::size_t g = 0; g < grippers.size(); ++g) {
+      const Eigen::Vector3d& p = tcp_positions[s][g];
+      tcps[grippers[g]] = {p.x(), p.y(), p.z()};
+    }
+    e["tcp"] = tcps;
+    slices.push_back(e);
+  }
+  j["slices"] = slices;
+  nlohmann::json sw = nlohmann::json::array();
+  for (const SwitchEvent& e : switches) {
+    sw.push_back({{"name", e.name}, {"frame", e.frame}, {"parent", e.parent}, {"slice", e.slice}});
+  }
+  j["switches"] = sw;
+  return j.dump(1);
+}
+
+void Trajectory::write_json(const std::string& path) const { core::write_file_atomically(path, to_json() + "\n"); }
+
+void render_contact_sheet(const BoundResult& result, const MotionWorld& world, const std::string& path, int tile) {
+  DVR_DEMAND(result.problem != nullptr, "render of a result without problem");
+  const PathProblem& p = *result.problem;
+  const std::vector<double>& x = result.solver.x;
+  std::vector<int> keys = {-1};
+  for (int i = 0; i < p.num_switches(); ++i) keys.push_back(p.switch_slice(i));
+  keys.push_back(p.num_slices() - 1);
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+
+  geometry::RasterConfig config;
+  config.x_min = -1.2;
+  config.x_max = 1.2;
+  config.y_min = -0.7;
+  config.y_max = 0.7;
+  config.width = tile;
+  config.height = static_cast<int>(std::lround(tile * 1.4 / 2.4));
+  config.table_z = 0.6;
+  const geometry::Rasterizer raster(config);
+  const int W = config.width, H = config.height, gap = 4;
+  const int sheet_w = static_cast<int>(keys.size()) * (W + gap) - gap;
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(sheet_w) * H, 0);
+
+  // TCP paths over all slices, in pixel coordinates.
+  std::vector<std::vector<Eigen::Vector2d>> paths(world.robots.size());
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  for (int s = -1; s < p.num_slices(); ++s) {
+    p.slice_kinematics(x, s, tree, q);
+    for (std::size_t r = 0; r < world.robots.size(); ++r) {
+      const Eigen::Vector3d tcp = tree.pose(tree.frame_index(world.robots[r].tcp)).translation();
+      paths[r].emplace_back((tcp.x() - config.x_min) / raster.pixel_width(),
+                            (config.y_max - tcp.y()) / raster.pixel_height());
+    }
+  }
+  geometry::RasterImage image;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    p.slice_kinematics(x, keys[k], tree, q);
+    std::vector<geometry::RasterItem> items;
+    for (const geometry::Frame& f : tree.frames()) {
+      for (const geometry::AttachedShape& s : f.shapes) {
+        if (f.name == "table") continue;  // the table top is the background
+        items.push_back({f.name + "/" + s.name, s.shape, tree.pose(tree.frame_index(f.name)) * s.pose});
+      }
+    }
+    raster.render(items, &image);
+    const int x0 = static_cast<int>(k) * (W + gap);
+    for (int r = 0; r < H; ++r) {
+      for (int c = 0; c < W; ++c) {
+        const double h = std::clamp(static_cast<double>(image.at(r, c)) / 1.0, 0.0, 1.0);
+        pixels[static_cast<std::size_t>(r) * sheet_w + x0 + c] = static_cast<std::uint8_t>(40 + 170 * h);
+      }
+    }
+    for (const auto& line : paths) {
+      for (std::size_t i = 1; i < line.size(); ++i) {
+        const Eigen::Vector2d a = line[i - 1], b = line[i];
+        const int n = 1 + static_cast<int>(2 * (b - a).norm());
+        for (int j = 0; j <= n; ++j) {
+          const Eigen::Vector2d pt = a + (b - a) * (static_cast<double>(j) / n);
+          const int c = static_cast<int>(pt.x()), r = static_cast<int>(pt.y());
+          if (c >= 0 && c < W && r >= 0 && r < H) pixels[static_cast<std::size_t>(r) * sheet_w + x0 + c] = 255;
+        }
+      }
+    }
+  }
+  core::write_file_atomically(path, geometry::encode_png_gray8(sheet_w, H, pixels), true);
+}
+
+}  // namespace dvr::motion

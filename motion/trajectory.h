@@ -1,0 +1,51 @@
+// A solved path as data: per slice the active joint values, the world poses of the objects and
+// the TCP positions, plus the switches (name, frame, new parent, slice). Writes JSON atomically
+// (core::AtomicFile) and renders a contact sheet: top-down height images of the scene at the key
+// slices (the switches and the end) side by side, with every gripper's TCP path drawn as a line,
+// as an 8-bit grayscale PNG.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "motion/bounds.h"
+#include "motion/skills.h"
+
+namespace dvr::motion {
+
+struct Trajectory {
+  std::string scene;
+  double tau = 0.0;                                 // seconds per slice
+  int steps_per_phase = 0;
+  std::vector<std::string> joints;                  // active joint names
+  std::vector<Eigen::VectorXd> q;                   // slice -1 (start) .. T-1
+  std::vector<std::string> objects;
+  std::vector<std::vector<Eigen::Isometry3d>> object_poses;  // [slice][object]
+  std::vector<std::string> grippers;                // TCP frames
+  std::vector<std::vector<Eigen::Vector3d>> tcp_positions;    // [slice][gripper]
+  struct SwitchEvent {
+    std::string name, frame, parent;
+    int slice = 0;
+  };
+  std::vector<SwitchEvent> switches;
+  bool feasible = false;
+  double cost = 0.0;
+  double max_violation = 0.0;
+  std::vector<std::string> violations;
+
+  int num_slices() const { return static_cast<int>(q.size()) - 1; }  // without the start
+  std::string to_json() const;
+  void write_json(const std::string& path) const;
+};
+
+// Requires result.problem (any bound level; its slices become the trajectory's slices).
+Trajectory make_trajectory(const BoundResult& result, const MotionWorld& world, const std::string& scene_name);
+
+// Contact sheet: one tile per key slice (start, each switch slice, the end), `tile` pixels
+// square over the table region, TCP paths drawn bright. Written atomically.
+void render_contact_sheet(const BoundResult& result, const MotionWorld& world, const std::string& path, int tile = 160);
+
+}  // namespace dvr::motion
