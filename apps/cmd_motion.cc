@@ -23,6 +23,10 @@ struct MotionArgs {
   std::string json;
   std::string png;
   int tile = 160;
+  int verbosity = 0;
+  int actions = 0;  // 0: all
+  int max_iterations = 1000;
+  std::vector<std::string> backend;  // key=value
 };
 
 motion::BoundLevel parse_level(const std::string& s) {
@@ -37,11 +41,25 @@ int run(const MotionArgs& a, bool render) {
   motion::BoundOptions options;
   options.solver = a.solver;
   options.steps_per_phase = a.steps;
-  const int n = static_cast<int>(scene.actions.size());
+  options.solver_options.verbosity = a.verbosity;
+  options.solver_options.max_iterations = a.max_iterations;
+  for (const std::string& kv : a.backend) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw core::InputError({"", 0, 0, "--backend-option"}, core::expected_got("key=value", "'" + kv + "'"));
+    }
+    options.solver_options.backend[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  const int all = static_cast<int>(scene.actions.size());
+  if (a.actions > all) {
+    throw core::InputError({a.scene, 0, 0, "--actions"},
+                           core::expected_got("at most " + std::to_string(all) + " actions", std::to_string(a.actions)));
+  }
+  const int n = a.actions > 0 ? a.actions : all;
   const motion::BoundLevel level = render ? motion::BoundLevel::kPath : parse_level(a.level);
   const motion::BoundResult r = motion::solve_bound(level, scene.builder(), n, options);
   std::cout << scene.name << ":";
-  for (const motion::Action& act : scene.actions) std::cout << ' ' << act.describe();
+  for (int i = 0; i < n; ++i) std::cout << ' ' << scene.actions[static_cast<std::size_t>(i)].describe();
   std::cout << '\n' << r.summary() << '\n';
   if (!a.json.empty()) {
     motion::make_trajectory(r, scene.world, scene.name).write_json(a.json);
@@ -63,6 +81,10 @@ void add_motion(CLI::App& root, CommandContext& context) {
     c->add_option("--solver", args->solver, "NLP backend id (ipopt, nlopt/slsqp, ceres/auglag)");
     c->add_option("--steps", args->steps, "slices per phase at the path level")->check(CLI::Range(1, 100));
     c->add_option("--json", args->json, "write the trajectory as JSON");
+    c->add_option("--actions", args->actions, "solve only the first N actions (default: all)")->check(CLI::Range(1, 1000));
+    c->add_option("--verbosity", args->verbosity, "solver verbosity (0 silent, 1 summary, 2+ backend output)");
+    c->add_option("--max-iterations", args->max_iterations, "solver iteration limit")->check(CLI::Range(1, 1000000));
+    c->add_option("--backend-option", args->backend, "backend option key=value (repeatable)");
   };
   CLI::App* solve = motion->add_subcommand("solve", "solve a scene at a bound level and print the verdict");
   common(solve);

@@ -116,6 +116,9 @@ std::map<std::string, solvers::Options> build_options(const CompareArgs& args) {
         if (key.empty()) throw core::InputError(option_location(entry), "empty option name");
       }
       if ((pass == 0) != scope.empty()) continue;
+      // A common key's value is checked even when no backend is selected (stub builds).
+      solvers::Options probe;
+      apply_common(probe, key, value, entry);
       for (auto& [id, options] : per_solver) {
         if (!scope.empty() && scope != id) continue;
         if (!apply_common(options, key, value, entry)) options.backend[key] = value;

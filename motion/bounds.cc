@@ -22,7 +22,8 @@ std::string BoundResult::summary() const {
   out << to_string(level) << " bound (" << num_actions << " actions): " << (feasible ? "feasible" : "infeasible")
       << ", cost " << cost << ", max violation " << max_violation << ", " << solver.iterations << " iterations, "
       << seconds * 1e3 << " ms, " << num_variables << " variables, " << jacobian_nonzeros << " Jacobian non-zeros ["
-      << solver.solver_id << ": " << solvers::to_string(solver.status) << "]";
+      << solver.solver_id << ": " << solvers::to_string(solver.status)
+      << (solver.message.empty() ? "" : ", " + solver.message) << "]";
   for (std::size_t i = 0; i < violations.size() && i < 5; ++i) {
     out << (i ? "; " : "\n  violated: ") << violations[i].label << " = " << violations[i].value;
   }

@@ -50,7 +50,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   FeatureEvaluator(std::string name, RowType type, FeaturePtr feature, std::vector<SliceState*> states,
                    std::vector<std::vector<Source>> sources, std::vector<int> variables,
                    std::vector<solvers::SparsityEntry> sparsity, std::vector<Contribution> contributions, double scale,
-                   Eigen::VectorXd target, int label_slice)
+                   Eigen::VectorXd target, int label_slice, bool curvature)
       : solvers::Evaluator(std::move(name), type, feature->dim(), std::move(variables)),
         feature_(std::move(feature)),
         states_(std::move(states)),
@@ -63,6 +63,66 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
     y_.setZero(feature_->dim());
     for (SliceState* s : states_) jac_.emplace_back(Eigen::MatrixXd::Zero(feature_->dim(), s->num_coordinates()));
     for (Eigen::MatrixXd& m : jac_) jac_ptrs_.push_back(&m);
+    if (curvature) {
+      // Second derivatives among the variables that enter the Jacobian (dense lower triangle).
+      std::vector<char> used(static_cast<std::size_t>(num_local_variables()), 0);
+      for (const solvers::SparsityEntry& e : sparsity_) used[static_cast<std::size_t>(e.second)] = 1;
+      for (int v = 0; v < num_local_variables(); ++v) {
+        if (used[static_cast<std::size_t>(v)]) hess_vars_.push_back(v);
+      }
+      for (std::size_t i = 0; i < hess_vars_.size(); ++i) {
+        for (std::size_t j = 0; j <= i; ++j) hess_sparsity_.emplace_back(hess_vars_[i], hess_vars_[j]);
+      }
+      x_fd_.resize(static_cast<std::size_t>(num_local_variables()));
+      rows_fd_.resize(static_cast<std::size_t>(feature_->dim()));
+      jac_fd_.resize(sparsity_.size());
+      grad0_.resize(static_cast<std::size_t>(num_local_variables()));
+      grad_.resize(static_cast<std::size_t>(num_local_variables()));
+      columns_.resize(hess_vars_.size() * hess_vars_.size());
+    }
+  }
+
+  // Constraint rows (equalities, inequalities) are curved (rotations, lever arms) and their
+  // multipliers are of the size of the cost gradients, so a Gauss-Newton Hessian without their
+  // curvature makes Newton-type solvers crawl (the handover ran into the iteration limit).
+  // Exact second derivatives of forward kinematics are not available from the tree, so the
+  // weighted Hessian is a forward difference of the analytic gradient sum_i w_i grad row_i:
+  // one extra Jacobian evaluation of this evaluator per variable, skipped when all weights are
+  // negligible. Accuracy ~1e-7 relative, ample for a Newton step.
+  bool has_hessian() const override { return !hess_sparsity_.empty(); }
+  std::vector<solvers::SparsityEntry> hessian_sparsity() const override { return hess_sparsity_; }
+  void hessian(const double* x, const double* weights, double* values) const override {
+    const std::size_t nh = hess_vars_.size();
+    std::fill(values, values + hess_sparsity_.size(), 0.0);
+    const int d = feature_->dim();
+    double wmax = 0.0;
+    for (int r = 0; r < d; ++r) wmax = std::max(wmax, std::abs(weights[r]));
+    if (wmax < kNegligibleWeight) return;
+    auto weighted_gradient = [&](const double* at, std::vector<double>& grad) {
+      evaluate(at, rows_fd_.data(), jac_fd_.data());
+      std::fill(grad.begin(), grad.end(), 0.0);
+      for (std::size_t k = 0; k < sparsity_.size(); ++k) {
+        grad[static_cast<std::size_t>(sparsity_[k].second)] += weights[sparsity_[k].first] * jac_fd_[k];
+      }
+    };
+    weighted_gradient(x, grad0_);
+    std::copy(x, x + num_local_variables(), x_fd_.begin());
+    for (std::size_t j = 0; j < nh; ++j) {
+      const std::size_t v = static_cast<std::size_t>(hess_vars_[j]);
+      const double h = kHessianStep * std::max(1.0, std::abs(x[v]));
+      x_fd_[v] = x[v] + h;
+      weighted_gradient(x_fd_.data(), grad_);
+      x_fd_[v] = x[v];
+      for (std::size_t i = 0; i < nh; ++i) {
+        const std::size_t u = static_cast<std::size_t>(hess_vars_[i]);
+        columns_[j * nh + i] = (grad_[u] - grad0_[u]) / h;
+      }
+    }
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < nh; ++i) {
+      for (std::size_t j = 0; j <= i; ++j) values[k++] = 0.5 * (columns_[j * nh + i] + columns_[i * nh + j]);
+    }
+    evaluate(x, rows_fd_.data(), nullptr);  // leave the shared slice states at x
   }
 
   std::vector<solvers::SparsityEntry> jacobian_sparsity() const override { return sparsity_; }
@@ -107,6 +167,11 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   mutable Eigen::VectorXd y_;
   mutable std::vector<Eigen::MatrixXd> jac_;
   mutable std::vector<Eigen::MatrixXd*> jac_ptrs_;
+  static constexpr double kHessianStep = 1e-7;
+  static constexpr double kNegligibleWeight = 1e-12;
+  std::vector<int> hess_vars_;
+  std::vector<solvers::SparsityEntry> hess_sparsity_;
+  mutable std::vector<double> x_fd_, rows_fd_, jac_fd_, grad0_, grad_, columns_;
 };
 
 PathProblem::PathProblem(const PathSpec& spec, const Timing& timing, const FixedPrefix& fixed)
@@ -183,8 +248,18 @@ void PathProblem::build_modes() {
       const Eigen::Isometry3d& rel = *info.spec.initial;
       const geometry::Frame& f = next->tree.frame(info.frame);
       if (info.spec.type == JointType::kFree) {
+        // The rotation coordinates are an exponential map around the joint's reference
+        // rotation; centring it on the initial guess keeps the optimizer near w = 0, far from
+        // the map's singular shell |w| = 2 pi (the no-jump reference can be any rotation away).
+        // q_ref keeps describing the no-jump configuration in the recentred joint.
+        const Eigen::Matrix3d no_jump = f.reference_rotation;
+        Eigen::VectorXd q_init = next->q_ref;
+        q_init.segment<3>(r.first_coordinate + 3) = geometry::so3_log(no_jump.transpose() * rel.linear());
+        next->tree.recentre_free_joint(info.frame, q_init);
+        next->q_ref.segment<3>(r.first_coordinate + 3) =
+            geometry::so3_log(next->tree.frame(info.frame).reference_rotation.transpose() * no_jump);
         info.initial.head<3>() = rel.translation();
-        info.initial.segment<3>(3) = geometry::so3_log(f.reference_rotation.transpose() * rel.linear());
+        info.initial.segment<3>(3).setZero();
       } else if (info.spec.type == JointType::kPlanar) {
         const Eigen::Matrix3d m = rel.linear() * f.reference_rotation.transpose();
         info.initial[0] = rel.translation().x();
@@ -333,7 +408,7 @@ void PathProblem::add_objective(const Objective& o, int t_first, int t_last) {
 
 void PathProblem::add_instance(const std::string& name, const FeaturePtr& feature,
                                const std::vector<std::pair<int, int>>& keys, RowType type, double scale,
-                               const Eigen::VectorXd& target, int label_slice) {
+                               const Eigen::VectorXd& target, int label_slice, bool curvature) {
   feature->reserve(max_coordinates_);
   DVR_DEMAND(target.size() == 0 || target.size() == feature->dim(),
              name << ": target of size " << target.size() << " for a feature of dimension " << feature->dim());
@@ -386,7 +461,9 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
   program_.add(std::make_unique<FeatureEvaluator>(name + "@" + std::to_string(label_slice), type, feature,
                                                    std::move(states), std::move(sources), std::move(variables),
                                                    std::move(sparsity), std::move(contributions), scale, target,
-                                                   label_slice));
+                                                   label_slice,
+                                                   curvature && spec_.constraint_curvature &&
+                                                       (type == RowType::kEquality || type == RowType::kInequality)));
 }
 
 void PathProblem::add_collisions() {
@@ -400,7 +477,7 @@ void PathProblem::add_collisions() {
     auto& f = per_mode[static_cast<std::size_t>(m)];
     if (!f) f = make_collision_feature(modes_[static_cast<std::size_t>(m)]->tree, cs, cache);
     if (f->dim() == 0) continue;
-    add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t);
+    add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t, false);
   }
 }
 

@@ -80,6 +80,10 @@ struct PathSpec {
   std::vector<Switch> switches;
   double control_scale = 1.0;            // scale of the k-order control cost rows (0: none)
   bool stop_at_end = true;               // zero velocity at the last slice (equality)
+  // Second derivatives (finite differences of the analytic Jacobians) of the equality and
+  // inequality rows, collision rows excepted, for Newton-type backends (Ipopt's default Hessian
+  // is Gauss-Newton on the cost plus what evaluators supply). Off: Gauss-Newton only.
+  bool constraint_curvature = true;
   CollisionSpec collisions;
 
   // Convenience: adds an objective and returns it for further edits.
@@ -159,7 +163,8 @@ class PathProblem {
   void build_variables();
   void add_objective(const Objective& objective, int t_first, int t_last);
   void add_instance(const std::string& name, const FeaturePtr& feature, const std::vector<std::pair<int, int>>& keys,
-                    solvers::RowType type, double scale, const Eigen::VectorXd& target, int label_slice);
+                    solvers::RowType type, double scale, const Eigen::VectorXd& target, int label_slice,
+                    bool curvature = true);
   void add_collisions();
   SliceState& state(int slice, int mode);
   // Variable (or -1) feeding coordinate c of the tree of `mode` at `slice`.

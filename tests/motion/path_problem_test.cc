@@ -7,7 +7,9 @@
 #include "core/rng.h"
 #include "solvers/assembly.h"
 #include "solvers/solver.h"
+#include "motion/scene.h"
 #include "tests/motion/toy_world.h"
+#include "tests/testing/test_paths.h"
 #include "tests/testing/jacobian_check.h"
 
 namespace dvr::motion {
@@ -149,6 +151,25 @@ TEST(PathProblemTest, SwitchCarriesTheBoxToItsTarget) {
   EXPECT_NEAR((tree.pose(box).translation() - Eigen::Vector3d(0.4, 0.4, 0.0)).norm(), 0.0, 1e-9);
   p.slice_kinematics(r.x, 9, tree, q);
   EXPECT_LE((tree.pose(tip).translation() - Eigen::Vector3d(0.4, 0.4, 0.0)).cwiseAbs().maxCoeff(), 0.01 + 1e-6);
+}
+
+// The finite-difference second derivatives of the constraint rows (grasps, handover, placement,
+// pose continuity at the switches) against central differences of their analytic Jacobians.
+TEST(PathProblemTest, ConstraintHessiansMatchFiniteDifferences) {
+  const Scene scene = load_scene(dvr::testing::source_dir() + "/motion/scenes/handover.yaml");
+  PathSpec spec = scene.spec(static_cast<int>(scene.actions.size()));
+  spec.collisions.enabled = false;
+  PathProblem p(spec, Timing{static_cast<int>(scene.actions.size()), 2, 1.0, 2});
+  dvr::testing::DerivativeCheckOptions options;
+  options.step = 1e-5;
+  options.relative_tolerance = 1e-4;
+  options.absolute_tolerance = 1e-5;
+  int with_hessian = 0;
+  for (const auto& e : p.program().evaluators()) with_hessian += e->has_hessian() ? 1 : 0;
+  EXPECT_GT(with_hessian, 10);
+  for (std::uint64_t seed : {4u, 5u}) {
+    EXPECT_TRUE(dvr::testing::derivatives_match_finite_differences(p.program(), random_point(p, seed), options));
+  }
 }
 
 }  // namespace
