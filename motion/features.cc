@@ -268,6 +268,49 @@ class PoseEqualityFeature final : public Feature {
   Eigen::MatrixXd jp_, jw_;
 };
 
+// trace(R_a^T R_b) = sum_i a_i . b_i = 1 + 2 cos(angle between the rotations). Its gradient is
+// 2 e^T (w_a - w_b) with e = 0.5 sum_i a_i x b_i the rotation error of PoseEqualityFeature.
+class RotationTraceFeature final : public Feature {
+ public:
+  RotationTraceFeature(std::string name, int a, int b, int sa, int sb)
+      : name_(std::move(name)), a_(a), b_(b), sa_(sa), sb_(sb) {
+    DVR_DEMAND(sa >= 0 && sb >= 0 && sa <= 1 && sb <= 1, "rotation_trace states " << sa << ", " << sb);
+  }
+  std::string name() const override { return name_; }
+  int dim() const override { return 1; }
+  int num_states() const override { return std::max(sa_, sb_) + 1; }
+  std::vector<int> frames(int s, int) const override {
+    std::vector<int> out;
+    if (s == sa_) out.push_back(a_);
+    if (s == sb_) out.push_back(b_);
+    return out;
+  }
+  void reserve(int n) override { ensure_cols(jw_, 3, n); }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    SliceState& A = *states[sa_];
+    SliceState& B = *states[sb_];
+    A.ensure_forward();
+    B.ensure_forward();
+    const Eigen::Matrix3d& ra = A.tree.pose(a_).linear();
+    const Eigen::Matrix3d& rb = B.tree.pose(b_).linear();
+    y[0] = (ra.transpose() * rb).trace();
+    if (!J) return;
+    Eigen::Vector3d e = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 3; ++i) e += ra.col(i).cross(rb.col(i));
+    auto jw = cols(jw_, A);
+    A.tree.rotation_jacobian(a_, jw);
+    J[sa_]->row(0).noalias() += e.transpose() * jw;
+    auto jwb = cols(jw_, B);
+    B.tree.rotation_jacobian(b_, jwb);
+    J[sb_]->row(0).noalias() -= e.transpose() * jwb;
+  }
+
+ private:
+  std::string name_;
+  int a_, b_, sa_, sb_;
+  Eigen::MatrixXd jw_;
+};
+
 class NegativeDistanceFeature final : public Feature {
  public:
   NegativeDistanceFeature(std::string name, int fa, geometry::DistanceShape sa, const Eigen::Isometry3d& pa, int fb,
@@ -406,6 +449,9 @@ FeaturePtr above_region(std::string name, int object, int surface, const Eigen::
 }
 FeaturePtr pose_equality(std::string name, int a, int b, int sa, int sb) {
   return std::make_shared<PoseEqualityFeature>(std::move(name), a, b, sa, sb);
+}
+FeaturePtr rotation_trace(std::string name, int a, int b, int sa, int sb) {
+  return std::make_shared<RotationTraceFeature>(std::move(name), a, b, sa, sb);
 }
 FeaturePtr negative_distance(std::string name, int fa, geometry::DistanceShape sa, const Eigen::Isometry3d& pa, int fb,
                              geometry::DistanceShape sb, const Eigen::Isometry3d& pb) {

@@ -46,6 +46,10 @@ FeaturePtr above_region(std::string name, int object, int surface, const Eigen::
 // rows 0-2 p_a - p_b, rows 3-5 the rotation error 0.5 sum_i a_i x b_i (a_i, b_i the world axes),
 // which is the rotation vector from a to b to first order and zero exactly when equal.
 FeaturePtr pose_equality(std::string name, int frame_a, int frame_b, int state_a = 0, int state_b = 0);
+// trace(R_a^T R_b) = 1 + 2 cos(angle from frame_a's rotation to frame_b's), 1 row. The rotation
+// error of pose_equality also vanishes at a half turn (it is sin(angle) times the axis), so a
+// pose equality is paired with trace >= 1 (angle <= 90 deg) to exclude that spurious solution.
+FeaturePtr rotation_trace(std::string name, int frame_a, int frame_b, int state_a = 0, int state_b = 0);
 // Negative signed distance -d(A, B) between two shapes on two frames (1 row). Collision
 // avoidance: inequality with target -margin (margin - d <= 0); touch: equality with target 0.
 FeaturePtr negative_distance(std::string name, int frame_a, geometry::DistanceShape shape_a,

@@ -73,6 +73,7 @@ TEST_F(FeaturesTest, AboveRegion) {
   expect_fd(w, above_region("above", box, table, Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(0.1, 0.1), 0.01));
 }
 TEST_F(FeaturesTest, PoseEquality) { expect_fd(w, pose_equality("pose", tcp, ltcp)); }
+TEST_F(FeaturesTest, RotationTrace) { expect_fd(w, rotation_trace("turn", tcp, box)); }
 TEST_F(FeaturesTest, VelocityAndAcceleration) {
   expect_fd(w, difference(frame_position("p", tcp), 1, 0.5));
   expect_fd(w, difference(relative_position("r", ltcp, box), 2, 0.5));
