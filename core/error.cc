@@ -35,6 +35,16 @@ void throw_demand_failure(const char* condition, const char* file, int line, con
   throw InternalError(out.str());
 }
 
+std::string current_exception_message() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown exception";
+  }
+}
+
 std::string expected_got(const std::string& expected, const std::string& got) {
   return "expected " + expected + ", got " + got;
 }

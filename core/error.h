@@ -50,6 +50,11 @@ class InternalError : public Error {
 [[noreturn]] void throw_demand_failure(const char* condition, const char* file, int line,
                                        const std::string& message);
 
+// The message of the exception being handled (call inside a catch block): what() of a
+// std::exception, "unknown exception" otherwise. For callbacks that must not let exceptions
+// cross C code (solver backends) and store them for later.
+std::string current_exception_message();
+
 // Formats "expected X, got Y" consistently.
 std::string expected_got(const std::string& expected, const std::string& got);
 

@@ -238,20 +238,17 @@ class PoseEqualityFeature final : public Feature {
     const Eigen::Isometry3d& pa = A.tree.pose(a_);
     const Eigen::Isometry3d& pb = B.tree.pose(b_);
     vec3(y) = pa.translation() - pb.translation();
-    Eigen::Vector3d e = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d ma = Eigen::Matrix3d::Zero(), mb = Eigen::Matrix3d::Zero();
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d ra = pa.linear().col(i), rb = pb.linear().col(i);
-      e += 0.5 * ra.cross(rb);
-      if (J) {
-        ma += 0.5 * skew(rb) * skew(ra);
-        mb -= 0.5 * skew(ra) * skew(rb);
-      }
-    }
-    vec3(y + 3) = e;
+    // World rotation from b to a as a unit quaternion with w >= 0: 2 q_vec = 2 sin(angle / 2)
+    // axis vanishes only when the rotations agree (0.5 sum a_i x b_i = sin(angle) axis would
+    // also vanish at a half turn, a spurious solution optimizers do find).
+    Eigen::Quaterniond q(pa.linear() * pb.linear().transpose());
+    if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+    vec3(y + 3) = 2.0 * q.vec();
     if (!J) return;
-    add_block(A, a_, 1.0, ma, *J[sa_]);
-    add_block(B, b_, -1.0, mb, *J[sb_]);
+    // d(2 q_vec) = (w I - [v]x)(omega_a - omega_b) for world angular velocities omega.
+    const Eigen::Matrix3d m = q.w() * Eigen::Matrix3d::Identity() - skew(q.vec());
+    add_block(A, a_, 1.0, m, *J[sa_]);
+    add_block(B, b_, -1.0, -m, *J[sb_]);
   }
 
  private:

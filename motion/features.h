@@ -43,8 +43,9 @@ FeaturePtr inside_box(std::string name, int frame, const Eigen::Vector3d& point,
 FeaturePtr above_region(std::string name, int object, int surface, const Eigen::Vector2d& center,
                         const Eigen::Vector2d& half, double margin);
 // Pose equality of frame_a in state state_a and frame_b in state state_b (states 0 or 1):
-// rows 0-2 p_a - p_b, rows 3-5 the rotation error 0.5 sum_i a_i x b_i (a_i, b_i the world axes),
-// which is the rotation vector from a to b to first order and zero exactly when equal.
+// rows 0-2 p_a - p_b, rows 3-5 the rotation error 2 q_vec of the world rotation R_a R_b^T as a
+// unit quaternion with q_w >= 0: 2 sin(angle / 2) axis, the rotation vector to first order, zero
+// only when the rotations agree (it jumps sign at a half turn, where it is largest).
 FeaturePtr pose_equality(std::string name, int frame_a, int frame_b, int state_a = 0, int state_b = 0);
 // trace(R_a^T R_b) = 1 + 2 cos(angle from frame_a's rotation to frame_b's), 1 row. The rotation
 // error of pose_equality also vanishes at a half turn (it is sin(angle) times the axis), so a

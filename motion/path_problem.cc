@@ -212,11 +212,6 @@ PathProblem::PathProblem(const PathSpec& spec, const Timing& timing, const Fixed
     const std::string name = "switch" + std::to_string(i) + "(" + sw.spec.frame + ")";
     add_instance(name, pose_equality(name, sw.frame, sw.frame, 0, 1), {{sw.slice, i}, {sw.slice, i + 1}},
                  RowType::kEquality, 1.0, {}, sw.slice);
-    // The rotation rows also vanish at a half turn: require the angle to stay below 90 deg
-    // (-(trace - 1) <= 0), inactive at every true solution.
-    add_instance(name + ".turn", rotation_trace(name + ".turn", sw.frame, sw.frame, 0, 1),
-                 {{sw.slice, i}, {sw.slice, i + 1}}, RowType::kInequality, -1.0, Eigen::VectorXd::Constant(1, 1.0),
-                 sw.slice);
   }
   if (spec_.collisions.enabled) add_collisions();
 }

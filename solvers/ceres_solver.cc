@@ -84,13 +84,7 @@ class AssemblyCallback : public ceres::EvaluationCallback {
       s.failed = true;
       if (!s.error) {
         s.error = std::current_exception();
-        try {
-          throw;
-        } catch (const std::exception& e) {
-          s.error_message = e.what();
-        } catch (...) {
-          s.error_message = "unknown exception";
-        }
+        s.error_message = core::current_exception_message();
       }
     }
   }

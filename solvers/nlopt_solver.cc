@@ -124,13 +124,7 @@ void observe_point(Context& c) {
 void capture(Context& c) {
   if (!c.error) {
     c.error = std::current_exception();
-    try {
-      throw;
-    } catch (const std::exception& e) {
-      c.error_message = e.what();
-    } catch (...) {
-      c.error_message = "unknown exception";
-    }
+    c.error_message = core::current_exception_message();
   }
   nlopt_force_stop(c.opt);
 }

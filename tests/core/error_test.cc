@@ -32,3 +32,22 @@ TEST(NotAvailableError, SaysNotAvailableInThisBuild) {
 
 }  // namespace
 }  // namespace dvr::core
+
+namespace dvr::core {
+namespace {
+
+TEST(CurrentExceptionMessage, ReportsWhatOrUnknown) {
+  try {
+    throw InputError({"a.yaml", 2, 0, "k"}, "bad");
+  } catch (...) {
+    EXPECT_EQ(current_exception_message(), "a.yaml:2: k: bad");
+  }
+  try {
+    throw 42;
+  } catch (...) {
+    EXPECT_EQ(current_exception_message(), "unknown exception");
+  }
+}
+
+}  // namespace
+}  // namespace dvr::core
