@@ -62,6 +62,8 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
 
 namespace {
 
+constexpr int kMaxCollisionRounds = 3;
+
 void check_actions(int n) { DVR_DEMAND(n >= 1, "a bound needs at least one action, got " << n); }
 
 PathSpec level_spec(const SpecBuilder& build, int n, bool collisions) {
@@ -130,7 +132,34 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};
   auto problem = std::make_shared<PathProblem>(spec, timing);
   const std::vector<double> x0 = problem->interpolated_guess(sequence->keys, sequence->switch_values);
+  // The collision rows are fixed per solve: pairs near the start configuration (constructor) or
+  // near the initial path. Pairs that the solution brings close without a row are added and
+  // the solve is warm-started from its solution, until no allowed pair violates the margin.
+  problem->add_collision_rows(x0, spec.collisions.cutoff);
   BoundResult r = solve_problem(problem, x0, BoundLevel::kPath, n, options);
+  int iterations = r.solver.iterations;
+  for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
+    std::vector<PathProblem::CollisionViolation> missing;
+    for (const auto& v : problem->collision_violations(r.solver.x, options.feasibility_tolerance)) {
+      if (!v.has_row) missing.push_back(v);
+    }
+    if (missing.empty()) break;
+    problem->add_collision_rows(missing);
+    problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
+    const std::vector<double> warm = r.solver.x;
+    r = solve_problem(problem, warm, BoundLevel::kPath, n, options);
+    iterations += r.solver.iterations;
+    ++r.collision_rounds;
+  }
+  if (spec.collisions.enabled) {
+    for (const auto& v : problem->collision_violations(r.solver.x, options.feasibility_tolerance)) {
+      if (v.has_row) continue;  // already among the solver's violations
+      r.feasible = false;
+      r.violations.push_back({"collision(" + v.pair + ")@" + std::to_string(v.slice), solvers::RowType::kInequality,
+                              spec.collisions.margin - v.distance});
+    }
+  }
+  r.solver.iterations = iterations;
   r.seconds = watch.seconds();
   return r;
 }

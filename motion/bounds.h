@@ -50,6 +50,8 @@ struct BoundResult {
   double seconds = 0.0;          // set-up plus solve
   int num_variables = 0;
   int jacobian_nonzeros = 0;     // constraint + residual Jacobian entries
+  int collision_rounds = 0;      // path level: re-solves after adding collision pairs that the
+                                 // solution brought within the margin without a row
   std::vector<Eigen::VectorXd> keys;               // active joints at the end of each phase
   std::map<int, Eigen::VectorXd> switch_values;    // by switch index
   std::shared_ptr<PathProblem> problem;            // the solved problem (path level: trajectory)

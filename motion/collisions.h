@@ -1,18 +1,23 @@
-// Which shape pairs of a kinematic mode are kept apart by collision-avoidance rows:
-//   robot links vs static shapes (the table), robot vs robot (different arms), robot vs objects,
-//   objects vs objects. Excluded: links that
-//   move with fewer than 3 joints (near the base, they cannot reach anything but their own
-//   mount), links of the same robot, objects vs static shapes (objects rest on the table at every
-//   switch), and the whole gripper subtree (hand and fingers) vs objects: grasp and release
-//   happen in contact, so those rows would be violated at every switch slice. A held object is
-//   therefore checked against the other arm, the non-gripper links of its own arm and the other
-//   objects, not against the table (a known gap, docs/architecture.md).
-// Pairs are decided once per mode; at evaluation the broadphase cut-off culls far pairs.
+// Which shape pairs of a kinematic mode are kept apart by collision-avoidance rows, and when.
+// Pair classes (robot = the links of one arm that move with >= 3 joints; links near the base
+// cannot reach anything but their own mount):
+//   robot vs static shapes (the table), robot vs other robots, non-gripper robot links vs
+//   objects, objects vs objects: at every slice;
+//   a gripper subtree (hand and fingers) vs an object: at every slice except while that gripper
+//   holds the object and within a contact window around each grasp / release of it by that
+//   gripper (grasping happens in contact);
+//   an object vs static shapes: only while a robot holds it, outside a contact window around its
+//   pick-up and placement (at rest it touches the table).
+// The contact window is max(1, steps_per_phase / 5) slices on either side of the switch slice.
+// A path problem makes rows only for the allowed pairs that come within a selection distance at
+// a given configuration (motion/path_problem.h add_collision_rows), so the row set is fixed for a
+// solve (smooth for Newton-type solvers); solve_path re-checks every allowed pair at the solution.
 #pragma once
 
 #include <map>
 #include <memory>
 #include <utility>
+#include <vector>
 
 #include "geometry/kinematics.h"
 #include "motion/features.h"
@@ -23,7 +28,26 @@ namespace dvr::motion {
 // Prepared shapes shared across modes (keyed by the shape object).
 using CollisionShapeCache = std::map<const geometry::Shape*, geometry::DistanceShape>;
 
-// Throws core::InputError for unknown frame names in `spec`.
+enum class PairKind { kRobotStatic, kRobotRobot, kRobotObject, kGripperObject, kObjectObject, kObjectStatic };
+
+struct CollisionCandidates {
+  struct Pair {
+    int a = -1, b = -1;  // indices into shapes
+    PairKind kind = PairKind::kRobotStatic;
+    int robot = -1;      // kGripperObject: the gripper's robot (index into CollisionSpec::robot_roots)
+    int object = -1;     // kGripperObject, kObjectStatic: the object (index into CollisionSpec::objects)
+  };
+  std::vector<CollisionShape> shapes;
+  std::vector<Pair> pairs;
+};
+
+// Every candidate pair of the tree's shapes under the classes above (the slice rules are applied
+// by the path problem). Throws core::InputError for unknown frame names in `spec`.
+CollisionCandidates collision_candidates(const geometry::KinematicTree& tree, const CollisionSpec& spec,
+                                         CollisionShapeCache& cache);
+
+// One feature over the pairs allowed at every slice (robot vs static, robot vs robot, robot vs
+// objects, objects vs objects) with the broadphase cut-off of CollisionFeature.
 std::shared_ptr<CollisionFeature> make_collision_feature(const geometry::KinematicTree& tree, const CollisionSpec& spec,
                                                          CollisionShapeCache& cache);
 

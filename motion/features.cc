@@ -241,14 +241,16 @@ class PoseEqualityFeature final : public Feature {
     // World rotation from b to a as a unit quaternion with w >= 0: 2 q_vec = 2 sin(angle / 2)
     // axis vanishes only when the rotations agree (0.5 sum a_i x b_i = sin(angle) axis would
     // also vanish at a half turn, a spurious solution optimizers do find).
-    Eigen::Quaterniond q(pa.linear() * pb.linear().transpose());
+    const Eigen::Matrix3d r = pa.linear() * pb.linear().transpose();
+    Eigen::Quaterniond q(r);
     if (q.w() < 0.0) q.coeffs() = -q.coeffs();
     vec3(y + 3) = 2.0 * q.vec();
     if (!J) return;
-    // d(2 q_vec) = (w I - [v]x)(omega_a - omega_b) for world angular velocities omega.
+    // R turns with the world angular velocity omega_a - R omega_b, and a left increment omega
+    // changes 2 q_vec by (w I - [v]x) omega.
     const Eigen::Matrix3d m = q.w() * Eigen::Matrix3d::Identity() - skew(q.vec());
     add_block(A, a_, 1.0, m, *J[sa_]);
-    add_block(B, b_, -1.0, -m, *J[sb_]);
+    add_block(B, b_, -1.0, -m * r, *J[sb_]);
   }
 
  private:

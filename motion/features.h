@@ -47,9 +47,8 @@ FeaturePtr above_region(std::string name, int object, int surface, const Eigen::
 // unit quaternion with q_w >= 0: 2 sin(angle / 2) axis, the rotation vector to first order, zero
 // only when the rotations agree (it jumps sign at a half turn, where it is largest).
 FeaturePtr pose_equality(std::string name, int frame_a, int frame_b, int state_a = 0, int state_b = 0);
-// trace(R_a^T R_b) = 1 + 2 cos(angle from frame_a's rotation to frame_b's), 1 row. The rotation
-// error of pose_equality also vanishes at a half turn (it is sin(angle) times the axis), so a
-// pose equality is paired with trace >= 1 (angle <= 90 deg) to exclude that spurious solution.
+// trace(R_a^T R_b) = 1 + 2 cos(angle from frame_a's rotation to frame_b's), 1 row: an orientation
+// agreement measure (e.g. an inequality trace >= 1 keeps two frames within 90 deg).
 FeaturePtr rotation_trace(std::string name, int frame_a, int frame_b, int state_a = 0, int state_b = 0);
 // Negative signed distance -d(A, B) between two shapes on two frames (1 row). Collision
 // avoidance: inequality with target -margin (margin - d <= 0); touch: equality with target 0.

@@ -1,6 +1,8 @@
 #include "motion/path_problem.h"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <set>
 
@@ -213,10 +215,11 @@ PathProblem::PathProblem(const PathSpec& spec, const Timing& timing, const Fixed
     add_instance(name, pose_equality(name, sw.frame, sw.frame, 0, 1), {{sw.slice, i}, {sw.slice, i + 1}},
                  RowType::kEquality, 1.0, {}, sw.slice);
   }
-  if (spec_.collisions.enabled) add_collisions();
+  if (spec_.collisions.enabled) {
+    build_collisions();
+    add_collision_rows(initial_guess(), spec_.collisions.cutoff);
+  }
 }
-
-PathProblem::~PathProblem() = default;
 
 void PathProblem::build_modes() {
   const int T = num_slices();
@@ -466,19 +469,163 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
                                                        (type == RowType::kEquality || type == RowType::kInequality)));
 }
 
-void PathProblem::add_collisions() {
+struct PathProblem::CollisionState {
+  std::vector<CollisionCandidates> modes;   // candidate shapes and pairs per mode
+  std::vector<int> robot_roots, grippers, objects;
+  // Contact events: (robot, object, slice) grasps / releases and (object, slice) pick-ups and
+  // placements, from the switches.
+  std::vector<std::array<int, 3>> gripper_events;
+  std::vector<std::array<int, 2>> object_events;
+  int window = 1;
+  int t_first = 0, t_last = -1;
+  std::vector<std::vector<char>> has_row;  // [slice][pair of the slice's mode]
+};
+
+PathProblem::~PathProblem() = default;
+
+void PathProblem::build_collisions() {
   const CollisionSpec& cs = spec_.collisions;
-  std::vector<std::shared_ptr<CollisionFeature>> per_mode(modes_.size());
+  collisions_ = std::make_unique<CollisionState>();
+  CollisionState& c = *collisions_;
   CollisionShapeCache cache;
-  const int t_first = cs.from < 0.0 ? num_slices() - 1 : timing_.slice(cs.from);
-  const int t_last = timing_.slice(cs.to);
-  for (int t = t_first; t <= t_last; ++t) {
-    const int m = mode_of_slice(t);
-    auto& f = per_mode[static_cast<std::size_t>(m)];
-    if (!f) f = make_collision_feature(modes_[static_cast<std::size_t>(m)]->tree, cs, cache);
-    if (f->dim() == 0) continue;
-    add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t, false);
+  for (const auto& m : modes_) c.modes.push_back(collision_candidates(m->tree, cs, cache));
+  const KinematicTree& t0 = modes_[0]->tree;
+  for (const std::string& n : cs.robot_roots) c.robot_roots.push_back(t0.frame_index(n));
+  for (const std::string& n : cs.grippers) c.grippers.push_back(t0.frame_index(n));
+  for (const std::string& n : cs.objects) c.objects.push_back(t0.frame_index(n));
+  for (std::size_t i = 0; i < switches_.size(); ++i) {
+    const SwitchInfo& sw = switches_[i];
+    const auto o = std::find(c.objects.begin(), c.objects.end(), sw.frame);
+    if (o == c.objects.end()) continue;
+    const int object = static_cast<int>(o - c.objects.begin());
+    c.object_events.push_back({object, sw.slice});
+    for (std::size_t r = 0; r < c.grippers.size(); ++r) {
+      const bool held_before = modes_[i]->tree.is_ancestor(c.grippers[r], sw.frame);
+      const bool held_after = modes_[i + 1]->tree.is_ancestor(c.grippers[r], sw.frame);
+      if (held_before || held_after) c.gripper_events.push_back({static_cast<int>(r), object, sw.slice});
+    }
   }
+  c.window = std::max(1, timing_.steps_per_phase / 5);
+  c.t_first = cs.from < 0.0 ? num_slices() - 1 : timing_.slice(cs.from);
+  c.t_last = timing_.slice(cs.to);
+  c.has_row.resize(static_cast<std::size_t>(num_slices()));
+  for (int t = c.t_first; t <= c.t_last; ++t) {
+    c.has_row[static_cast<std::size_t>(t)].assign(c.modes[static_cast<std::size_t>(mode_of_slice(t))].pairs.size(), 0);
+  }
+}
+
+bool PathProblem::collision_allowed(int t, int pair) const {
+  const CollisionState& c = *collisions_;
+  const int m = mode_of_slice(t);
+  const CollisionCandidates::Pair& p = c.modes[static_cast<std::size_t>(m)].pairs[static_cast<std::size_t>(pair)];
+  const KinematicTree& tree = modes_[static_cast<std::size_t>(m)]->tree;
+  if (p.kind == PairKind::kGripperObject) {
+    if (tree.is_ancestor(c.grippers[static_cast<std::size_t>(p.robot)], c.objects[static_cast<std::size_t>(p.object)])) {
+      return false;  // held by this gripper
+    }
+    for (const auto& [r, o, s] : c.gripper_events) {
+      if (r == p.robot && o == p.object && std::abs(t - s) <= c.window) return false;
+    }
+  } else if (p.kind == PairKind::kObjectStatic) {
+    bool held = false;
+    for (int root : c.robot_roots) held = held || tree.is_ancestor(root, c.objects[static_cast<std::size_t>(p.object)]);
+    if (!held) return false;  // at rest on a surface
+    for (const auto& [o, s] : c.object_events) {
+      if (o == p.object && std::abs(t - s) <= c.window) return false;
+    }
+  }
+  return true;
+}
+
+void PathProblem::add_collision_instance(int t, const std::vector<int>& pairs) {
+  if (pairs.empty()) return;
+  const int m = mode_of_slice(t);
+  const CollisionCandidates& cand = collisions_->modes[static_cast<std::size_t>(m)];
+  std::vector<std::pair<int, int>> rows;
+  for (int p : pairs) {
+    rows.emplace_back(cand.pairs[static_cast<std::size_t>(p)].a, cand.pairs[static_cast<std::size_t>(p)].b);
+    collisions_->has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] = 1;
+  }
+  num_collision_rows_ += static_cast<int>(rows.size());
+  auto f = std::make_shared<CollisionFeature>("collision", cand.shapes, std::move(rows), spec_.collisions.margin,
+                                              std::numeric_limits<double>::infinity());
+  add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t, spec_.collisions.curvature);
+}
+
+int PathProblem::add_collision_rows(const std::vector<double>& x, double select) {
+  if (!collisions_) return 0;
+  const CollisionState& c = *collisions_;
+  KinematicTree tree;
+  Eigen::VectorXd q;
+  int added = 0;
+  std::vector<int> pairs;
+  for (int t = c.t_first; t <= c.t_last; ++t) {
+    slice_kinematics(x, t, tree, q);
+    const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode_of_slice(t))];
+    pairs.clear();
+    for (std::size_t p = 0; p < cand.pairs.size(); ++p) {
+      if (c.has_row[static_cast<std::size_t>(t)][p] || !collision_allowed(t, static_cast<int>(p))) continue;
+      const CollisionShape& a = cand.shapes[static_cast<std::size_t>(cand.pairs[p].a)];
+      const CollisionShape& b = cand.shapes[static_cast<std::size_t>(cand.pairs[p].b)];
+      const double d = aabb_distance(a.shape.shape().aabb(tree.pose(a.frame) * a.pose),
+                                     b.shape.shape().aabb(tree.pose(b.frame) * b.pose));
+      if (d < select) pairs.push_back(static_cast<int>(p));
+    }
+    added += static_cast<int>(pairs.size());
+    add_collision_instance(t, pairs);
+  }
+  return added;
+}
+
+std::vector<PathProblem::CollisionViolation> PathProblem::collision_violations(const std::vector<double>& x,
+                                                                               double tolerance) const {
+  std::vector<CollisionViolation> out;
+  if (!collisions_) return out;
+  const CollisionState& c = *collisions_;
+  const double limit = spec_.collisions.margin - tolerance;
+  KinematicTree tree;
+  Eigen::VectorXd q;
+  for (int t = c.t_first; t <= c.t_last; ++t) {
+    slice_kinematics(x, t, tree, q);
+    const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode_of_slice(t))];
+    for (std::size_t p = 0; p < cand.pairs.size(); ++p) {
+      if (!collision_allowed(t, static_cast<int>(p))) continue;
+      const CollisionShape& a = cand.shapes[static_cast<std::size_t>(cand.pairs[p].a)];
+      const CollisionShape& b = cand.shapes[static_cast<std::size_t>(cand.pairs[p].b)];
+      const Eigen::Isometry3d pa = tree.pose(a.frame) * a.pose, pb = tree.pose(b.frame) * b.pose;
+      if (aabb_distance(a.shape.shape().aabb(pa), b.shape.shape().aabb(pb)) >= limit) continue;
+      const double d = geometry::signed_distance(a.shape, pa, b.shape, pb).distance;
+      if (d < limit) {
+        out.push_back({t, a.name + "," + b.name, d, c.has_row[static_cast<std::size_t>(t)][p] != 0});
+      }
+    }
+  }
+  return out;
+}
+
+int PathProblem::add_collision_rows(const std::vector<CollisionViolation>& list) {
+  if (!collisions_) return 0;
+  const CollisionState& c = *collisions_;
+  std::map<int, std::vector<int>> by_slice;
+  for (const CollisionViolation& v : list) {
+    if (v.slice < c.t_first || v.slice > c.t_last) continue;
+    const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode_of_slice(v.slice))];
+    for (std::size_t p = 0; p < cand.pairs.size(); ++p) {
+      if (c.has_row[static_cast<std::size_t>(v.slice)][p]) continue;
+      const std::string name = cand.shapes[static_cast<std::size_t>(cand.pairs[p].a)].name + "," +
+                               cand.shapes[static_cast<std::size_t>(cand.pairs[p].b)].name;
+      if (name == v.pair) {
+        auto& list_t = by_slice[v.slice];
+        if (std::find(list_t.begin(), list_t.end(), static_cast<int>(p)) == list_t.end()) list_t.push_back(static_cast<int>(p));
+      }
+    }
+  }
+  int added = 0;
+  for (const auto& [t, pairs] : by_slice) {
+    added += static_cast<int>(pairs.size());
+    add_collision_instance(t, pairs);
+  }
+  return added;
 }
 
 std::vector<double> PathProblem::initial_guess() const { return interpolated_guess({}, {}); }

@@ -65,11 +65,15 @@ struct Switch {
 struct CollisionSpec {
   bool enabled = false;
   double margin = 0.01;   // m
-  double cutoff = 0.08;   // m; broadphase distance beyond which a pair is skipped
+  double cutoff = 0.15;   // m; selection distance: an allowed pair whose world AABBs are closer
+                          // at the selection configuration gets a row (see add_collision_rows)
   std::vector<std::string> robot_roots;  // one frame per robot (its base link)
   std::vector<std::string> grippers;     // one frame per robot (the hand); its subtree is the gripper
   std::vector<std::string> objects;      // movable objects (frames with shapes)
   double from = 0.0, to = -1.0;          // phase interval
+  // Finite-difference second derivatives of the collision rows too (see
+  // PathSpec::constraint_curvature); costs one row evaluation per variable of a slice.
+  bool curvature = true;
 };
 
 struct PathSpec {
@@ -141,6 +145,25 @@ class PathProblem {
   // forward kinematics run.
   void slice_kinematics(const std::vector<double>& x, int t, geometry::KinematicTree& tree,
                         Eigen::VectorXd& q) const;
+  // Collision rows: for every slice of the collision interval, each allowed pair (see
+  // motion/collisions.h) that is not yet a row and whose world AABBs are closer than `select` at
+  // configuration x becomes one inequality row margin - d <= 0 with the exact signed distance d
+  // (no cut-off: the row set is fixed during a solve, which keeps the rows smooth). The
+  // constructor calls it once at initial_guess() with CollisionSpec::cutoff when collisions are
+  // enabled. Returns the number of rows added. Set-up cost (FK and AABBs of every slice).
+  int add_collision_rows(const std::vector<double>& x, double select);
+  struct CollisionViolation {
+    int slice = 0;
+    std::string pair;       // "frame/shape,frame/shape"
+    double distance = 0.0;  // signed, m
+    bool has_row = false;   // the pair is a row of the program
+  };
+  // Every allowed pair closer than margin - tolerance at x (exact distances; for the re-check
+  // after a solve and for reports).
+  std::vector<CollisionViolation> collision_violations(const std::vector<double>& x, double tolerance) const;
+  // Adds rows for the listed pairs (by slice and name) that have none. Returns the number added.
+  int add_collision_rows(const std::vector<CollisionViolation>& pairs);
+  int num_collision_rows() const { return num_collision_rows_; }
   // Total FK sweeps over all cached slice states (for tests and benchmarks).
   long forward_count() const;
   int num_slice_states() const;
@@ -165,7 +188,10 @@ class PathProblem {
   void add_instance(const std::string& name, const FeaturePtr& feature, const std::vector<std::pair<int, int>>& keys,
                     solvers::RowType type, double scale, const Eigen::VectorXd& target, int label_slice,
                     bool curvature = true);
-  void add_collisions();
+  struct CollisionState;
+  void build_collisions();
+  bool collision_allowed(int slice, int pair) const;
+  void add_collision_instance(int slice, const std::vector<int>& pairs);
   SliceState& state(int slice, int mode);
   // Variable (or -1) feeding coordinate c of the tree of `mode` at `slice`.
   int variable_of(int slice, int mode, int c) const;
@@ -180,6 +206,8 @@ class PathProblem {
   std::map<std::pair<int, int>, std::unique_ptr<SliceState>> states_;
   int first_slice_variable_ = 0;
   int max_coordinates_ = 0;
+  std::unique_ptr<CollisionState> collisions_;
+  int num_collision_rows_ = 0;
 };
 
 }  // namespace dvr::motion

@@ -1,7 +1,9 @@
 // Path-optimization benchmark: solve time (median of --repeat runs), iterations, variables and
-// Jacobian non-zeros of the pick-place (2 actions) and handover (3 actions) scenes at several
-// steps per phase, per backend side by side; pose and sequence bound times.
+// Jacobian non-zeros of the pick-place (2 actions) and handover (4 actions) scenes at several
+// steps per phase, per backend side by side; pose and sequence bound times; growth with the
+// number of phases (the handover's first 1..4 actions at 10 steps per phase).
 //   motion_bench [--repeat N] [--steps 5,10,20] [--solvers ipopt,nlopt/slsqp,ceres/auglag]
+//                [--max-path-variables N]  (nlopt/slsqp: dense, skipped above this size)
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
@@ -33,6 +35,7 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
   motion::BoundOptions o;
   o.solver = solver;
   o.steps_per_phase = steps;
+  if (solver == "ceres/auglag") o.solver_options.max_iterations = 5000;  // inner trust-region iterations
   std::vector<double> times;
   motion::BoundResult r;
   for (int i = 0; i < repeat; ++i) {
@@ -45,8 +48,9 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
     }
     times.push_back(r.seconds);
   }
-  std::printf("%-11s %-8s %5d %-13s %9.1f %6d %6d %8d  %s\n", scene, level, steps, solver.c_str(), median(times) * 1e3,
-              r.solver.iterations, r.num_variables, r.jacobian_nonzeros, r.feasible ? "feasible" : "INFEASIBLE");
+  std::printf("%-11s %-8s %2d %5d %-13s %9.1f %6d %6d %8d  %s\n", scene, level, n, steps, solver.c_str(),
+              median(times) * 1e3, r.solver.iterations, r.num_variables, r.jacobian_nonzeros,
+              r.feasible ? "feasible" : "INFEASIBLE");
   std::fflush(stdout);
 }
 
@@ -54,8 +58,10 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
 
 int main(int argc, char** argv) {
   int repeat = 3;
+  int max_dense_path = 300;
   std::vector<int> steps = {5, 10, 20};
   std::vector<std::string> solvers = {"ipopt", "nlopt/slsqp", "ceres/auglag"};
+  bool growth = true;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--repeat") repeat = std::stoi(v);
@@ -63,12 +69,14 @@ int main(int argc, char** argv) {
       steps.clear();
       for (const std::string& s : split(v)) steps.push_back(std::stoi(s));
     } else if (k == "--solvers") solvers = split(v);
+    else if (k == "--max-path-variables") max_dense_path = std::stoi(v);
+    else if (k == "--growth") growth = v != "0";
   }
   const std::string root = DVR_SOURCE_ROOT;
   const motion::Scene pick = motion::load_scene(root + "/motion/scenes/pick_place.yaml");
   const motion::Scene hand = motion::load_scene(root + "/motion/scenes/handover.yaml");
-  std::printf("%-11s %-8s %5s %-13s %9s %6s %6s %8s\n", "scene", "level", "steps", "solver", "ms(med)", "iters", "vars",
-              "nnz");
+  std::printf("%-11s %-8s %2s %5s %-13s %9s %6s %6s %8s\n", "scene", "level", "n", "steps", "solver", "ms(med)", "iters",
+              "vars", "nnz");
   for (const std::string& solver : solvers) {
     if (!solvers::solver_available(solver)) {
       std::printf("%s: not available in this build\n", solver.c_str());
@@ -76,10 +84,20 @@ int main(int argc, char** argv) {
     }
     row("pick_place", "pose", 1, solver, pick, 2, repeat);
     row("pick_place", "sequence", 1, solver, pick, 2, repeat);
-    row("handover", "pose", 1, solver, hand, 3, repeat);
-    row("handover", "sequence", 1, solver, hand, 3, repeat);
-    for (int s : steps) row("pick_place", "path", s, solver, pick, 2, repeat);
-    for (int s : steps) row("handover", "path", s, solver, hand, 3, repeat);
+    row("handover", "pose", 1, solver, hand, 4, repeat);
+    row("handover", "sequence", 1, solver, hand, 4, repeat);
+    const bool dense = solver.rfind("nlopt/", 0) == 0;
+    for (int s : steps) {
+      if (dense && 2 * s * 14 > max_dense_path) continue;
+      row("pick_place", "path", s, solver, pick, 2, repeat);
+    }
+    for (int s : steps) {
+      if (dense && 4 * s * 14 > max_dense_path) continue;
+      row("handover", "path", s, solver, hand, 4, repeat);
+    }
+  }
+  if (growth && solvers::solver_available("ipopt")) {
+    for (int n = 1; n <= 4; ++n) row("handover", "path", 10, "ipopt", hand, n, repeat);
   }
   return 0;
 }

@@ -1,4 +1,8 @@
-# Handover: the box is reachable only by the left arm, the goal only by the right arm.
+# Handover (4 actions): the box is reachable only by the left arm, the goal only by the right arm.
+# The left arm picks the box from the top, hands it to the right arm (side grasp on the lower
+# part), the right arm places it on the goal square, and the left arm withdraws (a reach above its
+# own side of the table). The withdrawal makes the handover a 4-action skeleton with a real
+# hand-to-hand transfer; it also checks that the left gripper clears the box after the release.
 name: handover
 world:
   name: handover
@@ -33,3 +37,4 @@ actions:
   - {skill: grasp, robot: left, object: box, mode: 3}
   - {skill: handover, robot: right, object: box, mode: 1}
   - {skill: place, object: box, region: goal}
+  - {skill: reach, robot: left, position: [-0.5, 0.0, 1.0]}

@@ -3,5 +3,5 @@ dvr_test(motion_test
     path_problem_test.cc
     bounds_test.cc
     features_test.cc
-    debug_tmp_test.cc
-  DEPS dvr_motion)
+    trajectory_test.cc
+  DEPS dvr_motion nlohmann_json::nlohmann_json)

@@ -89,41 +89,80 @@ TEST(BoundsTest, PickPlaceEndsWithTheBoxUprightOnTheGoal) {
   EXPECT_GT(box.linear().col(2).z(), 0.999);
 }
 
-// DISABLED: known failure. Ipopt reaches max violation 5.6e-4 (< the 1e-3 tolerance) but stops
-// at the 500-iteration limit (about 10 s) without converging, so the verdict is "infeasible".
-TEST(BoundsTest, DISABLED_HandoverMovesTheBoxFromTheLeftArmToTheRightArm) {
+// The 4-action handover: grasp(left), handover(right), place(goal), reach(left).
+TEST(BoundsTest, HandoverMovesTheBoxFromTheLeftArmToTheRightArm) {
   REQUIRE_SOLVER("ipopt");
   const Scene s = scene("handover");
-  const BoundResult r = solve_path(s.builder(), 3, options());
+  ASSERT_EQ(s.actions.size(), 4u);
+  const BoundOptions o = options();
+  EXPECT_TRUE(solve_pose_bound(s.builder(), 4, o).feasible);
+  const BoundResult seq = solve_sequence_bound(s.builder(), 4, o);
+  EXPECT_TRUE(seq.feasible) << seq.summary();
+  const BoundResult r = solve_path(s.builder(), 4, o, &seq);
   ASSERT_TRUE(r.feasible) << r.summary();
+  const PathProblem& p = *r.problem;
   geometry::KinematicTree tree;
   Eigen::VectorXd q;
-  r.problem->slice_kinematics(r.solver.x, r.problem->num_slices() - 1, tree, q);
-  const Eigen::Vector3d box = tree.pose(tree.frame_index("box")).translation();
+  // Before the handover the box rides with the left TCP, afterwards with the right one, and it
+  // ends upright on the goal.
+  const int handover = p.switch_slice(1), place = p.switch_slice(2);
+  auto box_in_tcp = [&](int t, const std::string& tcp) {
+    p.slice_kinematics(r.solver.x, t, tree, q);
+    return Eigen::Isometry3d(tree.pose(tree.frame_index(tcp)).inverse(Eigen::Isometry) * tree.pose(tree.frame_index("box")));
+  };
+  const Eigen::Isometry3d left_a = box_in_tcp(p.switch_slice(0), "left_tcp");
+  const Eigen::Isometry3d left_b = box_in_tcp(handover - 1, "left_tcp");
+  EXPECT_LT((left_a.matrix() - left_b.matrix()).norm(), 1e-6);
+  const Eigen::Isometry3d right_a = box_in_tcp(handover, "right_tcp");
+  const Eigen::Isometry3d right_b = box_in_tcp(place - 1, "right_tcp");
+  EXPECT_LT((right_a.matrix() - right_b.matrix()).norm(), 1e-6);
+  // At the handover slice both grippers hold the box: its pose (now on the right TCP) is where
+  // the left grasp puts it (continuity, not a jump).
+  EXPECT_LT((box_in_tcp(handover, "left_tcp").matrix() - left_b.matrix()).norm(), 2e-3);
+  p.slice_kinematics(r.solver.x, p.num_slices() - 1, tree, q);
+  const Eigen::Isometry3d box = tree.pose(tree.frame_index("box"));
   const Region& goal = s.regions.at("goal");
-  EXPECT_LE(std::abs(box.x() - goal.center.x()), goal.half.x() + 1e-3);
-  EXPECT_LE(std::abs(box.y() - goal.center.y()), goal.half.y() + 1e-3);
-  // Neither arm alone: the pick-and-place with one arm is infeasible already at the pose bound.
-  Scene one_arm = s;
-  one_arm.actions = {s.actions[0], s.actions[2]};
-  EXPECT_FALSE(solve_pose_bound(one_arm.builder(), 2, options()).feasible);
+  EXPECT_LE(std::abs(box.translation().x() - goal.center.x()), goal.half.x() + 1e-3);
+  EXPECT_LE(std::abs(box.translation().y() - goal.center.y()), goal.half.y() + 1e-3);
+  EXPECT_GT(box.linear().col(2).z(), 0.999);
 }
 
-// The same verdicts with every available backend (speed may differ).
-// DISABLED: known failure. nlopt/slsqp does not converge on the feasible pick-place (pose bound
-// of the first action, sequence and path); ceres/auglag was a stub when this was written.
-TEST(BoundsTest, DISABLED_BackendsAgreeOnFeasibility) {
-  for (const std::string id : {"nlopt/slsqp", "ceres/auglag"}) {
+// The scene needs both arms: the box is out of the right arm's reach and the goal out of the
+// left arm's, already at the pose bound (the relaxation), so no single-arm skeleton exists.
+TEST(BoundsTest, HandoverSceneNeedsBothArms) {
+  REQUIRE_SOLVER("ipopt");
+  const Scene s = scene("handover");
+  Scene right_picks = s;
+  right_picks.actions = {s.actions[0]};
+  right_picks.actions[0].robot = "right";
+  EXPECT_FALSE(solve_pose_bound(right_picks.builder(), 1, options()).feasible);
+  Scene left_places = s;
+  left_places.actions = {s.actions[0], s.actions[2]};
+  EXPECT_TRUE(solve_pose_bound(left_places.builder(), 1, options()).feasible);
+  EXPECT_FALSE(solve_pose_bound(left_places.builder(), 2, options()).feasible);
+  EXPECT_FALSE(solve_sequence_bound(left_places.builder(), 2, options()).feasible);
+}
+
+// The same verdicts with every backend (speed may differ). nlopt/slsqp runs the pose and sequence
+// bounds and the pick-place / infeasible paths; its dense quasi-Newton SQP does not converge on
+// the handover path within the iteration limit (22 s at 1000 iterations), so that case is left to
+// the sparse backends. ceres/auglag counts inner trust-region iterations, hence the larger limit.
+TEST(BoundsTest, BackendsAgreeOnFeasibility) {
+  for (const std::string id : {"ipopt", "nlopt/slsqp", "ceres/auglag"}) {
     if (!solvers::solver_available(id)) {
       std::cerr << id << ": not available in this build, skipped\n";
       continue;
     }
-    const BoundOptions o = options(id);
-    for (const std::string name : {"pick_place", "infeasible"}) {
+    BoundOptions o = options(id);
+    o.solver_options.max_iterations = id == "ceres/auglag" ? 5000 : 1000;
+    for (const std::string name : {"pick_place", "handover", "infeasible"}) {
       const Scene s = scene(name);
-      const bool expected = name == "pick_place";
+      const int n = static_cast<int>(s.actions.size());
+      const bool expected = name != "infeasible";
       for (BoundLevel level : {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath}) {
-        const BoundResult r = solve_bound(level, s.builder(), 2, o);
+        if (id == "nlopt/slsqp" && name == "handover" && level == BoundLevel::kPath) continue;
+        if (id == "ipopt" && name == "handover" && level == BoundLevel::kPath) continue;  // HandoverMoves...
+        const BoundResult r = solve_bound(level, s.builder(), n, o);
         EXPECT_EQ(r.feasible, expected) << id << " " << name << " " << r.summary();
       }
     }
