@@ -6,6 +6,7 @@
 //                [--max-path-variables N]  (nlopt/slsqp: dense, skipped above this size)
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -30,23 +31,50 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+std::map<std::string, std::string> g_backend;  // --backend k=v,...: Ipopt options for experiments
+std::string g_only;                            // --only scene/level: run only these rows
+int g_verbosity = 0;
+int g_collision_curvature = -1;                // --collision-curvature 0|1: override the scene's
+double g_cutoff = -1.0;
+int g_max_iter = -1;                           // --max-iter N (with --show-violations 1: the x0 report)
+bool g_show = false;                        // --cutoff M: collision selection distance override
+
+motion::SpecBuilder builder(const motion::Scene& s) {
+  return [&s](int n) {
+    motion::PathSpec spec = s.spec(n);
+    if (g_collision_curvature >= 0) spec.collisions.curvature = g_collision_curvature != 0;
+    if (g_cutoff > 0.0) spec.collisions.cutoff = g_cutoff;
+    return spec;
+  };
+}
+
 void row(const char* scene, const char* level, int steps, const std::string& solver, const motion::Scene& s, int n,
          int repeat) {
+  if (!g_only.empty() && g_only != std::string(scene) + "/" + level) return;
   motion::BoundOptions o;
   o.solver = solver;
+  o.solver_options.verbosity = g_verbosity;
+  if (solver == "ipopt") o.solver_options.backend = g_backend;
   o.steps_per_phase = steps;
   if (solver == "ceres/auglag") o.solver_options.max_iterations = 5000;  // inner trust-region iterations
   std::vector<double> times;
   motion::BoundResult r;
   for (int i = 0; i < repeat; ++i) {
     if (std::string(level) == "path") {
-      const motion::BoundResult seq = motion::solve_sequence_bound(s.builder(), n, o);
-      r = motion::solve_path(s.builder(), n, o, &seq);  // path time excludes its sequence init
+      const motion::BoundResult seq = motion::solve_sequence_bound(builder(s), n, o);
+      motion::BoundOptions op = o;
+      if (g_max_iter >= 0) op.solver_options.max_iterations = g_max_iter;
+      r = motion::solve_path(builder(s), n, op, &seq);  // path time excludes its sequence init
     } else {
       r = motion::solve_bound(std::string(level) == "pose" ? motion::BoundLevel::kPose : motion::BoundLevel::kSequence,
-                              s.builder(), n, o);
+                              builder(s), n, o);
     }
     times.push_back(r.seconds);
+  }
+  if (g_show) {
+    std::vector<solvers::Violation> v = r.violations;
+    std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.value > b.value; });
+    for (std::size_t i = 0; i < v.size() && i < 40; ++i) std::printf("  %-60s %9.4f\n", v[i].label.c_str(), v[i].value);
   }
   std::printf("%-11s %-8s %2d %5d %-13s %9.1f %6d %6d %8d  %s\n", scene, level, n, steps, solver.c_str(),
               median(times) * 1e3, r.solver.iterations, r.num_variables, r.jacobian_nonzeros,
@@ -71,6 +99,18 @@ int main(int argc, char** argv) {
     } else if (k == "--solvers") solvers = split(v);
     else if (k == "--max-path-variables") max_dense_path = std::stoi(v);
     else if (k == "--growth") growth = v != "0";
+    else if (k == "--only") g_only = v;
+    else if (k == "--collision-curvature") g_collision_curvature = std::stoi(v);
+    else if (k == "--cutoff") g_cutoff = std::stod(v);
+    else if (k == "--max-iter") g_max_iter = std::stoi(v);
+    else if (k == "--show-violations") g_show = v != "0";
+    else if (k == "--verbosity") g_verbosity = std::stoi(v);
+    else if (k == "--backend") {
+      for (const std::string& kv : split(v)) {
+        const auto eq = kv.find('=');
+        if (eq != std::string::npos) g_backend[kv.substr(0, eq)] = kv.substr(eq + 1);
+      }
+    }
   }
   const std::string root = DVR_SOURCE_ROOT;
   const motion::Scene pick = motion::load_scene(root + "/motion/scenes/pick_place.yaml");
