@@ -60,11 +60,6 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
   return out;
 }
 
-// Solves, re-checks every allowed collision pair at the solution, adds rows for the pairs that
-// came within the margin without one and warm-starts again (at most kMaxCollisionRounds).
-BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0,
-                                        BoundLevel level, int n, const BoundOptions& options);
-
 namespace {
 
 constexpr int kMaxCollisionRounds = 3;
@@ -116,10 +111,10 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
 BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOptions& options) {
   check_actions(n);
   core::Stopwatch watch;
-  PathSpec spec = level_spec(build, n, options.collisions && options.sequence_collisions);
+  PathSpec spec = level_spec(build, n, false);  // a relaxation, as the pose bound
   Timing timing{n, 1, options.phase_duration, 1};
   auto problem = std::make_shared<PathProblem>(spec, timing);
-  BoundResult r = solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, options);
+  BoundResult r = solve_problem(problem, problem->initial_guess(), BoundLevel::kSequence, n, options);
   r.seconds = watch.seconds();
   return r;
 }
@@ -141,15 +136,7 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   // near the initial path. Pairs that the solution brings close without a row are added and
   // the solve is warm-started from its solution, until no allowed pair violates the margin.
   problem->add_collision_rows(x0, spec.collisions.cutoff);
-  BoundResult r = solve_with_collision_rounds(problem, x0, BoundLevel::kPath, n, options);
-  r.seconds = watch.seconds();
-  return r;
-}
-
-BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0,
-                                        BoundLevel level, int n, const BoundOptions& options) {
-  const PathSpec& spec = problem->spec();
-  BoundResult r = solve_problem(problem, x0, level, n, options);
+  BoundResult r = solve_problem(problem, x0, BoundLevel::kPath, n, options);
   int iterations = r.solver.iterations;
   for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
     std::vector<PathProblem::CollisionViolation> missing;
@@ -160,7 +147,7 @@ BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, co
     problem->add_collision_rows(missing);
     problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
     const std::vector<double> warm = r.solver.x;
-    r = solve_problem(problem, warm, level, n, options);
+    r = solve_problem(problem, warm, BoundLevel::kPath, n, options);
     iterations += r.solver.iterations;
     ++r.collision_rounds;
   }
@@ -173,6 +160,7 @@ BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, co
     }
   }
   r.solver.iterations = iterations;
+  r.seconds = watch.seconds();
   return r;
 }
 

@@ -35,11 +35,8 @@ struct BoundOptions {
   int steps_per_phase = 10;            // path level
   double phase_duration = 1.0;         // s
   int order = 2;                       // path level control costs
-  bool collisions = true;              // collision rows at the path level (the pose bound never)
-  // Collision rows at the sequence bound's key slices too (every key is a path slice, so it
-  // stays a relaxation of the path): keys that already clear the table and the other arm give
-  // the path a much better initialization.
-  bool sequence_collisions = true;
+  bool collisions = true;              // path level collision rows (pose and sequence never:
+                                       // they are relaxations of the path)
 };
 
 struct BoundResult {

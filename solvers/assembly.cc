@@ -247,6 +247,18 @@ double ProgramAssembly::cost_at(const double* x) {
   return objective();
 }
 
+void apply_evaluator_exception(const std::exception_ptr& error, const std::string& solver_id, Result& result) {
+  if (!error) return;
+  try {
+    std::rethrow_exception(error);
+  } catch (const core::InternalError&) {
+    throw;
+  } catch (...) {
+    result.status = Status::kSolverError;
+    result.message = solver_id + ": evaluation failed: " + core::current_exception_message();
+  }
+}
+
 void finalize_result(ProgramAssembly& assembly, const std::vector<double>& x, const Options& options,
                      Result& result) {
   result.x = x;

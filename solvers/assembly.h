@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <exception>
 #include <vector>
 
 #include "solvers/program.h"
@@ -91,6 +92,12 @@ class ProgramAssembly {
   bool cache_has_jacobian_ = false;
   int evaluations_ = 0;
 };
+
+// The backends' shared policy for an exception an evaluator threw during a solve (captured
+// with std::current_exception in the backend's callback): a core::InternalError (a broken
+// precondition, i.e. a programming error) is rethrown to the caller; any other exception ends
+// the solve with Status::kSolverError and its message, like a numerical failure.
+void apply_evaluator_exception(const std::exception_ptr& error, const std::string& solver_id, Result& result);
 
 // Fills the common fields of a Result from the final point: x, cost, max_violation,
 // violations (with options.feasibility_tolerance), wall time, and downgrades a backend's

@@ -62,7 +62,6 @@ struct SharedState {
   double mu = 10.0;
   bool failed = false;  // evaluation at the current point threw
   std::exception_ptr error;
-  std::string error_message;
 };
 
 // Ceres calls this before every evaluation, with the candidate point already in user memory.
@@ -84,7 +83,6 @@ class AssemblyCallback : public ceres::EvaluationCallback {
       s.failed = true;
       if (!s.error) {
         s.error = std::current_exception();
-        s.error_message = core::current_exception_message();
       }
     }
   }
@@ -396,14 +394,7 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
         core::logger().info("{}: outer {} pass {} mu {:.3g}: {}", kId, outer, pass, state.mu, summary.BriefReport());
       }
       if (state.error) {
-        try {
-          std::rethrow_exception(state.error);
-        } catch (const core::InternalError&) {
-          throw;
-        } catch (...) {
-          result.status = Status::kSolverError;
-          result.message = std::string(kId) + ": evaluation failed: " + state.error_message;
-        }
+        apply_evaluator_exception(state.error, kId, result);
         stop = true;
       } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
         const bool out_of_time = deadline.expired() || summary.message.find("time") != std::string::npos;

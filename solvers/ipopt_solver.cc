@@ -15,7 +15,8 @@
 // the wall-clock check), verbosity -> print_level (0: no console output at all). Backend options
 // are the typed whitelist in known_options() below; an unknown key, a malformed value or a value
 // Ipopt rejects is a core::InputError. Status mapping: see the switch at the end of solve().
-// Evaluator exceptions are rethrown after Ipopt returns; Ipopt's own failures never throw.
+// Evaluator exceptions are captured and handled after Ipopt returns (apply_evaluator_exception:
+// InternalError propagates, others give kSolverError); Ipopt's own failures never throw.
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -187,7 +188,7 @@ const char* return_status_name(Ipopt::ApplicationReturnStatus status) {
 }
 
 // Ipopt's view of a ProgramAssembly. Evaluation errors thrown by evaluators are captured (Ipopt
-// would swallow them) and rethrown by solve() once Ipopt has returned.
+// would swallow them) and handled by solve() once Ipopt has returned.
 class ProgramTnlp : public Ipopt::TNLP {
  public:
   ProgramTnlp(ProgramAssembly& assembly, const std::vector<double>& x0, bool exact_hessian,
@@ -452,16 +453,21 @@ class IpoptSolver : public Solver {
     try {
       status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
     } catch (const std::exception& e) {
-      if (tnlp->evaluator_error()) std::rethrow_exception(tnlp->evaluator_error());
       status = Ipopt::Unrecoverable_Exception;
       result.message = std::string("exception from Ipopt: ") + e.what() + "; ";
     } catch (...) {
-      if (tnlp->evaluator_error()) std::rethrow_exception(tnlp->evaluator_error());
       status = Ipopt::Unrecoverable_Exception;
       result.message = "unknown exception from Ipopt; ";
     }
-    // An evaluator that throws is a programming error, not a numerical failure: pass it on.
-    if (tnlp->evaluator_error()) std::rethrow_exception(tnlp->evaluator_error());
+    // An evaluator that threw: InternalError propagates, anything else is a solver error (the
+    // same policy in every backend, see apply_evaluator_exception).
+    if (tnlp->evaluator_error()) {
+      apply_evaluator_exception(tnlp->evaluator_error(), kId, result);
+      result.x = x0;
+      result.evaluations = assembly.evaluation_count();
+      result.wall_seconds = watch.seconds();
+      return result;
+    }
 
     if (status == Ipopt::Invalid_Option && !options.backend.empty()) {
       // Accepted by the option registry but unusable in this build, e.g. linear_solver ma27

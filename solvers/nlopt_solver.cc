@@ -90,7 +90,6 @@ struct Context {
   std::vector<std::pair<int, long>> eq_entries, ineq_entries;
   int verbosity = 0;
   std::exception_ptr error;
-  std::string error_message;
   // Stall test: SLSQP (and AUGLAG at times) can cycle for ever on an infeasible program. When no
   // objective evaluation has reduced the smallest violation seen so far by 1% (nor reached the
   // feasibility tolerance) for `stall_limit` consecutive evaluations, the run stops as infeasible.
@@ -124,7 +123,6 @@ void observe_point(Context& c) {
 void capture(Context& c) {
   if (!c.error) {
     c.error = std::current_exception();
-    c.error_message = core::current_exception_message();
   }
   nlopt_force_stop(c.opt);
 }
@@ -381,15 +379,8 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
     failure_may_be_infeasible = true;
   }
   if (ctx.error) {
-    try {
-      std::rethrow_exception(ctx.error);
-    } catch (const core::InternalError&) {
-      throw;
-    } catch (...) {
-      result.status = Status::kSolverError;
-      result.message = id() + ": evaluation failed: " + ctx.error_message;
-      failure_may_be_infeasible = false;
-    }
+    apply_evaluator_exception(ctx.error, id(), result);
+    failure_may_be_infeasible = false;
   }
   // nlopt_optimize leaves x at the best point it found (the last one for some failures).
   try {

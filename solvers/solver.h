@@ -73,7 +73,9 @@ class Solver {
   virtual Capabilities capabilities() const = 0;
   // x0 must have program.num_variables() entries. Throws core::InputError for an unknown or
   // malformed backend option; returns Status::kUnsupported (with a reason) for programs the
-  // backend cannot handle. Never throws for numerical failure (kSolverError instead).
+  // backend cannot handle. Never throws for numerical failure (kSolverError instead). An
+  // exception thrown by an evaluator ends the solve: core::InternalError propagates, any other
+  // exception becomes kSolverError with its message (apply_evaluator_exception in assembly.h).
   virtual Result solve(const Program& program, const std::vector<double>& x0, const Options& options) = 0;
 };
 

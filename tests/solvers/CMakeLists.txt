@@ -30,3 +30,7 @@ dvr_test(dvr_solvers_problem_file_conformance_tests
 dvr_test(dvr_solvers_ceres_tests
   SOURCES ceres_solver_test.cc
   DEPS dvr_solvers)
+
+dvr_test(dvr_solvers_backend_policy_tests
+  SOURCES backend_policy_test.cc
+  DEPS dvr_solvers)
