@@ -6,6 +6,8 @@
 #include <cmath>
 #include <set>
 
+#include <Eigen/Eigenvalues>
+
 #include "core/error.h"
 #include "motion/collisions.h"
 
@@ -52,7 +54,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   FeatureEvaluator(std::string name, RowType type, FeaturePtr feature, std::vector<SliceState*> states,
                    std::vector<std::vector<Source>> sources, std::vector<int> variables,
                    std::vector<solvers::SparsityEntry> sparsity, std::vector<Contribution> contributions, double scale,
-                   Eigen::VectorXd target, int label_slice, bool curvature)
+                   Eigen::VectorXd target, int label_slice, bool curvature, bool convexify)
       : solvers::Evaluator(std::move(name), type, feature->dim(), std::move(variables)),
         feature_(std::move(feature)),
         states_(std::move(states)),
@@ -61,7 +63,8 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
         contributions_(std::move(contributions)),
         scale_(scale),
         target_(std::move(target)),
-        label_slice_(label_slice) {
+        label_slice_(label_slice),
+        convexify_(convexify) {
     y_.setZero(feature_->dim());
     for (SliceState* s : states_) jac_.emplace_back(Eigen::MatrixXd::Zero(feature_->dim(), s->num_coordinates()));
     for (Eigen::MatrixXd& m : jac_) jac_ptrs_.push_back(&m);
@@ -81,6 +84,10 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
       grad0_.resize(static_cast<std::size_t>(num_local_variables()));
       grad_.resize(static_cast<std::size_t>(num_local_variables()));
       columns_.resize(hess_vars_.size() * hess_vars_.size());
+      const long nh = static_cast<long>(hess_vars_.size());
+      block_.setZero(nh, nh);
+      clipped_.setZero(nh);
+      eigen_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(nh);
     }
   }
 
@@ -120,9 +127,22 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
         columns_[j * nh + i] = (grad_[u] - grad0_[u]) / h;
       }
     }
+    for (std::size_t i = 0; i < nh; ++i) {
+      for (std::size_t j = 0; j <= i; ++j) {
+        const double v = 0.5 * (columns_[j * nh + i] + columns_[i * nh + j]);
+        block_(static_cast<long>(i), static_cast<long>(j)) = v;
+        block_(static_cast<long>(j), static_cast<long>(i)) = v;
+      }
+    }
+    if (convexify_) {
+      // Keep only the positive curvature of this block (eigenvalues clipped at zero).
+      eigen_.compute(block_);
+      clipped_ = eigen_.eigenvalues().cwiseMax(0.0);
+      block_.noalias() = eigen_.eigenvectors() * clipped_.asDiagonal() * eigen_.eigenvectors().transpose();
+    }
     std::size_t k = 0;
     for (std::size_t i = 0; i < nh; ++i) {
-      for (std::size_t j = 0; j <= i; ++j) values[k++] = 0.5 * (columns_[j * nh + i] + columns_[i * nh + j]);
+      for (std::size_t j = 0; j <= i; ++j) values[k++] = block_(static_cast<long>(i), static_cast<long>(j));
     }
     evaluate(x, rows_fd_.data(), nullptr);  // leave the shared slice states at x
   }
@@ -174,6 +194,10 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   std::vector<int> hess_vars_;
   std::vector<solvers::SparsityEntry> hess_sparsity_;
   mutable std::vector<double> x_fd_, rows_fd_, jac_fd_, grad0_, grad_, columns_;
+  bool convexify_ = false;
+  mutable Eigen::MatrixXd block_;
+  mutable Eigen::VectorXd clipped_;
+  mutable Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;
 };
 
 PathProblem::PathProblem(const PathSpec& spec, const Timing& timing, const FixedPrefix& fixed)
@@ -466,7 +490,8 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
                                                    std::move(sparsity), std::move(contributions), scale, target,
                                                    label_slice,
                                                    curvature && spec_.constraint_curvature &&
-                                                       (type == RowType::kEquality || type == RowType::kInequality)));
+                                                       (type == RowType::kEquality || type == RowType::kInequality),
+                                                   spec_.convexify_curvature));
 }
 
 struct PathProblem::CollisionState {

@@ -1,6 +1,6 @@
 // Geometry benchmarks: distance queries per second by shape pair, a collision world of two arms
 // (24 capsules) and 5 objects with and without the broadphase cut-off, and top-down renders.
-// Run: build-X/bench/geometry/dvr_geometry_bench  (figures in docs/benchmarks/geometry.md)
+// Run: build/bench/geometry/dvr_geometry_bench  (figures in docs/benchmarks.md)
 #include <benchmark/benchmark.h>
 
 #include <cmath>
