@@ -14,7 +14,8 @@ namespace dvr::core {
 AtomicFile::AtomicFile(std::string path, std::ios::openmode mode)
     : path_(std::move(path)), tmp_path_(path_ + ".tmp." + std::to_string(::getpid())) {
   out_.open(tmp_path_, mode | std::ios::out);
-  if (!out_) throw Error(path_ + ": cannot create output file (" + std::strerror(errno) + ")");
+  // The output path is the user's choice (a missing folder, no permission): an input error.
+  if (!out_) throw InputError({path_, 0, 0, ""}, std::string("cannot create output file (") + std::strerror(errno) + ")");
 }
 
 AtomicFile::~AtomicFile() {

@@ -9,7 +9,8 @@ namespace dvr::core {
 
 class AtomicFile {
  public:
-  // Opens the temporary file; throws core::Error when it cannot be created.
+  // Opens the temporary file; throws core::InputError naming the path when it cannot be created
+  // (missing folder, no permission).
   explicit AtomicFile(std::string path, std::ios::openmode mode = std::ios::out | std::ios::trunc);
   ~AtomicFile();  // removes the temporary if commit() was not called
   AtomicFile(const AtomicFile&) = delete;

@@ -65,6 +65,8 @@ TEST(RenderCli, BadSceneIsAOneLineErrorAndWritesNothing) {
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(r.dir)) ++entries;
   EXPECT_EQ(entries, 2) << "only the captured stdout and stderr";
   expect_one_line_error(run_dvr("render " + quoted(dir + "/missing.yaml") + " -o out.png"), "missing.yaml");
+  expect_one_line_error(run_dvr("render " + quoted(demo_scene()) + " -o no_such_folder/out.png"),
+                        "no_such_folder/out.png: cannot create output file");
   {
     std::ofstream out(bad);
     out << "shapes:\n  - name: a\n    shape: {type: teapot}\n";

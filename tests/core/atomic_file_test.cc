@@ -36,8 +36,13 @@ TEST(AtomicFile, AbandonedWriteLeavesOldContentAndNoTemporary) {
   EXPECT_EQ(entries, 1);
 }
 
-TEST(AtomicFile, UnwritableTargetThrows) {
-  EXPECT_THROW(AtomicFile("/nonexistent/dir/x.txt"), Error);
+TEST(AtomicFile, UnwritableTargetIsAnInputErrorNamingThePath) {
+  try {
+    AtomicFile file("/nonexistent/dir/x.txt");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/dir/x.txt: cannot create output file", 0), 0u) << e.what();
+  }
 }
 
 TEST(ReadFile, MissingFileIsInputError) { EXPECT_THROW(read_file("/nonexistent/x"), InputError); }
