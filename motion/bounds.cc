@@ -31,6 +31,12 @@ std::string BoundResult::summary() const {
   return out.str();
 }
 
+namespace {
+// The tuned options pay at the path level only (pose and sequence bounds: 15-30 % fewer
+// iterations when they succeed, but up to 4x more before failing on an infeasible scene).
+bool uses_tuned_ipopt(const BoundOptions& options) { return options.solver == "ipopt" && options.tuned_ipopt; }
+}  // namespace
+
 BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0, BoundLevel level,
                           int num_actions, const BoundOptions& options) {
   core::Stopwatch watch;
@@ -45,7 +51,14 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
   solvers::Options so = options.solver_options;
   so.feasibility_tolerance = options.feasibility_tolerance;
   auto solver = solvers::make_solver(options.solver);
+  if (level == BoundLevel::kPath && uses_tuned_ipopt(options)) {
+    // Unscaled rows and the adaptive barrier update (see BoundOptions::tuned_ipopt).
+    so.backend.emplace("nlp_scaling_method", "none");
+    so.backend.emplace("mu_strategy", "adaptive");
+    so.backend.emplace("recalc_y", "yes");
+  }
   out.solver = solver->solve(problem->program(), x0, so);
+  out.ipopt_tuned = level == BoundLevel::kPath && uses_tuned_ipopt(options);
   out.feasible = out.solver.status == solvers::Status::kSuccess &&
                  out.solver.max_violation <= options.feasibility_tolerance;
   out.cost = out.solver.cost;
@@ -63,6 +76,62 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
 namespace {
 
 constexpr int kMaxCollisionRounds = 3;
+
+// Runs `attempt` with the tuned Ipopt options and, when that is not feasible, again with the
+// backend's defaults from scratch (iterations and time of both attempts are counted), so that a
+// verdict is never worse than with the defaults alone.
+template <typename Attempt>
+BoundResult with_fallback(const BoundOptions& options, Attempt attempt) {
+  BoundResult r = attempt(options);
+  if (r.feasible || !uses_tuned_ipopt(options)) return r;
+  BoundOptions plain = options;
+  plain.tuned_ipopt = false;
+  const int first_iterations = r.solver.iterations;
+  const double first_seconds = r.seconds;
+  r = attempt(plain);
+  r.solver.iterations += first_iterations;
+  r.seconds += first_seconds;
+  r.ipopt_fallback = true;
+  return r;
+}
+
+// The path level for one problem: initialization from the sequence bound, collision rows
+// selected at the start and at the initial path, re-checked at the solution (re-solves).
+BoundResult solve_path_problem(std::shared_ptr<PathProblem> problem, const BoundResult& sequence, int n,
+                               const BoundOptions& options) {
+  const PathSpec& spec = problem->spec();
+  const std::vector<double> x0 = problem->interpolated_guess(sequence.keys, sequence.switch_values);
+  // The collision rows are fixed per solve: pairs near the start configuration (constructor) or
+  // near the initial path. Pairs that the solution brings close without a row are added and
+  // the solve is warm-started from its solution, until no allowed pair violates the margin.
+  problem->add_collision_rows(x0, spec.collisions.cutoff);
+  BoundResult r = solve_problem(problem, x0, BoundLevel::kPath, n, options);
+  int iterations = r.solver.iterations;
+  for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
+    std::vector<PathProblem::CollisionViolation> missing;
+    for (const auto& v : problem->collision_violations(r.solver.x, options.feasibility_tolerance)) {
+      if (!v.has_row) missing.push_back(v);
+    }
+    if (missing.empty()) break;
+    problem->add_collision_rows(missing);
+    problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
+    const std::vector<double> warm = r.solver.x;
+    const int rounds = r.collision_rounds;
+    r = solve_problem(problem, warm, BoundLevel::kPath, n, options);
+    iterations += r.solver.iterations;
+    r.collision_rounds = rounds + 1;
+  }
+  if (spec.collisions.enabled) {
+    for (const auto& v : problem->collision_violations(r.solver.x, options.feasibility_tolerance)) {
+      if (v.has_row) continue;  // already among the solver's violations
+      r.feasible = false;
+      r.violations.push_back({"collision(" + v.pair + ")@" + std::to_string(v.slice), solvers::RowType::kInequality,
+                              spec.collisions.margin - v.distance});
+    }
+  }
+  r.solver.iterations = iterations;
+  return r;
+}
 
 void check_actions(int n) { DVR_DEMAND(n >= 1, "a bound needs at least one action, got " << n); }
 
@@ -130,36 +199,10 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   PathSpec spec = build(n);
   spec.collisions.enabled = spec.collisions.enabled && options.collisions;
   Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};
-  auto problem = std::make_shared<PathProblem>(spec, timing);
-  const std::vector<double> x0 = problem->interpolated_guess(sequence->keys, sequence->switch_values);
-  // The collision rows are fixed per solve: pairs near the start configuration (constructor) or
-  // near the initial path. Pairs that the solution brings close without a row are added and
-  // the solve is warm-started from its solution, until no allowed pair violates the margin.
-  problem->add_collision_rows(x0, spec.collisions.cutoff);
-  BoundResult r = solve_problem(problem, x0, BoundLevel::kPath, n, options);
-  int iterations = r.solver.iterations;
-  for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
-    std::vector<PathProblem::CollisionViolation> missing;
-    for (const auto& v : problem->collision_violations(r.solver.x, options.feasibility_tolerance)) {
-      if (!v.has_row) missing.push_back(v);
-    }
-    if (missing.empty()) break;
-    problem->add_collision_rows(missing);
-    problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
-    const std::vector<double> warm = r.solver.x;
-    r = solve_problem(problem, warm, BoundLevel::kPath, n, options);
-    iterations += r.solver.iterations;
-    ++r.collision_rounds;
-  }
-  if (spec.collisions.enabled) {
-    for (const auto& v : problem->collision_violations(r.solver.x, options.feasibility_tolerance)) {
-      if (v.has_row) continue;  // already among the solver's violations
-      r.feasible = false;
-      r.violations.push_back({"collision(" + v.pair + ")@" + std::to_string(v.slice), solvers::RowType::kInequality,
-                              spec.collisions.margin - v.distance});
-    }
-  }
-  r.solver.iterations = iterations;
+  BoundResult r = with_fallback(options, [&](const BoundOptions& o) {
+    // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
+    return solve_path_problem(std::make_shared<PathProblem>(spec, timing), *sequence, n, o);
+  });
   r.seconds = watch.seconds();
   return r;
 }

@@ -37,6 +37,12 @@ struct BoundOptions {
   int order = 2;                       // path level control costs
   bool collisions = true;              // path level collision rows (pose and sequence never:
                                        // they are relaxations of the path)
+  // Ipopt, path level only: solve first with nlp_scaling_method none, mu_strategy adaptive and
+  // recalc_y yes (unless solver_options.backend sets them; 4-7x fewer iterations on the handover
+  // path), and when that attempt is not feasible, repeat the path from scratch with Ipopt's
+  // defaults, so that no verdict is worse than with the defaults alone. Iterations and time of
+  // both attempts are reported.
+  bool tuned_ipopt = true;
 };
 
 struct BoundResult {
@@ -50,6 +56,8 @@ struct BoundResult {
   double seconds = 0.0;          // set-up plus solve
   int num_variables = 0;
   int jacobian_nonzeros = 0;     // constraint + residual Jacobian entries
+  bool ipopt_tuned = false;      // solved with the tuned Ipopt options (BoundOptions::tuned_ipopt)
+  bool ipopt_fallback = false;   // the tuned Ipopt attempt was not feasible, the defaults decided
   int collision_rounds = 0;      // path level: re-solves after adding collision pairs that the
                                  // solution brought within the margin without a row
   std::vector<Eigen::VectorXd> keys;               // active joints at the end of each phase

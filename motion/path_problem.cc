@@ -6,8 +6,6 @@
 #include <cmath>
 #include <set>
 
-#include <Eigen/Eigenvalues>
-
 #include "core/error.h"
 #include "motion/collisions.h"
 
@@ -54,7 +52,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   FeatureEvaluator(std::string name, RowType type, FeaturePtr feature, std::vector<SliceState*> states,
                    std::vector<std::vector<Source>> sources, std::vector<int> variables,
                    std::vector<solvers::SparsityEntry> sparsity, std::vector<Contribution> contributions, double scale,
-                   Eigen::VectorXd target, int label_slice, bool curvature, bool convexify)
+                   Eigen::VectorXd target, int label_slice, bool curvature)
       : solvers::Evaluator(std::move(name), type, feature->dim(), std::move(variables)),
         feature_(std::move(feature)),
         states_(std::move(states)),
@@ -63,8 +61,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
         contributions_(std::move(contributions)),
         scale_(scale),
         target_(std::move(target)),
-        label_slice_(label_slice),
-        convexify_(convexify) {
+        label_slice_(label_slice) {
     y_.setZero(feature_->dim());
     for (SliceState* s : states_) jac_.emplace_back(Eigen::MatrixXd::Zero(feature_->dim(), s->num_coordinates()));
     for (Eigen::MatrixXd& m : jac_) jac_ptrs_.push_back(&m);
@@ -82,12 +79,10 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
       rows_fd_.resize(static_cast<std::size_t>(feature_->dim()));
       jac_fd_.resize(sparsity_.size());
       grad0_.resize(static_cast<std::size_t>(num_local_variables()));
+      x_cache_.resize(static_cast<std::size_t>(num_local_variables()));
+      jac_cache_.resize(sparsity_.size());
       grad_.resize(static_cast<std::size_t>(num_local_variables()));
       columns_.resize(hess_vars_.size() * hess_vars_.size());
-      const long nh = static_cast<long>(hess_vars_.size());
-      block_.setZero(nh, nh);
-      clipped_.setZero(nh);
-      eigen_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(nh);
     }
   }
 
@@ -114,7 +109,17 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
         grad[static_cast<std::size_t>(sparsity_[k].second)] += weights[sparsity_[k].first] * jac_fd_[k];
       }
     };
-    weighted_gradient(x, grad0_);
+    // Solvers ask for the Hessian at the point whose Jacobian they have just evaluated: reuse it.
+    const std::size_t nx = static_cast<std::size_t>(num_local_variables());
+    if (!cache_valid_ || !std::equal(x, x + nx, x_cache_.begin())) {
+      evaluate(x, rows_fd_.data(), jac_cache_.data());
+      std::copy(x, x + nx, x_cache_.begin());
+      cache_valid_ = true;
+    }
+    std::fill(grad0_.begin(), grad0_.end(), 0.0);
+    for (std::size_t k = 0; k < sparsity_.size(); ++k) {
+      grad0_[static_cast<std::size_t>(sparsity_[k].second)] += weights[sparsity_[k].first] * jac_cache_[k];
+    }
     std::copy(x, x + num_local_variables(), x_fd_.begin());
     for (std::size_t j = 0; j < nh; ++j) {
       const std::size_t v = static_cast<std::size_t>(hess_vars_[j]);
@@ -127,24 +132,16 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
         columns_[j * nh + i] = (grad_[u] - grad0_[u]) / h;
       }
     }
-    for (std::size_t i = 0; i < nh; ++i) {
-      for (std::size_t j = 0; j <= i; ++j) {
-        const double v = 0.5 * (columns_[j * nh + i] + columns_[i * nh + j]);
-        block_(static_cast<long>(i), static_cast<long>(j)) = v;
-        block_(static_cast<long>(j), static_cast<long>(i)) = v;
-      }
-    }
-    if (convexify_) {
-      // Keep only the positive curvature of this block (eigenvalues clipped at zero).
-      eigen_.compute(block_);
-      clipped_ = eigen_.eigenvalues().cwiseMax(0.0);
-      block_.noalias() = eigen_.eigenvectors() * clipped_.asDiagonal() * eigen_.eigenvectors().transpose();
-    }
     std::size_t k = 0;
     for (std::size_t i = 0; i < nh; ++i) {
-      for (std::size_t j = 0; j <= i; ++j) values[k++] = block_(static_cast<long>(i), static_cast<long>(j));
+      for (std::size_t j = 0; j <= i; ++j) values[k++] = 0.5 * (columns_[j * nh + i] + columns_[i * nh + j]);
     }
-    evaluate(x, rows_fd_.data(), nullptr);  // leave the shared slice states at x
+    // Leave the shared slice states at x; their forward kinematics runs when next read.
+    for (std::size_t i = 0; i < states_.size(); ++i) {
+      SliceState& s = *states_[i];
+      for (const Source& src : sources_[i]) s.q[src.coordinate] = x[src.local];
+      s.forward_valid = false;
+    }
   }
 
   std::vector<solvers::SparsityEntry> jacobian_sparsity() const override { return sparsity_; }
@@ -171,6 +168,12 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
     for (const Contribution& c : contributions_) {
       jacobian[c.entry] += scale_ * jac_[static_cast<std::size_t>(c.state)](c.row, c.coordinate);
     }
+    if (!hess_sparsity_.empty() && jacobian != jac_cache_.data() && jacobian != jac_fd_.data()) {
+      const std::size_t nx = static_cast<std::size_t>(num_local_variables());
+      std::copy(x, x + nx, x_cache_.begin());
+      std::copy(jacobian, jacobian + sparsity_.size(), jac_cache_.begin());
+      cache_valid_ = true;
+    }
   }
 
   std::string row_label(int row) const override {
@@ -194,10 +197,9 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   std::vector<int> hess_vars_;
   std::vector<solvers::SparsityEntry> hess_sparsity_;
   mutable std::vector<double> x_fd_, rows_fd_, jac_fd_, grad0_, grad_, columns_;
-  bool convexify_ = false;
-  mutable Eigen::MatrixXd block_;
-  mutable Eigen::VectorXd clipped_;
-  mutable Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;
+  // The last point evaluated with a Jacobian and that Jacobian (the Hessian's base point).
+  mutable std::vector<double> x_cache_, jac_cache_;
+  mutable bool cache_valid_ = false;
 };
 
 PathProblem::PathProblem(const PathSpec& spec, const Timing& timing, const FixedPrefix& fixed)
@@ -490,8 +492,7 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
                                                    std::move(sparsity), std::move(contributions), scale, target,
                                                    label_slice,
                                                    curvature && spec_.constraint_curvature &&
-                                                       (type == RowType::kEquality || type == RowType::kInequality),
-                                                   spec_.convexify_curvature));
+                                                       (type == RowType::kEquality || type == RowType::kInequality)));
 }
 
 struct PathProblem::CollisionState {

@@ -88,8 +88,6 @@ struct PathSpec {
   // inequality rows, collision rows excepted, for Newton-type backends (Ipopt's default Hessian
   // is Gauss-Newton on the cost plus what evaluators supply). Off: Gauss-Newton only.
   bool constraint_curvature = true;
-  // Clip each evaluator's curvature block to its positive part (eigenvalues < 0 set to 0).
-  bool convexify_curvature = true;
   CollisionSpec collisions;
 
   // Convenience: adds an objective and returns it for further edits.

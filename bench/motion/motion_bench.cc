@@ -4,6 +4,9 @@
 // number of phases (the handover's first 1..4 actions at 10 steps per phase).
 //   motion_bench [--repeat N] [--steps 5,10,20] [--solvers ipopt,nlopt/slsqp,ceres/auglag]
 //                [--max-path-variables N]  (nlopt/slsqp: dense, skipped above this size)
+//   Experiment flags: --tuned 0 (Ipopt defaults at the path level), --backend k=v,... (Ipopt
+//   options), --only scene/level, --collision-curvature 0|1, --cutoff M, --max-iter N (path),
+//   --show-violations 1, --verbosity N, --growth 0.
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -37,7 +40,8 @@ int g_verbosity = 0;
 int g_collision_curvature = -1;                // --collision-curvature 0|1: override the scene's
 double g_cutoff = -1.0;
 int g_max_iter = -1;                           // --max-iter N (with --show-violations 1: the x0 report)
-bool g_show = false;                        // --cutoff M: collision selection distance override
+bool g_show = false;
+bool g_tuned = true;                           // --tuned 0: Ipopt with its defaults only                        // --cutoff M: collision selection distance override
 
 motion::SpecBuilder builder(const motion::Scene& s) {
   return [&s](int n) {
@@ -54,6 +58,7 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
   motion::BoundOptions o;
   o.solver = solver;
   o.solver_options.verbosity = g_verbosity;
+  o.tuned_ipopt = g_tuned;
   if (solver == "ipopt") o.solver_options.backend = g_backend;
   o.steps_per_phase = steps;
   if (solver == "ceres/auglag") o.solver_options.max_iterations = 5000;  // inner trust-region iterations
@@ -72,13 +77,14 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
     times.push_back(r.seconds);
   }
   if (g_show) {
+    std::printf("%s\n", r.summary().c_str());
     std::vector<solvers::Violation> v = r.violations;
     std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.value > b.value; });
     for (std::size_t i = 0; i < v.size() && i < 40; ++i) std::printf("  %-60s %9.4f\n", v[i].label.c_str(), v[i].value);
   }
-  std::printf("%-11s %-8s %2d %5d %-13s %9.1f %6d %6d %8d  %s\n", scene, level, n, steps, solver.c_str(),
+  std::printf("%-11s %-8s %2d %5d %-13s %9.1f %6d %6d %8d  %s%s\n", scene, level, n, steps, solver.c_str(),
               median(times) * 1e3, r.solver.iterations, r.num_variables, r.jacobian_nonzeros,
-              r.feasible ? "feasible" : "INFEASIBLE");
+              r.feasible ? "feasible" : "INFEASIBLE", r.ipopt_fallback ? " (fallback)" : "");
   std::fflush(stdout);
 }
 
@@ -103,6 +109,7 @@ int main(int argc, char** argv) {
     else if (k == "--collision-curvature") g_collision_curvature = std::stoi(v);
     else if (k == "--cutoff") g_cutoff = std::stod(v);
     else if (k == "--max-iter") g_max_iter = std::stoi(v);
+    else if (k == "--tuned") g_tuned = v != "0";
     else if (k == "--show-violations") g_show = v != "0";
     else if (k == "--verbosity") g_verbosity = std::stoi(v);
     else if (k == "--backend") {
@@ -115,6 +122,7 @@ int main(int argc, char** argv) {
   const std::string root = DVR_SOURCE_ROOT;
   const motion::Scene pick = motion::load_scene(root + "/motion/scenes/pick_place.yaml");
   const motion::Scene hand = motion::load_scene(root + "/motion/scenes/handover.yaml");
+  const motion::Scene infeasible = motion::load_scene(root + "/motion/scenes/infeasible.yaml");
   std::printf("%-11s %-8s %2s %5s %-13s %9s %6s %6s %8s\n", "scene", "level", "n", "steps", "solver", "ms(med)", "iters",
               "vars", "nnz");
   for (const std::string& solver : solvers) {
@@ -126,6 +134,9 @@ int main(int argc, char** argv) {
     row("pick_place", "sequence", 1, solver, pick, 2, repeat);
     row("handover", "pose", 1, solver, hand, 4, repeat);
     row("handover", "sequence", 1, solver, hand, 4, repeat);
+    row("infeasible", "pose", 1, solver, infeasible, 2, repeat);
+    row("infeasible", "sequence", 1, solver, infeasible, 2, repeat);
+    row("infeasible", "path", 10, solver, infeasible, 2, repeat);
     const bool dense = solver.rfind("nlopt/", 0) == 0;
     for (int s : steps) {
       if (dense && 2 * s * 14 > max_dense_path) continue;

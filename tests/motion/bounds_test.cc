@@ -47,6 +47,11 @@ TEST(BoundsTest, BoxOutOfReachIsInfeasibleAtEveryLevel) {
     const BoundResult r = solve_bound(level, s.builder(), 2, o);
     EXPECT_FALSE(r.feasible) << r.summary();
     EXPECT_FALSE(r.violations.empty()) << r.summary();
+    // An infeasible path verdict of Ipopt always comes from its default options: the tuned
+    // attempt fails and the fallback confirms (BoundOptions::tuned_ipopt).
+    if (level == BoundLevel::kPath) {
+      EXPECT_TRUE(r.ipopt_tuned == false && r.ipopt_fallback) << r.summary();
+    }
     // Violations are reported by feature and slice.
     if (!r.violations.empty()) {
       EXPECT_NE(r.violations.front().label.find("@"), std::string::npos);

@@ -172,5 +172,48 @@ TEST(PathProblemTest, ConstraintHessiansMatchFiniteDifferences) {
   }
 }
 
+// The constraint Hessians reuse the Jacobian of the last evaluation when it was at the same
+// point, and leave the shared slice states at that point: the same values with and without the
+// reuse, and every evaluator's rows afterwards as before.
+TEST(PathProblemTest, ConstraintHessianReuseIsExact) {
+  const Scene scene = load_scene(dvr::testing::source_dir() + "/motion/scenes/handover.yaml");
+  PathSpec spec = scene.spec(static_cast<int>(scene.actions.size()));
+  PathProblem p(spec, Timing{static_cast<int>(scene.actions.size()), 2, 1.0, 2});
+  const std::vector<double> x = random_point(p, 7), y = random_point(p, 8);
+  auto local = [](const solvers::Evaluator& e, const std::vector<double>& v) {
+    std::vector<double> out;
+    for (int i : e.variables()) out.push_back(v[static_cast<std::size_t>(i)]);
+    return out;
+  };
+  auto all_rows = [&] {
+    std::vector<double> out;
+    for (const auto& e : p.program().evaluators()) {
+      std::vector<double> r(static_cast<std::size_t>(e->num_rows()));
+      e->evaluate(local(*e, x).data(), r.data(), nullptr);
+      out.insert(out.end(), r.begin(), r.end());
+    }
+    return out;
+  };
+  const std::vector<double> before = all_rows();
+  int checked = 0;
+  for (const auto& e : p.program().evaluators()) {
+    if (!e->has_hessian()) continue;
+    const std::vector<double> xl = local(*e, x), yl = local(*e, y);
+    std::vector<double> w(static_cast<std::size_t>(e->num_rows()));
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = 1.0 + 0.25 * static_cast<double>(i);
+    std::vector<double> rows(w.size()), jac(e->jacobian_sparsity().size());
+    const std::size_t nh = e->hessian_sparsity().size();
+    std::vector<double> miss(nh), hit(nh);
+    e->evaluate(yl.data(), rows.data(), jac.data());
+    e->hessian(xl.data(), w.data(), miss.data());
+    e->evaluate(xl.data(), rows.data(), jac.data());
+    e->hessian(xl.data(), w.data(), hit.data());
+    EXPECT_EQ(miss, hit) << e->name();
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+  EXPECT_EQ(all_rows(), before);
+}
+
 }  // namespace
 }  // namespace dvr::motion
