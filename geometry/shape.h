@@ -236,7 +236,7 @@ Eigen::Isometry3d pose_from_config(const core::ConfigNode& node);
 
 // The registry of shape types, keyed by the `type` name used in scene files. A factory reads its
 // parameters from the node (the `type` key included) and reports bad values with node.fail().
-// The built-in types are already added; add new ones here (docs/extending/adding_a_shape.md).
+// The built-in types are already added; add new ones here (docs/extending.md, "Adding a shape").
 using ShapeRegistry = core::Registry<Shape, const core::ConfigNode&>;
 ShapeRegistry& shape_registry();
 

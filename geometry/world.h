@@ -1,6 +1,6 @@
 // World files (YAML): a kinematic tree composed of static frames (a table), robots (URDF + name
 // prefix + base pose + home configuration) and objects (shapes with poses, attached to a parent
-// by a fixed, planar or free joint). Format (docs/extending/adding_a_robot.md):
+// by a fixed, planar or free joint). Format (docs/extending.md, "Adding a robot"):
 //   name: dual_panda_table
 //   frames:                                  # static frames, in order (parents first)
 //     - name: table

@@ -1,5 +1,5 @@
 // Search strategies over the LGP tree, registered by name and chosen by configuration:
-// bfs, multibound, guided, classifier, cost (see docs/extending/adding_a_search_strategy.md).
+// bfs, multibound, guided, classifier, cost (see docs/extending.md, "Adding a search strategy").
 // Every strategy honours a time budget (seconds, wall clock), a maximum sequence length and a
 // number of wanted solutions, counts NLPs per bound level, predictor queries and expansions, and
 // records a trace that trace_json() / write_trace_json() turn into JSON.

@@ -1,6 +1,6 @@
 // A small s-expression reader for PDDL: lists, symbols (lower-cased, PDDL is case-insensitive)
 // and ';' comments. Comments whose text starts with '@' are kept as annotations (dvr's own
-// per-operator declarations, see docs/extending/writing_a_pddl_domain.md).
+// per-operator declarations, see docs/extending.md, "Writing a PDDL domain for dvr").
 // Throws core::InputError with file:line:column on unbalanced parentheses or stray characters.
 #pragma once
 

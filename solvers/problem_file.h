@@ -1,5 +1,5 @@
 // Test NLPs written in a JSON file (format of data/nlp/reference_problems.json, documented in
-// docs/extending/adding_a_solver_test_problem.md), loaded into solvers::Program objects whose
+// docs/extending.md, "Adding a solver test problem"), loaded into solvers::Program objects whose
 // evaluators are parsed expressions with exact AD derivatives. Objective -> one kCost row, or,
 // when it is recognizably a weighted sum of even powers (Expression::parse_sum_of_squares), one
 // kSumOfSquares row per residual (so Gauss-Newton backends such as Ceres accept it); each
