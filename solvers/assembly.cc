@@ -267,9 +267,17 @@ void finalize_result(ProgramAssembly& assembly, const std::vector<double>& x, co
     result.message += " (backend returned a point of the wrong size)";
     return;
   }
-  result.cost = assembly.cost_at(x.data());
-  result.max_violation = assembly.max_violation(x.data());
-  result.violations = assembly.violations(x.data(), options.feasibility_tolerance);
+  try {
+    result.cost = assembly.cost_at(x.data());
+    result.max_violation = assembly.max_violation(x.data());
+    result.violations = assembly.violations(x.data(), options.feasibility_tolerance);
+  } catch (const core::InternalError&) {
+    throw;
+  } catch (...) {
+    result.status = Status::kSolverError;
+    result.message += "; evaluation at the final point failed: " + core::current_exception_message();
+    return;
+  }
   bool finite = std::isfinite(result.cost);
   for (double v : x) finite = finite && std::isfinite(v);
   if (!finite && result.status == Status::kSuccess) {

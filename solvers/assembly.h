@@ -100,8 +100,9 @@ class ProgramAssembly {
 void apply_evaluator_exception(const std::exception_ptr& error, const std::string& solver_id, Result& result);
 
 // Fills the common fields of a Result from the final point: x, cost, max_violation,
-// violations (with options.feasibility_tolerance), wall time, and downgrades a backend's
-// "success" to kInfeasible when the re-check finds a violation.
+// violations (with options.feasibility_tolerance), and downgrades a backend's "success" to
+// kInfeasible when the re-check finds a violation. An evaluator exception at the final point
+// follows apply_evaluator_exception's policy (InternalError propagates, else kSolverError).
 void finalize_result(ProgramAssembly& assembly, const std::vector<double>& x, const Options& options,
                      Result& result);
 

@@ -456,15 +456,7 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
     v_prev = v;
   }
   result.evaluations = assembly.evaluation_count();
-  try {
-    finalize_result(assembly, x, options, result);
-  } catch (const core::InternalError&) {
-    throw;
-  } catch (const std::exception& e) {
-    result.status = Status::kSolverError;
-    result.message += std::string("; evaluation at the final point failed: ") + e.what();
-    result.x = x;
-  }
+  finalize_result(assembly, x, options, result);
   return finish(result);
 }
 

@@ -382,17 +382,9 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
     apply_evaluator_exception(ctx.error, id(), result);
     failure_may_be_infeasible = false;
   }
-  // nlopt_optimize leaves x at the best point it found (the last one for some failures).
-  try {
-    finalize_result(assembly, x, options, result);
-  } catch (const core::InternalError&) {
-    throw;
-  } catch (const std::exception& e) {
-    result.status = Status::kSolverError;
-    result.message += std::string("; evaluation at the final point failed: ") + e.what();
-    result.x = x;
-    failure_may_be_infeasible = false;
-  }
+  // nlopt_optimize leaves x at the best point it found (the last one for some failures). If the
+  // final evaluation throws, max_violation stays 0 and the status stays kSolverError.
+  finalize_result(assembly, x, options, result);
   if (failure_may_be_infeasible && result.max_violation > options.feasibility_tolerance) {
     result.status = Status::kInfeasible;
   }

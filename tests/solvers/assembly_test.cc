@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace dvr::solvers {
 namespace {
@@ -160,6 +161,37 @@ TEST(FinalizeResult, DowngradesSuccessWhenTheRecheckFindsViolations) {
   ok.status = Status::kSuccess;
   finalize_result(a, {0.0, 0.0, 0.0}, o, ok);
   EXPECT_EQ(ok.status, Status::kSuccess);
+}
+
+class ThrowingRow : public Evaluator {
+ public:
+  explicit ThrowingRow(bool internal) : Evaluator("throwing", RowType::kEquality, 1, {0}), internal_(internal) {}
+  void evaluate(const double*, double*, double*) const override {
+    if (internal_) DVR_DEMAND(false, "broken invariant");
+    throw std::runtime_error("sensor offline");
+  }
+
+ private:
+  bool internal_;
+};
+
+TEST(FinalizeResult, EvaluatorFailureAtTheFinalPointIsASolverErrorUnlessInternal) {
+  Program p("throwing");
+  p.add_variable("x");
+  p.emplace<ThrowingRow>(false);
+  ProgramAssembly a(p);
+  Result r;
+  r.status = Status::kSuccess;
+  finalize_result(a, {0.0}, Options{}, r);
+  EXPECT_EQ(r.status, Status::kSolverError);
+  EXPECT_NE(r.message.find("sensor offline"), std::string::npos) << r.message;
+
+  Program q("broken");
+  q.add_variable("x");
+  q.emplace<ThrowingRow>(true);
+  ProgramAssembly b(q);
+  Result s;
+  EXPECT_THROW(finalize_result(b, {0.0}, Options{}, s), core::InternalError);
 }
 
 TEST(SolverRegistry, UnknownIdIsAnInputErrorListingKnownIds) {
