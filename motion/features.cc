@@ -207,24 +207,35 @@ class AxisAlignmentFeature final : public Feature {
   Eigen::MatrixXd ja_, jb_;
 };
 
-class PoseEqualityFeature final : public Feature {
+// A feature comparing frame a (read in slice state sa) with frame b (state sb), states 0 or 1:
+// the bookkeeping shared by the pose-equality and rotation-trace features.
+class FramePairFeature : public Feature {
  public:
-  PoseEqualityFeature(std::string name, int a, int b, int sa, int sb)
+  FramePairFeature(std::string name, int a, int b, int sa, int sb)
       : name_(std::move(name)), a_(a), b_(b), sa_(sa), sb_(sb) {
-    DVR_DEMAND(sa >= 0 && sb >= 0 && sa <= 1 && sb <= 1, "pose_equality states " << sa << ", " << sb);
+    DVR_DEMAND(sa >= 0 && sb >= 0 && sa <= 1 && sb <= 1, name_ << ": states " << sa << ", " << sb);
   }
   std::string name() const override { return name_; }
-  int dim() const override { return 6; }
   int num_states() const override { return std::max(sa_, sb_) + 1; }
-  std::string row_name(int row) const override {
-    static const char* kRow[] = {"x", "y", "z", "rx", "ry", "rz"};
-    return name_ + "[" + kRow[row] + "]";
-  }
   std::vector<int> frames(int s, int) const override {
     std::vector<int> out;
     if (s == sa_) out.push_back(a_);
     if (s == sb_) out.push_back(b_);
     return out;
+  }
+
+ protected:
+  std::string name_;
+  int a_, b_, sa_, sb_;
+};
+
+class PoseEqualityFeature final : public FramePairFeature {
+ public:
+  using FramePairFeature::FramePairFeature;
+  int dim() const override { return 6; }
+  std::string row_name(int row) const override {
+    static const char* kRow[] = {"x", "y", "z", "rx", "ry", "rz"};
+    return name_ + "[" + kRow[row] + "]";
   }
   void reserve(int n) override {
     ensure_cols(jp_, 3, n);
@@ -262,28 +273,16 @@ class PoseEqualityFeature final : public Feature {
     out.topRows<3>() += sign * jp;
     out.bottomRows<3>().noalias() += m * jw;
   }
-  std::string name_;
-  int a_, b_, sa_, sb_;
   Eigen::MatrixXd jp_, jw_;
 };
 
 // trace(R_a^T R_b) = sum_i a_i . b_i = 1 + 2 cos(angle between the rotations). Its gradient is
-// 2 e^T (w_a - w_b) with e = 0.5 sum_i a_i x b_i the rotation error of PoseEqualityFeature.
-class RotationTraceFeature final : public Feature {
+// 2 e^T (w_a - w_b) with e = 0.5 sum_i a_i x b_i (a rotation error that also vanishes at a half
+// turn, which is why pose equality uses the quaternion form instead).
+class RotationTraceFeature final : public FramePairFeature {
  public:
-  RotationTraceFeature(std::string name, int a, int b, int sa, int sb)
-      : name_(std::move(name)), a_(a), b_(b), sa_(sa), sb_(sb) {
-    DVR_DEMAND(sa >= 0 && sb >= 0 && sa <= 1 && sb <= 1, "rotation_trace states " << sa << ", " << sb);
-  }
-  std::string name() const override { return name_; }
+  using FramePairFeature::FramePairFeature;
   int dim() const override { return 1; }
-  int num_states() const override { return std::max(sa_, sb_) + 1; }
-  std::vector<int> frames(int s, int) const override {
-    std::vector<int> out;
-    if (s == sa_) out.push_back(a_);
-    if (s == sb_) out.push_back(b_);
-    return out;
-  }
   void reserve(int n) override { ensure_cols(jw_, 3, n); }
   void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
     SliceState& A = *states[sa_];
@@ -305,8 +304,6 @@ class RotationTraceFeature final : public Feature {
   }
 
  private:
-  std::string name_;
-  int a_, b_, sa_, sb_;
   Eigen::MatrixXd jw_;
 };
 
