@@ -73,27 +73,33 @@ std::vector<TypedName> parse_typed_list(const std::vector<SExpr>& items, std::si
   return out;
 }
 
+// Checks "(define (<kind> NAME) sections...)" as the only top-level expression of a file and
+// returns it with NAME read into `name`.
+const SExpr& read_define(const SExprDocument& doc, const std::string& file, const std::string& kind,
+                         std::string* name) {
+  const std::string shape = "(define (" + kind + " NAME) ...)";
+  if (doc.top.size() != 1) {
+    core::InputLocation where{file, 0, 0, ""};
+    if (doc.top.size() > 1) where = doc.top[1].where;
+    fail(where, core::expected_got("exactly one " + shape, std::to_string(doc.top.size()) + " top-level expressions"));
+  }
+  const SExpr& def = doc.top[0];
+  expect_list(def, shape);
+  if (def.items.size() < 2 || !def.items[0].is_symbol("define")) fail(def.where, core::expected_got(shape, def.describe()));
+  const SExpr& head = def.items[1];
+  if (!head.is_list || head.items.size() != 2 || !head.items[0].is_symbol(kind.c_str())) {
+    fail(head.where, core::expected_got("(" + kind + " NAME)", head.describe()));
+  }
+  *name = expect_name(head.items[1], "a " + kind + " name");
+  return def;
+}
+
 class DomainReader {
  public:
   DomainReader(const std::string& file) { domain_.file = file; }
 
   Domain read(const SExprDocument& doc) {
-    if (doc.top.size() != 1) {
-      core::InputLocation where{domain_.file, 0, 0, ""};
-      if (doc.top.size() > 1) where = doc.top[1].where;
-      fail(where, core::expected_got("exactly one (define (domain ...) ...)",
-                                     std::to_string(doc.top.size()) + " top-level expressions"));
-    }
-    const SExpr& def = doc.top[0];
-    expect_list(def, "(define (domain NAME) ...)");
-    if (def.items.size() < 2 || !def.items[0].is_symbol("define")) {
-      fail(def.where, core::expected_got("(define (domain NAME) ...)", def.describe()));
-    }
-    const SExpr& head = def.items[1];
-    if (!head.is_list || head.items.size() != 2 || !head.items[0].is_symbol("domain")) {
-      fail(head.where, core::expected_got("(domain NAME)", head.describe()));
-    }
-    domain_.name = expect_name(head.items[1], "a domain name");
+    const SExpr& def = read_define(doc, domain_.file, "domain", &domain_.name);
     for (std::size_t i = 2; i < def.items.size(); ++i) read_section(expect_list(def.items[i], "a (:section ...)"));
     for (const auto& note : doc.annotations) read_annotation(note);
     return std::move(domain_);
@@ -398,23 +404,8 @@ class ProblemReader {
   ProblemReader(const std::string& file, const Domain& domain) : domain_(domain) { problem_.file = file; }
 
   Problem read(const SExprDocument& doc) {
-    if (doc.top.size() != 1) {
-      core::InputLocation where{problem_.file, 0, 0, ""};
-      if (doc.top.size() > 1) where = doc.top[1].where;
-      fail(where, core::expected_got("exactly one (define (problem ...) ...)",
-                                     std::to_string(doc.top.size()) + " top-level expressions"));
-    }
+    const SExpr& def = read_define(doc, problem_.file, "problem", &problem_.name);
     if (!doc.annotations.empty()) fail(doc.annotations[0].where, "annotations belong in the domain file");
-    const SExpr& def = doc.top[0];
-    expect_list(def, "(define (problem NAME) ...)");
-    if (def.items.size() < 2 || !def.items[0].is_symbol("define")) {
-      fail(def.where, core::expected_got("(define (problem NAME) ...)", def.describe()));
-    }
-    const SExpr& head = def.items[1];
-    if (!head.is_list || head.items.size() != 2 || !head.items[0].is_symbol("problem")) {
-      fail(head.where, core::expected_got("(problem NAME)", head.describe()));
-    }
-    problem_.name = expect_name(head.items[1], "a problem name");
     const SExpr* goal = nullptr;
     const SExpr* init = nullptr;
     for (std::size_t i = 2; i < def.items.size(); ++i) {
