@@ -1,5 +1,6 @@
 #include "motion/bounds.h"
 
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -51,6 +52,12 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
   solvers::Options so = options.solver_options;
   so.feasibility_tolerance = options.feasibility_tolerance;
   auto solver = solvers::make_solver(options.solver);
+  // NLopt's quasi-Newton backends start from an identity Hessian; at the path level the control
+  // costs' curvature (~1 / tau^4) needs the objective scaled (nlopt objective_scale auto: 5-10x
+  // fewer evaluations). Key-configuration bounds (tau = one phase) are better off unscaled.
+  if (level == BoundLevel::kPath && options.solver.rfind("nlopt/", 0) == 0) {
+    so.backend.emplace("objective_scale", "auto");
+  }
   if (level == BoundLevel::kPath && uses_tuned_ipopt(options)) {
     // Unscaled rows and the adaptive barrier update (see BoundOptions::tuned_ipopt).
     so.backend.emplace("nlp_scaling_method", "none");
@@ -95,17 +102,15 @@ BoundResult with_fallback(const BoundOptions& options, Attempt attempt) {
   return r;
 }
 
-// The path level for one problem: initialization from the sequence bound, collision rows
-// selected at the start and at the initial path, re-checked at the solution (re-solves).
-BoundResult solve_path_problem(std::shared_ptr<PathProblem> problem, const BoundResult& sequence, int n,
-                               const BoundOptions& options) {
+// Solves `problem` from x0 with its collision rows (selected at the start configuration by the
+// constructor and here at x0), re-checks every allowed pair at the solution, adds rows for pairs
+// that the solution brought within the margin without one and re-solves warm-started, at most
+// kMaxCollisionRounds times. Pairs still violated without a row make the result infeasible.
+BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0,
+                                        BoundLevel level, int n, const BoundOptions& options) {
   const PathSpec& spec = problem->spec();
-  const std::vector<double> x0 = problem->interpolated_guess(sequence.keys, sequence.switch_values);
-  // The collision rows are fixed per solve: pairs near the start configuration (constructor) or
-  // near the initial path. Pairs that the solution brings close without a row are added and
-  // the solve is warm-started from its solution, until no allowed pair violates the margin.
   problem->add_collision_rows(x0, spec.collisions.cutoff);
-  BoundResult r = solve_problem(problem, x0, BoundLevel::kPath, n, options);
+  BoundResult r = solve_problem(problem, x0, level, n, options);
   int iterations = r.solver.iterations;
   for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
     std::vector<PathProblem::CollisionViolation> missing;
@@ -117,7 +122,7 @@ BoundResult solve_path_problem(std::shared_ptr<PathProblem> problem, const Bound
     problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
     const std::vector<double> warm = r.solver.x;
     const int rounds = r.collision_rounds;
-    r = solve_problem(problem, warm, BoundLevel::kPath, n, options);
+    r = solve_problem(problem, warm, level, n, options);
     iterations += r.solver.iterations;
     r.collision_rounds = rounds + 1;
   }
@@ -135,10 +140,18 @@ BoundResult solve_path_problem(std::shared_ptr<PathProblem> problem, const Bound
 
 void check_actions(int n) { DVR_DEMAND(n >= 1, "a bound needs at least one action, got " << n); }
 
-PathSpec level_spec(const SpecBuilder& build, int n, bool collisions) {
+// The spec of a key-configuration bound (one slice per action): no end stop; collision rows at
+// the key slices from `first_key` on when BoundOptions::key_collisions, without curvature.
+PathSpec level_spec(const SpecBuilder& build, int n, const BoundOptions& options, int first_key) {
   PathSpec spec = build(n);
   spec.stop_at_end = false;
-  spec.collisions.enabled = spec.collisions.enabled && collisions;
+  spec.collisions.enabled = spec.collisions.enabled && options.collisions && options.key_collisions;
+  spec.collisions.from = first_key + 1.0;  // phase time of key slice first_key
+  spec.collisions.to = -1.0;
+  spec.collisions.curvature = false;
+  // Few slices: every allowed pair gets a row (a selection at the start configuration would miss
+  // the pairs that the keys, far from the start, bring close).
+  spec.collisions.cutoff = std::numeric_limits<double>::infinity();
   return spec;
 }
 
@@ -152,9 +165,12 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
     parent = &computed_parent;
   }
   core::Stopwatch watch;
-  // Key configurations only, without collision rows: a relaxation of the path, so its
-  // infeasibility proves the path's.
-  PathSpec spec = level_spec(build, n, false);
+  // The newest key configuration only, without collision rows: fast and optimistic. (Collision
+  // rows at the newest key would make the greedy chain of pose bounds reject sequences whose
+  // earlier keys, fixed at their own pose bounds, leave no collision-free completion: a grasp
+  // chosen too low for the later placement, for example. The sequence bound has them.)
+  PathSpec spec = level_spec(build, n, options, n - 1);
+  spec.collisions.enabled = false;
   Timing timing{n, 1, options.phase_duration, 1};
   FixedPrefix fixed;
   if (parent) {
@@ -168,7 +184,7 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
   if (parent && !parent->keys.empty()) {
     for (int j = 0; j < problem->num_active(); ++j) x0[static_cast<std::size_t>(problem->slice_variable(n - 1, j))] = parent->keys.back()[j];
   }
-  BoundResult r = solve_problem(problem, x0, BoundLevel::kPose, n, options);
+  BoundResult r = solve_with_collision_rounds(problem, x0, BoundLevel::kPose, n, options);
   if (parent && !parent->feasible) {
     r.feasible = false;
     r.violations.insert(r.violations.begin(), parent->violations.begin(), parent->violations.end());
@@ -180,10 +196,10 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
 BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOptions& options) {
   check_actions(n);
   core::Stopwatch watch;
-  PathSpec spec = level_spec(build, n, false);  // a relaxation, as the pose bound
+  PathSpec spec = level_spec(build, n, options, 0);  // a relaxation, as the pose bound
   Timing timing{n, 1, options.phase_duration, 1};
   auto problem = std::make_shared<PathProblem>(spec, timing);
-  BoundResult r = solve_problem(problem, problem->initial_guess(), BoundLevel::kSequence, n, options);
+  BoundResult r = solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, options);
   r.seconds = watch.seconds();
   return r;
 }
@@ -201,7 +217,9 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};
   BoundResult r = with_fallback(options, [&](const BoundOptions& o) {
     // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
-    return solve_path_problem(std::make_shared<PathProblem>(spec, timing), *sequence, n, o);
+    auto problem = std::make_shared<PathProblem>(spec, timing);
+    return solve_with_collision_rounds(problem, problem->interpolated_guess(sequence->keys, sequence->switch_values),
+                                       BoundLevel::kPath, n, o);
   });
   r.seconds = watch.seconds();
   return r;

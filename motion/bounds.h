@@ -35,8 +35,12 @@ struct BoundOptions {
   int steps_per_phase = 10;            // path level
   double phase_duration = 1.0;         // s
   int order = 2;                       // path level control costs
-  bool collisions = true;              // path level collision rows (pose and sequence never:
-                                       // they are relaxations of the path)
+  bool collisions = true;              // collision rows (scene permitting)
+  // Pose and sequence bounds: collision rows at their key slices too (the same pairs the path
+  // checks at the key's slice, contact windows of one slice around each switch; no curvature).
+  // Still a relaxation of the path, and it keeps the keys that initialize the path clear of the
+  // table and of the other arm.
+  bool key_collisions = false;
   // Ipopt, path level only: solve first with nlp_scaling_method none, mu_strategy adaptive and
   // recalc_y yes (unless solver_options.backend sets them; 4-7x fewer iterations on the handover
   // path), and when that attempt is not feasible, repeat the path from scratch with Ipopt's

@@ -8,7 +8,8 @@
 //   gripper (grasping happens in contact);
 //   an object vs static shapes: only while a robot holds it, outside a contact window around its
 //   pick-up and placement (at rest it touches the table).
-// The contact window is max(1, steps_per_phase / 5) slices on either side of the switch slice.
+// The contact window is max(1, steps_per_phase / 5) slices on either side of the switch slice
+// (0 for key-configuration problems with one slice per phase, see motion/bounds.h).
 // A path problem makes rows only for the allowed pairs that come within a selection distance at
 // a given configuration (motion/path_problem.h add_collision_rows), so the row set is fixed for a
 // solve (smooth for Newton-type solvers); solve_path re-checks every allowed pair at the solution.

@@ -531,7 +531,9 @@ void PathProblem::build_collisions() {
       if (held_before || held_after) c.gripper_events.push_back({static_cast<int>(r), object, sw.slice});
     }
   }
-  c.window = std::max(1, timing_.steps_per_phase / 5);
+  // Key-configuration problems (one slice per phase) exclude the event slice only: the next key
+  // is a whole phase later, outside every path window, so their rows stay a subset of the path's.
+  c.window = timing_.steps_per_phase == 1 ? 0 : std::max(1, timing_.steps_per_phase / 5);
   c.t_first = cs.from < 0.0 ? num_slices() - 1 : timing_.slice(cs.from);
   c.t_last = timing_.slice(cs.to);
   c.has_row.resize(static_cast<std::size_t>(num_slices()));

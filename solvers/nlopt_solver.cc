@@ -21,7 +21,10 @@
 // MAXEVAL -> kIterationLimit; MAXTIME -> kTimeLimit; FAILURE -> kInfeasible when the returned
 // point violates constraints (SLSQP's "incompatible constraints"), else kSolverError;
 // INVALID_ARGS, OUT_OF_MEMORY, an evaluator exception -> kSolverError. A stall test (see Context)
-// ends runs that cycle at an infeasible point as kInfeasible.
+// ends runs that cycle at an infeasible point as kInfeasible. A tolerance stop (FTOL / XTOL /
+// ROUNDOFF) at an infeasible point is restarted from there while restarts keep reducing the
+// violation (backend option `restarts`, default 3). Backend option `objective_scale` (a number
+// or "auto", see gauss_newton_scale) rescales the objective NLopt sees.
 #include <nlopt.h>
 
 #include <algorithm>
@@ -89,6 +92,7 @@ struct Context {
   // (triplet index, dense offset inside its group's m_group x n block), per group.
   std::vector<std::pair<int, long>> eq_entries, ineq_entries;
   int verbosity = 0;
+  double objective_scale = 1.0;  // backend option objective_scale: NLopt sees scale * f
   std::exception_ptr error;
   // Stall test: SLSQP (and AUGLAG at times) can cycle for ever on an infeasible program. When no
   // objective evaluation has reduced the smallest violation seen so far by 1% (nor reached the
@@ -127,13 +131,36 @@ void capture(Context& c) {
   nlopt_force_stop(c.opt);
 }
 
+// 1 / (mean over variables of 2 sum_i J_ij^2 of the residual rows at x), at most 1.
+double gauss_newton_scale(ProgramAssembly& assembly, const std::vector<double>& x) {
+  if (assembly.num_residuals() == 0 || assembly.num_variables() == 0) return 1.0;
+  std::vector<double> jac(assembly.residual_jacobian_rows().size());
+  try {
+    assembly.evaluate(x.data(), true);
+    assembly.residual_jacobian(jac.data());
+  } catch (const core::InternalError&) {
+    throw;
+  } catch (...) {
+    return 1.0;  // the solve itself reports the failing evaluator
+  }
+  double sum = 0.0;
+  for (double v : jac) sum += 2.0 * v * v;
+  const double mean = sum / assembly.num_variables();
+  return std::isfinite(mean) && mean > 1.0 ? 1.0 / mean : 1.0;
+}
+
 double objective_callback(unsigned n, const double* x, double* grad, void* data) {
   auto& c = *static_cast<Context*>(data);
   try {
     c.assembly->evaluate(x, grad != nullptr);
     observe_point(c);
-    if (grad) c.assembly->gradient(grad);
-    const double f = c.assembly->objective();
+    if (grad) {
+      c.assembly->gradient(grad);
+      if (c.objective_scale != 1.0) {
+        for (unsigned i = 0; i < n; ++i) grad[i] *= c.objective_scale;
+      }
+    }
+    const double f = c.objective_scale * c.assembly->objective();
     if (c.verbosity >= 3) core::logger().info("nlopt: f = {:.10g}", f);
     return f;
   } catch (...) {
@@ -190,7 +217,7 @@ class NloptSolver : public Solver {
   std::vector<std::string> known_options() const {
     std::vector<std::string> keys = {"ftol_rel",           "ftol_abs", "xtol_rel",          "xtol_abs",
                                      "stopval",            "max_evaluations", "constraint_tolerance",
-                                     "max_dense_entries", "stall_evaluations"};
+                                     "max_dense_entries", "stall_evaluations", "objective_scale", "restarts"};
     if (spec_.algorithm == NLOPT_AUGLAG) {
       for (const char* k : {"local_ftol_rel", "local_xtol_rel", "vector_storage"}) keys.emplace_back(k);
     }
@@ -225,6 +252,13 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
   const double local_xtol_rel = bo.get_double("local_xtol_rel", options.tolerance, 0.0);
   const long vector_storage = bo.get_int("vector_storage", 0, 0, 100000);
   const double initial_step = bo.get_double("initial_step", 0.0, 0.0);
+  // objective_scale: NLopt minimizes scale * f. "auto" divides by the mean Gauss-Newton
+  // curvature 2 sum_i J_ij^2 of the sum-of-squares rows at the start (when above 1): SLSQP's
+  // quasi-Newton matrix starts as the identity, and a badly scaled objective costs it hundreds of
+  // iterations (the motion layer's control costs have curvature ~1e5).
+  const bool auto_scale = bo.has("objective_scale") && options.backend.at("objective_scale") == "auto";
+  const double fixed_scale = auto_scale ? 1.0 : bo.get_double("objective_scale", 1.0, 1e-12);
+  const int restarts = static_cast<int>(bo.get_int("restarts", 3, 0, 1000));
   const int n = program.num_variables();
   const long stall_evaluations = bo.get_int("stall_evaluations", std::max(500L, 20L * (n + 1)), 0);
 
@@ -274,6 +308,8 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
   Context ctx;
   ctx.assembly = &assembly;
   ctx.opt = opt.get();
+  ctx.objective_scale = auto_scale ? gauss_newton_scale(assembly, x) : fixed_scale;
+  if (options.verbosity >= 1 && auto_scale) core::logger().info("{}: objective_scale = {:.3g}", id(), ctx.objective_scale);
   ctx.n = n;
   ctx.m_eq = m_eq;
   ctx.verbosity = options.verbosity;
@@ -338,9 +374,38 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
     return result;
   }
 
+  // Restarts: SLSQP (and the others at times) stops on its ftol / xtol test at an infeasible
+  // point when its quasi-Newton model has gone bad. Such a stop is restarted from the point
+  // reached (fresh model, remaining evaluation and time budget) while each restart reduces the
+  // violation by at least 10%, at most `restarts` times.
   double minf = HUGE_VAL;
-  const nlopt_result rc = nlopt_optimize(opt.get(), x.data(), &minf);
-  result.evaluations = nlopt_get_numevals(opt.get());
+  nlopt_result rc = NLOPT_FAILURE;
+  long used = 0;
+  int restarts_done = 0;
+  double last_violation = HUGE_VAL;
+  for (;;) {
+    rc = nlopt_optimize(opt.get(), x.data(), &minf);
+    used += nlopt_get_numevals(opt.get());
+    const bool tolerance_stop = rc == NLOPT_FTOL_REACHED || rc == NLOPT_XTOL_REACHED || rc == NLOPT_ROUNDOFF_LIMITED;
+    if (!tolerance_stop || ctx.error || ctx.stalled || restarts_done >= restarts || used >= max_evaluations) break;
+    double violation = 0.0;
+    try {
+      violation = assembly.max_violation(x.data());
+    } catch (...) {
+      break;  // the final re-check reports it
+    }
+    if (violation <= options.feasibility_tolerance || violation > 0.9 * last_violation) break;
+    last_violation = violation;
+    check(nlopt_set_maxeval(opt.get(), static_cast<int>(max_evaluations - used)));
+    if (options.time_limit_seconds > 0) {
+      const double left = options.time_limit_seconds - watch.seconds();
+      if (left <= 0) break;
+      check(nlopt_set_maxtime(opt.get(), left));
+    }
+    ++restarts_done;
+    if (options.verbosity >= 2) core::logger().info("{}: restart {} at max violation {:.3g}", id(), restarts_done, violation);
+  }
+  result.evaluations = static_cast<int>(used);
   result.iterations = result.evaluations;
   const char* errmsg = nlopt_get_errmsg(opt.get());
   result.message = std::string("NLopt: ") + nlopt_result_to_string(rc) + (errmsg ? std::string(": ") + errmsg : "");

@@ -4,8 +4,8 @@
 // number of phases (the handover's first 1..4 actions at 10 steps per phase).
 //   motion_bench [--repeat N] [--steps 5,10,20] [--solvers ipopt,nlopt/slsqp,ceres/auglag]
 //                [--max-path-variables N]  (nlopt/slsqp: dense, skipped above this size)
-//   Experiment flags: --tuned 0 (Ipopt defaults at the path level), --backend k=v,... (Ipopt
-//   options), --only scene/level, --collision-curvature 0|1, --cutoff M, --max-iter N (path),
+//   Experiment flags: --tuned 0 (Ipopt defaults at the path level), --backend k=v,... (backend
+//   options), --only scene/level[/actions], --collision-curvature 0|1, --cutoff M, --max-iter N (path),
 //   --show-violations 1, --verbosity N, --growth 0.
 #include <algorithm>
 #include <cstdio>
@@ -54,12 +54,13 @@ motion::SpecBuilder builder(const motion::Scene& s) {
 
 void row(const char* scene, const char* level, int steps, const std::string& solver, const motion::Scene& s, int n,
          int repeat) {
-  if (!g_only.empty() && g_only != std::string(scene) + "/" + level) return;
+  const std::string id = std::string(scene) + "/" + level;
+  if (!g_only.empty() && g_only != id && g_only != id + "/" + std::to_string(n)) return;
   motion::BoundOptions o;
   o.solver = solver;
   o.solver_options.verbosity = g_verbosity;
   o.tuned_ipopt = g_tuned;
-  if (solver == "ipopt") o.solver_options.backend = g_backend;
+  o.solver_options.backend = g_backend;
   o.steps_per_phase = steps;
   if (solver == "ceres/auglag") o.solver_options.max_iterations = 5000;  // inner trust-region iterations
   std::vector<double> times;

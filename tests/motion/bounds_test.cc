@@ -148,10 +148,34 @@ TEST(BoundsTest, HandoverSceneNeedsBothArms) {
   EXPECT_FALSE(solve_sequence_bound(left_places.builder(), 2, options()).feasible);
 }
 
-// The same verdicts with every backend (speed may differ). nlopt/slsqp runs the pose and sequence
-// bounds and the pick-place / infeasible paths; its dense quasi-Newton SQP does not converge on
-// the handover path within the iteration limit (22 s at 1000 iterations), so that case is left to
-// the sparse backends. ceres/auglag counts inner trust-region iterations, hence the larger limit.
+// BoundOptions::key_collisions: the sequence bound's keys then keep every allowed pair apart by
+// the margin (checked at the solution against all pairs); without it the handover's place key
+// puts the right arm into the table (the relaxation ignores collisions).
+TEST(BoundsTest, KeyCollisionsKeepSequenceKeysClear) {
+  REQUIRE_SOLVER("ipopt");
+  const Scene s = scene("handover");
+  BoundOptions o = options();
+  o.key_collisions = true;
+  const BoundResult with = solve_sequence_bound(s.builder(), 4, o);
+  ASSERT_TRUE(with.feasible) << with.summary();
+  EXPECT_TRUE(with.problem->spec().collisions.enabled);
+  EXPECT_TRUE(with.problem->collision_violations(with.solver.x, o.feasibility_tolerance).empty());
+  o.key_collisions = false;
+  const BoundResult without = solve_sequence_bound(s.builder(), 4, o);
+  ASSERT_TRUE(without.feasible) << without.summary();
+  EXPECT_FALSE(without.problem->spec().collisions.enabled);
+  // The same keys checked under a key problem that has the collision pairs.
+  PathSpec spec = s.builder()(4);
+  spec.stop_at_end = false;
+  spec.collisions.curvature = false;
+  const PathProblem checker(spec, Timing{4, 1, o.phase_duration, 1});
+  ASSERT_EQ(checker.program().num_variables(), without.problem->program().num_variables());
+  EXPECT_FALSE(checker.collision_violations(without.solver.x, o.feasibility_tolerance).empty());
+}
+
+// The same verdicts with every backend (speed may differ), at every level, on 5-step paths.
+// nlopt/slsqp is dense (about 10 s for the handover path); ceres/auglag counts inner
+// trust-region iterations, hence its larger limit.
 TEST(BoundsTest, BackendsAgreeOnFeasibility) {
   for (const std::string id : {"ipopt", "nlopt/slsqp", "ceres/auglag"}) {
     if (!solvers::solver_available(id)) {
@@ -165,7 +189,6 @@ TEST(BoundsTest, BackendsAgreeOnFeasibility) {
       const int n = static_cast<int>(s.actions.size());
       const bool expected = name != "infeasible";
       for (BoundLevel level : {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath}) {
-        if (id == "nlopt/slsqp" && name == "handover" && level == BoundLevel::kPath) continue;
         if (id == "ipopt" && name == "handover" && level == BoundLevel::kPath) continue;  // HandoverMoves...
         const BoundResult r = solve_bound(level, s.builder(), n, o);
         EXPECT_EQ(r.feasible, expected) << id << " " << name << " " << r.summary();

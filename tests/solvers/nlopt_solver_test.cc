@@ -2,7 +2,11 @@
 // capability refusals and option plumbing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <utility>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -303,6 +307,83 @@ TEST(NloptSolver, StartOutsideBoundsIsMovedInside) {
   SKIP_IF_UNAVAILABLE(s, "nlopt/slsqp");
   tp::TestProgram t = tp::bound_active();
   expect_optimum(s->solve(t.program, {-3.0, 7.0}, default_options()), t, tolerance_for("nlopt/slsqp"));
+}
+
+// A stiff chain: rows c (x_{i+1} - x_i) as sum of squares, x_0 = 0 and x_{n-1} = 1 as
+// equalities. The optimum is the ramp x_i = i / (n - 1) with f* = c^2 / (n - 1).
+class StiffChainRows final : public Evaluator {
+ public:
+  StiffChainRows(int n, double c) : Evaluator("chain", RowType::kSumOfSquares, n - 1, all(n)), c_(c) {}
+  std::vector<SparsityEntry> jacobian_sparsity() const override {
+    std::vector<SparsityEntry> s;
+    for (int i = 0; i < num_rows(); ++i) {
+      s.push_back({i, i});
+      s.push_back({i, i + 1});
+    }
+    return s;
+  }
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    for (int i = 0; i < num_rows(); ++i) {
+      rows[i] = c_ * (x[i + 1] - x[i]);
+      if (jac) {
+        jac[2 * i] = -c_;
+        jac[2 * i + 1] = c_;
+      }
+    }
+  }
+  static std::vector<int> all(int n) {
+    std::vector<int> v(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = i;
+    return v;
+  }
+
+ private:
+  double c_;
+};
+
+TEST(NloptSolver, ObjectiveScaleKeepsTheOptimumAndAutoHelpsStiffObjectives) {
+  auto s = solver_or_skip("nlopt/slsqp");
+  SKIP_IF_UNAVAILABLE(s, "nlopt/slsqp");
+  constexpr int kN = 30;
+  constexpr double kC = 300.0;  // Gauss-Newton curvature ~ 4 c^2 = 3.6e5 per variable
+  Program p("stiff_chain");
+  p.add_variables("x", kN);
+  p.emplace<StiffChainRows>(kN, kC);
+  p.emplace<tp::FunctionEvaluator>("ends", RowType::kEquality, 2, std::vector<int>{0, kN - 1},
+                                   [](const double* x, double* r, double* j) {
+                                     r[0] = x[0];
+                                     r[1] = x[1] - 1.0;
+                                     if (j) std::copy_n(std::array<double, 4>{1, 0, 0, 1}.data(), 4, j);
+                                   });
+  const std::vector<double> x0(kN, 0.0);
+  std::map<std::string, int> evaluations;
+  for (const std::string scale : {"1", "1e-4", "auto"}) {
+    Options o = default_options();
+    o.tolerance = 1e-10;
+    o.backend["objective_scale"] = scale;
+    const Result r = s->solve(p, x0, o);
+    ASSERT_EQ(r.status, Status::kSuccess) << scale << ": " << r.message;
+    // The reported cost is the program's, not the scaled one NLopt saw.
+    EXPECT_NEAR(r.cost, kC * kC / (kN - 1), 1e-6 * kC * kC) << scale;
+    for (int i = 0; i < kN; ++i) EXPECT_NEAR(r.x[static_cast<std::size_t>(i)], i / (kN - 1.0), 1e-5) << scale << " x" << i;
+    evaluations[scale] = r.evaluations;
+  }
+  EXPECT_LT(evaluations["auto"], evaluations["1"]) << "auto " << evaluations["auto"] << ", unscaled " << evaluations["1"];
+}
+
+TEST(NloptSolver, ObjectiveScaleAndRestartsAreValidated) {
+  auto s = solver_or_skip("nlopt/slsqp");
+  SKIP_IF_UNAVAILABLE(s, "nlopt/slsqp");
+  tp::TestProgram t = tp::bound_active();
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"objective_scale", "big"}, {"objective_scale", "0"}, {"restarts", "-1"}, {"restarts", "x"}}) {
+    Options o;
+    o.backend[key] = value;
+    EXPECT_THROW(s->solve(t.program, t.x0, o), core::InputError) << key << "=" << value;
+  }
+  Options o = default_options();
+  o.backend["restarts"] = "0";
+  expect_optimum(s->solve(t.program, t.x0, o), t, tolerance_for("nlopt/slsqp"));
 }
 
 }  // namespace
