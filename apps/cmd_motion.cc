@@ -27,6 +27,7 @@ struct MotionArgs {
   int actions = 0;  // 0: all
   int max_iterations = 1000;
   std::vector<std::string> backend;  // key=value
+  bool solve_infeasible_path = false;
 };
 
 motion::BoundLevel parse_level(const std::string& s) {
@@ -43,6 +44,7 @@ int run(const MotionArgs& a, bool render) {
   options.steps_per_phase = a.steps;
   options.solver_options.verbosity = a.verbosity;
   options.solver_options.max_iterations = a.max_iterations;
+  options.solve_infeasible_paths = a.solve_infeasible_path;
   for (const std::string& kv : a.backend) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -90,6 +92,8 @@ void add_motion(CLI::App& root, CommandContext& context) {
   common(solve);
   solve->add_option("--level", args->level, "pose, sequence or path");
   solve->add_option("--render", args->png, "also write the contact sheet PNG (path level)");
+  solve->add_flag("--solve-infeasible-path", args->solve_infeasible_path,
+                  "solve the path even when its sequence bound is infeasible (default: that verdict decides)");
   solve->callback([args, &context] { context.exit_code = run(*args, false); });
   CLI::App* render = motion->add_subcommand("render", "solve the path and write a contact sheet PNG");
   common(render);

@@ -24,7 +24,8 @@ std::string BoundResult::summary() const {
       << ", cost " << cost << ", max violation " << max_violation << ", " << solver.iterations << " iterations, "
       << seconds * 1e3 << " ms, " << num_variables << " variables, " << jacobian_nonzeros << " Jacobian non-zeros ["
       << solver.solver_id << ": " << solvers::to_string(solver.status)
-      << (solver.message.empty() ? "" : ", " + solver.message) << "]";
+      << (solver.message.empty() ? "" : ", " + solver.message) << "]"
+      << (from_sequence_bound ? " (decided by the sequence bound, a relaxation of the path)" : "");
   for (std::size_t i = 0; i < violations.size() && i < 5; ++i) {
     out << (i ? "; " : "\n  violated: ") << violations[i].label << " = " << violations[i].value;
   }
@@ -63,6 +64,15 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
     so.backend.emplace("nlp_scaling_method", "none");
     so.backend.emplace("mu_strategy", "adaptive");
     so.backend.emplace("recalc_y", "yes");
+    // Stop as "acceptable" once the iterates have been feasible (violation <= 1e-4) with an
+    // objective that changes by less than 1e-4 relative for 10 iterations, whatever the dual
+    // infeasibility: collision rows switch closest features and can leave Ipopt cycling near a
+    // feasible optimum at mu = 1e-11 (the 6-action pick-place chain: 1000 iterations before,
+    // 31 with it). The verdict is about feasibility; the cost of such a point is reported as is.
+    so.backend.emplace("acceptable_tol", "1e3");
+    so.backend.emplace("acceptable_iter", "10");
+    so.backend.emplace("acceptable_obj_change_tol", "1e-4");
+    so.backend.emplace("acceptable_constr_viol_tol", "1e-4");
   }
   out.solver = solver->solve(problem->program(), x0, so);
   out.ipopt_tuned = level == BoundLevel::kPath && uses_tuned_ipopt(options);
@@ -215,6 +225,16 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   PathSpec spec = build(n);
   spec.collisions.enabled = spec.collisions.enabled && options.collisions;
   Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};
+  if (!sequence->feasible && !options.solve_infeasible_paths) {
+    // The sequence bound is a relaxation of the path: its infeasibility decides.
+    BoundResult r = *sequence;
+    r.level = BoundLevel::kPath;
+    r.from_sequence_bound = true;  // iterations, variables, non-zeros: the sequence bound's
+    r.problem = std::make_shared<PathProblem>(spec, timing);
+    r.solver.x = r.problem->interpolated_guess(sequence->keys, sequence->switch_values);
+    r.seconds = watch.seconds();
+    return r;
+  }
   BoundResult r = with_fallback(options, [&](const BoundOptions& o) {
     // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
     auto problem = std::make_shared<PathProblem>(spec, timing);

@@ -9,6 +9,8 @@
 // most BoundOptions::feasibility_tolerance (1e-3 by default: millimeters and milliradians, the
 // accuracy of the kinematic model). Infeasible results list the violated rows as
 // "feature@slice". Solver errors come back as infeasible results, never as exceptions.
+// solve_path does not solve a path whose sequence bound is infeasible (the result says so, see
+// BoundOptions::solve_infeasible_paths).
 #pragma once
 
 #include <functional>
@@ -47,6 +49,9 @@ struct BoundOptions {
   // defaults, so that no verdict is worse than with the defaults alone. Iterations and time of
   // both attempts are reported.
   bool tuned_ipopt = true;
+  // solve_path with an infeasible sequence bound returns that verdict (the sequence bound is a
+  // relaxation of the path) without solving the path, unless this is set.
+  bool solve_infeasible_paths = false;
 };
 
 struct BoundResult {
@@ -62,6 +67,8 @@ struct BoundResult {
   int jacobian_nonzeros = 0;     // constraint + residual Jacobian entries
   bool ipopt_tuned = false;      // solved with the tuned Ipopt options (BoundOptions::tuned_ipopt)
   bool ipopt_fallback = false;   // the tuned Ipopt attempt was not feasible, the defaults decided
+  bool from_sequence_bound = false;  // path level: infeasible because the sequence bound is
+                                     // (violations, keys and solver fields are the sequence's)
   int collision_rounds = 0;      // path level: re-solves after adding collision pairs that the
                                  // solution brought within the margin without a row
   std::vector<Eigen::VectorXd> keys;               // active joints at the end of each phase

@@ -60,6 +60,7 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
   o.solver = solver;
   o.solver_options.verbosity = g_verbosity;
   o.tuned_ipopt = g_tuned;
+  o.solve_infeasible_paths = true;  // the path rows measure path solves
   o.solver_options.backend = g_backend;
   o.steps_per_phase = steps;
   if (solver == "ceres/auglag") o.solver_options.max_iterations = 5000;  // inner trust-region iterations
@@ -83,8 +84,9 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
     std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.value > b.value; });
     for (std::size_t i = 0; i < v.size() && i < 40; ++i) std::printf("  %-60s %9.4f\n", v[i].label.c_str(), v[i].value);
   }
-  std::printf("%-11s %-8s %2d %5d %-13s %9.1f %6d %6d %8d  %s%s\n", scene, level, n, steps, solver.c_str(),
-              median(times) * 1e3, r.solver.iterations, r.num_variables, r.jacobian_nonzeros,
+  const double ms = median(times) * 1e3;
+  std::printf("%-11s %-8s %2d %5d %-13s %9.1f %6d %8.2f %6d %8d  %s%s\n", scene, level, n, steps, solver.c_str(), ms,
+              r.solver.iterations, ms / std::max(1, r.solver.iterations), r.num_variables, r.jacobian_nonzeros,
               r.feasible ? "feasible" : "INFEASIBLE", r.ipopt_fallback ? " (fallback)" : "");
   std::fflush(stdout);
 }
@@ -124,8 +126,8 @@ int main(int argc, char** argv) {
   const motion::Scene pick = motion::load_scene(root + "/motion/scenes/pick_place.yaml");
   const motion::Scene hand = motion::load_scene(root + "/motion/scenes/handover.yaml");
   const motion::Scene infeasible = motion::load_scene(root + "/motion/scenes/infeasible.yaml");
-  std::printf("%-11s %-8s %2s %5s %-13s %9s %6s %6s %8s\n", "scene", "level", "n", "steps", "solver", "ms(med)", "iters",
-              "vars", "nnz");
+  std::printf("%-11s %-8s %2s %5s %-13s %9s %6s %8s %6s %8s\n", "scene", "level", "n", "steps", "solver", "ms(med)",
+              "iters", "ms/iter", "vars", "nnz");
   for (const std::string& solver : solvers) {
     if (!solvers::solver_available(solver)) {
       std::printf("%s: not available in this build\n", solver.c_str());
@@ -149,7 +151,26 @@ int main(int argc, char** argv) {
     }
   }
   if (growth && solvers::solver_available("ipopt")) {
+    // Growth with the number of phases. (a) The handover's first 1..4 actions: different
+    // actions, so iteration counts differ with the geometry of each prefix. (b) A chain of the
+    // same pick-place repeated: the right arm moves the box to the goal and back to its start
+    // square, 2..8 actions; the per-iteration time isolates the cost of the problem size.
     for (int n = 1; n <= 4; ++n) row("handover", "path", 10, "ipopt", hand, n, repeat);
+    motion::Scene chain = pick;
+    chain.name = "chain";
+    motion::Region home;
+    home.surface = "table";
+    home.center = Eigen::Vector2d(0.7, 0.1);
+    home.half = Eigen::Vector2d(0.06, 0.06);
+    chain.regions["home"] = home;
+    chain.actions.clear();
+    for (int k = 0; k < 4; ++k) {
+      motion::Action grasp = pick.actions[0], place = pick.actions[1];
+      place.region = k % 2 == 0 ? "goal" : "home";
+      chain.actions.push_back(grasp);
+      chain.actions.push_back(place);
+    }
+    for (int n = 2; n <= 8; n += 2) row("chain", "path", 10, "ipopt", chain, n, repeat);
   }
   return 0;
 }

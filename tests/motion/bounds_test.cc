@@ -47,16 +47,33 @@ TEST(BoundsTest, BoxOutOfReachIsInfeasibleAtEveryLevel) {
     const BoundResult r = solve_bound(level, s.builder(), 2, o);
     EXPECT_FALSE(r.feasible) << r.summary();
     EXPECT_FALSE(r.violations.empty()) << r.summary();
-    // An infeasible path verdict of Ipopt always comes from its default options: the tuned
-    // attempt fails and the fallback confirms (BoundOptions::tuned_ipopt).
+    // The path is not solved: its sequence bound, a relaxation, is already infeasible.
     if (level == BoundLevel::kPath) {
-      EXPECT_TRUE(r.ipopt_tuned == false && r.ipopt_fallback) << r.summary();
+      EXPECT_TRUE(r.from_sequence_bound) << r.summary();
+      EXPECT_EQ(r.level, BoundLevel::kPath);
+      EXPECT_EQ(r.problem->num_slices(), 2 * o.steps_per_phase);
     }
     // Violations are reported by feature and slice.
     if (!r.violations.empty()) {
       EXPECT_NE(r.violations.front().label.find("@"), std::string::npos);
     }
   }
+}
+
+// Solved anyway, the path itself is infeasible. An infeasible path verdict of Ipopt always
+// comes from its default options: the tuned attempt fails and the fallback confirms
+// (BoundOptions::tuned_ipopt).
+TEST(BoundsTest, OutOfReachPathSolvedAnywayIsInfeasible) {
+  REQUIRE_SOLVER("ipopt");
+  const Scene s = scene("infeasible");
+  BoundOptions o = options();
+  o.solve_infeasible_paths = true;
+  const BoundResult r = solve_path(s.builder(), 2, o);
+  EXPECT_FALSE(r.feasible) << r.summary();
+  EXPECT_FALSE(r.from_sequence_bound);
+  EXPECT_TRUE(r.ipopt_tuned == false && r.ipopt_fallback) << r.summary();
+  ASSERT_FALSE(r.violations.empty());
+  EXPECT_NE(r.violations.front().label.find("@"), std::string::npos);
 }
 
 TEST(BoundsTest, ReachTargetPose) {
