@@ -2,6 +2,7 @@
 #include "geometry/collision_world.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <unordered_map>
 
@@ -117,15 +118,21 @@ void CollisionWorld::include_pair(ObjectId a, ObjectId b) {
 
 bool CollisionWorld::is_excluded(ObjectId a, ObjectId b) const { return impl_->excluded.at(a).at(b) != 0; }
 
-void CollisionWorld::query(double cutoff, std::vector<PairDistance>* out, const DistanceOptions& options) {
+void CollisionWorld::candidates(double cutoff, std::vector<std::pair<ObjectId, ObjectId>>* out) {
   out->clear();
+  if (!std::isfinite(cutoff)) {
+    for (int a = 0; a < size(); ++a) {
+      for (int b = a + 1; b < size(); ++b) {
+        if (!impl_->excluded[a][b]) out->emplace_back(a, b);
+      }
+    }
+    return;
+  }
   impl_->refresh(cutoff);
-  thread_local std::vector<std::pair<int, int>> candidates;
-  candidates.clear();
   struct Data {
     const std::vector<std::vector<char>>* excluded;
     std::vector<std::pair<int, int>>* candidates;
-  } data{&impl_->excluded, &candidates};
+  } data{&impl_->excluded, out};
   impl_->manager.collide(&data, [](fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* raw) {
     auto* d = static_cast<Data*>(raw);
     int a = static_cast<BroadphaseObject*>(o1)->id(), b = static_cast<BroadphaseObject*>(o2)->id();
@@ -133,10 +140,16 @@ void CollisionWorld::query(double cutoff, std::vector<PairDistance>* out, const 
     if (a != b && !(*d->excluded)[a][b]) d->candidates->emplace_back(a, b);
     return false;  // keep going: we want every overlapping pair
   });
-  std::sort(candidates.begin(), candidates.end());
-  last_narrow_ = static_cast<int>(candidates.size());
+  std::sort(out->begin(), out->end());
+}
+
+void CollisionWorld::query(double cutoff, std::vector<PairDistance>* out, const DistanceOptions& options) {
+  out->clear();
+  thread_local std::vector<std::pair<int, int>> pairs;
+  candidates(cutoff, &pairs);
+  last_narrow_ = static_cast<int>(pairs.size());
   PairDistance pd;
-  for (const auto& [a, b] : candidates) {
+  for (const auto& [a, b] : pairs) {
     impl_->distance(a, b, options, &pd);
     if (pd.result.distance < cutoff) out->push_back(pd);
   }

@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geometry/distance.h"
@@ -45,7 +46,11 @@ class CollisionWorld {
   // Every included pair whose signed distance is below `cutoff` (m), sorted by (a, b). `out` is
   // cleared and refilled (its capacity is reused). Uses the broadphase.
   void query(double cutoff, std::vector<PairDistance>* out, const DistanceOptions& options = {});
-  // Same answer by computing every included pair's distance (for tests and benchmarks).
+  // The broadphase alone: every included pair whose world bounds, each grown by cutoff / 2,
+  // overlap (a superset of the pairs closer than `cutoff`; every included pair when `cutoff` is
+  // infinite), sorted. No exact distance is computed.
+  void candidates(double cutoff, std::vector<std::pair<ObjectId, ObjectId>>* out);
+  // Same answer as query() by computing every included pair's distance (for tests and benchmarks).
   void query_brute_force(double cutoff, std::vector<PairDistance>* out, const DistanceOptions& options = {});
   // The pair of least signed distance among included pairs (every included pair is computed).
   // Requires at least one included pair.

@@ -1,6 +1,5 @@
 #include "motion/bounds.h"
 
-#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -159,9 +158,6 @@ PathSpec level_spec(const SpecBuilder& build, int n, const BoundOptions& options
   spec.collisions.from = first_key + 1.0;  // phase time of key slice first_key
   spec.collisions.to = -1.0;
   spec.collisions.curvature = false;
-  // Few slices: every allowed pair gets a row (a selection at the start configuration would miss
-  // the pairs that the keys, far from the start, bring close).
-  spec.collisions.cutoff = std::numeric_limits<double>::infinity();
   return spec;
 }
 

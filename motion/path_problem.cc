@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <limits>
+#include <map>
+#include <memory>
 #include <cmath>
 #include <set>
 
 #include "core/error.h"
+#include "geometry/collision_world.h"
 #include "motion/collisions.h"
 
 namespace dvr::motion {
@@ -505,6 +508,44 @@ struct PathProblem::CollisionState {
   int window = 1;
   int t_first = 0, t_last = -1;
   std::vector<std::vector<char>> has_row;  // [slice][pair of the slice's mode]
+  // Per mode: the candidate shapes in a geometry::CollisionWorld (object id = shape index) with
+  // every pair but the candidate pairs excluded, for the broadphase queries of the selection
+  // and the re-check, and the candidate pair index of each (shape a, shape b).
+  std::vector<std::unique_ptr<geometry::CollisionWorld>> worlds;
+  std::vector<std::map<std::pair<int, int>, int>> pair_of_shapes;
+
+  // Poses mode `mode`'s collision world for slice kinematics `tree`.
+  geometry::CollisionWorld& posed(int mode, const KinematicTree& tree) const {
+    const CollisionCandidates& cand = modes[static_cast<std::size_t>(mode)];
+    geometry::CollisionWorld& world = *worlds[static_cast<std::size_t>(mode)];
+    for (std::size_t i = 0; i < cand.shapes.size(); ++i) {
+      const CollisionShape& shape = cand.shapes[i];
+      world.set_pose(static_cast<int>(i), tree.pose(shape.frame) * shape.pose);
+    }
+    return world;
+  }
+  // Candidate pairs (indices) of the mode whose world AABBs are closer than `select` at `tree`:
+  // the broadphase culls, the AABB distance decides (a conservative selection).
+  void near_by_bounds(int mode, const KinematicTree& tree, double select, std::vector<int>& out) const {
+    out.clear();
+    geometry::CollisionWorld& world = posed(mode, tree);
+    std::vector<std::pair<int, int>> found;
+    world.candidates(select, &found);
+    const auto& index = pair_of_shapes[static_cast<std::size_t>(mode)];
+    for (const auto& [a, b] : found) {
+      const double d = aabb_distance(world.shape(a).shape().aabb(world.pose(a)), world.shape(b).shape().aabb(world.pose(b)));
+      if (d < select) out.push_back(index.at({a, b}));
+    }
+    std::sort(out.begin(), out.end());
+  }
+  // Candidate pairs of the mode closer than `limit` (exact signed distance), with the distance.
+  void closer_than(int mode, const KinematicTree& tree, double limit, std::vector<std::pair<int, double>>& out) const {
+    out.clear();
+    std::vector<geometry::CollisionWorld::PairDistance> found;
+    posed(mode, tree).query(limit, &found);
+    const auto& index = pair_of_shapes[static_cast<std::size_t>(mode)];
+    for (const auto& f : found) out.emplace_back(index.at({f.a, f.b}), f.result.distance);
+  }
 };
 
 PathProblem::~PathProblem() = default;
@@ -514,7 +555,27 @@ void PathProblem::build_collisions() {
   collisions_ = std::make_unique<CollisionState>();
   CollisionState& c = *collisions_;
   CollisionShapeCache cache;
-  for (const auto& m : modes_) c.modes.push_back(collision_candidates(m->tree, cs, cache));
+  for (const auto& m : modes_) {
+    c.modes.push_back(collision_candidates(m->tree, cs, cache));
+    const CollisionCandidates& cand = c.modes.back();
+    auto world = std::make_unique<geometry::CollisionWorld>();
+    const int n = static_cast<int>(cand.shapes.size());
+    for (int i = 0; i < n; ++i) {
+      world->add(cand.shapes[static_cast<std::size_t>(i)].name + "#" + std::to_string(i),
+                 cand.shapes[static_cast<std::size_t>(i)].shape, Eigen::Isometry3d::Identity());
+    }
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) world->exclude_pair(i, j);
+    }
+    std::map<std::pair<int, int>, int> index;
+    for (std::size_t p = 0; p < cand.pairs.size(); ++p) {
+      const int a = std::min(cand.pairs[p].a, cand.pairs[p].b), b = std::max(cand.pairs[p].a, cand.pairs[p].b);
+      world->include_pair(a, b);
+      index[{a, b}] = static_cast<int>(p);
+    }
+    c.worlds.push_back(std::move(world));
+    c.pair_of_shapes.push_back(std::move(index));
+  }
   const KinematicTree& t0 = modes_[0]->tree;
   for (const std::string& n : cs.robot_roots) c.robot_roots.push_back(t0.frame_index(n));
   for (const std::string& n : cs.grippers) c.grippers.push_back(t0.frame_index(n));
@@ -587,17 +648,15 @@ int PathProblem::add_collision_rows(const std::vector<double>& x, double select)
   Eigen::VectorXd q;
   int added = 0;
   std::vector<int> pairs;
+  std::vector<int> near;
   for (int t = c.t_first; t <= c.t_last; ++t) {
     slice_kinematics(x, t, tree, q);
-    const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode_of_slice(t))];
+    c.near_by_bounds(mode_of_slice(t), tree, select, near);
     pairs.clear();
-    for (std::size_t p = 0; p < cand.pairs.size(); ++p) {
-      if (c.has_row[static_cast<std::size_t>(t)][p] || !collision_allowed(t, static_cast<int>(p))) continue;
-      const CollisionShape& a = cand.shapes[static_cast<std::size_t>(cand.pairs[p].a)];
-      const CollisionShape& b = cand.shapes[static_cast<std::size_t>(cand.pairs[p].b)];
-      const double d = aabb_distance(a.shape.shape().aabb(tree.pose(a.frame) * a.pose),
-                                     b.shape.shape().aabb(tree.pose(b.frame) * b.pose));
-      if (d < select) pairs.push_back(static_cast<int>(p));
+    for (int p : near) {
+      if (!c.has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] && collision_allowed(t, p)) {
+        pairs.push_back(p);
+      }
     }
     added += static_cast<int>(pairs.size());
     add_collision_instance(t, pairs);
@@ -613,19 +672,16 @@ std::vector<PathProblem::CollisionViolation> PathProblem::collision_violations(c
   const double limit = spec_.collisions.margin - tolerance;
   KinematicTree tree;
   Eigen::VectorXd q;
+  std::vector<std::pair<int, double>> near;
   for (int t = c.t_first; t <= c.t_last; ++t) {
     slice_kinematics(x, t, tree, q);
     const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode_of_slice(t))];
-    for (std::size_t p = 0; p < cand.pairs.size(); ++p) {
-      if (!collision_allowed(t, static_cast<int>(p))) continue;
-      const CollisionShape& a = cand.shapes[static_cast<std::size_t>(cand.pairs[p].a)];
-      const CollisionShape& b = cand.shapes[static_cast<std::size_t>(cand.pairs[p].b)];
-      const Eigen::Isometry3d pa = tree.pose(a.frame) * a.pose, pb = tree.pose(b.frame) * b.pose;
-      if (aabb_distance(a.shape.shape().aabb(pa), b.shape.shape().aabb(pb)) >= limit) continue;
-      const double d = geometry::signed_distance(a.shape, pa, b.shape, pb).distance;
-      if (d < limit) {
-        out.push_back({t, a.name + "," + b.name, d, c.has_row[static_cast<std::size_t>(t)][p] != 0});
-      }
+    c.closer_than(mode_of_slice(t), tree, limit, near);
+    for (const auto& [p, d] : near) {
+      if (!collision_allowed(t, p)) continue;
+      const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
+      out.push_back({t, cand.shapes[static_cast<std::size_t>(pair.a)].name + "," + cand.shapes[static_cast<std::size_t>(pair.b)].name,
+                     d, c.has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] != 0});
     }
   }
   return out;

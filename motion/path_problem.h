@@ -65,8 +65,8 @@ struct Switch {
 struct CollisionSpec {
   bool enabled = false;
   double margin = 0.01;   // m
-  double cutoff = 0.15;   // m; selection distance: an allowed pair whose world AABBs are closer
-                          // at the selection configuration gets a row (see add_collision_rows)
+  double cutoff = 0.15;   // m; selection distance: an allowed pair closer than this at the
+                          // selection configuration gets a row (see add_collision_rows)
   std::vector<std::string> robot_roots;  // one frame per robot (its base link)
   std::vector<std::string> grippers;     // one frame per robot (the hand); its subtree is the gripper
   std::vector<std::string> objects;      // movable objects (frames with shapes)
@@ -146,8 +146,10 @@ class PathProblem {
   void slice_kinematics(const std::vector<double>& x, int t, geometry::KinematicTree& tree,
                         Eigen::VectorXd& q) const;
   // Collision rows: for every slice of the collision interval, each allowed pair (see
-  // motion/collisions.h) that is not yet a row and whose world AABBs are closer than `select` at
-  // configuration x becomes one inequality row margin - d <= 0 with the exact signed distance d
+  // motion/collisions.h) that is not yet a row and whose signed distance at configuration x is
+  // below `select` (found through the geometry::CollisionWorld broadphase of the mode, which
+  // culls far pairs by their inflated bounding boxes before any exact distance) becomes one
+  // inequality row margin - d <= 0 with the exact signed distance d
   // (no cut-off: the row set is fixed during a solve, which keeps the rows smooth). The
   // constructor calls it once at initial_guess() with CollisionSpec::cutoff when collisions are
   // enabled. Returns the number of rows added. Set-up cost (FK and AABBs of every slice).
@@ -158,8 +160,8 @@ class PathProblem {
     double distance = 0.0;  // signed, m
     bool has_row = false;   // the pair is a row of the program
   };
-  // Every allowed pair closer than margin - tolerance at x (exact distances; for the re-check
-  // after a solve and for reports).
+  // Every allowed pair closer than margin - tolerance at x (exact distances, through the same
+  // broadphase; for the re-check after a solve and for reports).
   std::vector<CollisionViolation> collision_violations(const std::vector<double>& x, double tolerance) const;
   // Adds rows for the listed pairs (by slice and name) that have none. Returns the number added.
   int add_collision_rows(const std::vector<CollisionViolation>& pairs);

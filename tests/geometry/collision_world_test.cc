@@ -4,6 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+#include <utility>
+#include <vector>
+
 #include "tests/geometry/geometry_test_util.h"
 
 namespace dvr::geometry {
@@ -44,6 +49,39 @@ TEST(CollisionWorld, BroadphaseQueryEqualsBruteForce) {
     // Move everything and ask again: poses are updated in place.
     for (int i = 0; i < world.size(); ++i) world.set_pose(i, testutil::random_pose(rng, 0.6));
   }
+}
+
+// candidates(): every included pair whose world AABBs are within the cut-off per axis, computed
+// here from the shapes' AABBs directly (and so every pair closer than the cut-off), and no other.
+TEST(CollisionWorld, BroadphaseCandidatesAreThePairsWithNearBounds) {
+  core::Rng rng(21);
+  CollisionWorld world;
+  fill_random_world(&world, rng, 24, 0.8);
+  world.exclude_pair(0, 1);
+  world.exclude_pair(2, 7);
+  std::vector<std::pair<int, int>> found;
+  std::vector<CollisionWorld::PairDistance> close;
+  for (double cutoff : {0.02, 0.1, 0.3}) {
+    world.candidates(cutoff, &found);
+    std::vector<std::pair<int, int>> expected;
+    for (int a = 0; a < world.size(); ++a) {
+      for (int b = a + 1; b < world.size(); ++b) {
+        if (world.is_excluded(a, b)) continue;
+        const Aabb ba = world.shape(a).shape().aabb(world.pose(a)), bb = world.shape(b).shape().aabb(world.pose(b));
+        bool near = true;
+        for (int k = 0; k < 3; ++k) near = near && std::max(ba.lo[k] - bb.hi[k], bb.lo[k] - ba.hi[k]) < cutoff;
+        if (near) expected.emplace_back(a, b);
+      }
+    }
+    EXPECT_EQ(found, expected) << "cutoff " << cutoff;
+    EXPECT_LT(found.size(), static_cast<std::size_t>(world.size() * (world.size() - 1) / 2 - 2)) << "nothing culled";
+    world.query_brute_force(cutoff, &close);
+    for (const auto& p : close) {
+      EXPECT_TRUE(std::binary_search(found.begin(), found.end(), std::make_pair(p.a, p.b))) << p.a << "," << p.b;
+    }
+  }
+  world.candidates(std::numeric_limits<double>::infinity(), &found);
+  EXPECT_EQ(found.size(), static_cast<std::size_t>(world.size() * (world.size() - 1) / 2 - 2));
 }
 
 TEST(CollisionWorld, FarPairsNeverReachTheNarrowPhase) {
