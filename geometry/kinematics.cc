@@ -595,4 +595,13 @@ void KinematicTree::recentre_free_joint(int frame, Eigen::VectorXd& q) {
   resize_buffers();
 }
 
+void KinematicTree::set_planar_support(int frame, double height, const Eigen::Matrix3d& reference_rotation) {
+  DVR_DEMAND(frame > 0 && frame < num_frames() && frames_[frame].type == JointType::kPlanar,
+             "frame " << frame << " has no planar joint");
+  Frame& f = frames_[frame];
+  f.origin = Eigen::Translation3d(0.0, 0.0, height);
+  f.reference_rotation = reference_rotation;
+  resize_buffers();
+}
+
 }  // namespace dvr::geometry

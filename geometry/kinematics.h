@@ -175,6 +175,10 @@ class KinematicTree {
                             const std::string& joint_name = "");
   // Folds exp(w) of a free joint into its reference rotation and sets w = 0 in q (no pose change).
   void recentre_free_joint(int frame, Eigen::VectorXd& q);
+  // Moves a planar joint's plane: the joint frame sits `height` above its parent's x-y plane and
+  // the child's rotation at yaw 0 is `reference_rotation` (relative to the parent). World poses
+  // change (a placement at a given height, not a continuity-preserving switch).
+  void set_planar_support(int frame, double height, const Eigen::Matrix3d& reference_rotation);
 
  private:
   void rebuild_order();

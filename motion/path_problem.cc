@@ -272,6 +272,12 @@ void PathProblem::build_modes() {
     info.joint = info.spec.name + ":" + info.spec.frame;
     const geometry::SwitchResult r = next->tree.switch_frame(info.frame, parent, info.spec.type, next->q_ref, info.joint);
     info.dof = r.dof;
+    if (info.spec.type == JointType::kPlanar && info.spec.planar_height) {
+      const Eigen::Matrix3d& rel = next->tree.frame(info.frame).reference_rotation;
+      const double yaw = std::atan2(rel(1, 0), rel(0, 0));
+      next->tree.set_planar_support(info.frame, *info.spec.planar_height,
+                                    Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+    }
     // Initial values of the new joint: no jump from the start, or Switch::initial. The mode's
     // q_ref keeps the no-jump values: it is the reference of later switches (a planar joint
     // takes its height and reference rotation from it).

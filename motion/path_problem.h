@@ -59,6 +59,11 @@ struct Switch {
   // Initial guess for the new joint: the child's pose relative to the new parent. Without it the
   // joint starts where the start configuration puts the frame (no jump).
   std::optional<Eigen::Isometry3d> initial;
+  // Planar switches: the object's origin this high above the new parent's x-y plane, upright
+  // (its z along the parent's z, the yaw of its pose at the reference configuration kept).
+  // Without it the plane and rotation are those of the reference configuration (the height the
+  // object started at relative to the new parent).
+  std::optional<double> planar_height;
 };
 
 // Which shapes are checked against which (see motion/collisions.h for the policy).

@@ -1,6 +1,7 @@
 #include "motion/skills.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "core/error.h"
 
@@ -76,6 +77,14 @@ Eigen::Vector3d MotionWorld::object_size(const std::string& object) const {
   if (f.shapes.empty()) throw core::InputError(key("object"), "object '" + object + "' has no shape");
   const geometry::Aabb box = f.shapes.front().shape->local_aabb();
   return box.hi - box.lo;
+}
+
+double MotionWorld::object_bottom(const std::string& object) const {
+  const geometry::Frame& f = world.tree.frame(world.tree.frame_index(object));
+  if (f.shapes.empty()) throw core::InputError(key("object"), "object '" + object + "' has no shape");
+  double lo = std::numeric_limits<double>::infinity();
+  for (const geometry::AttachedShape& s : f.shapes) lo = std::min(lo, s.shape->aabb(s.pose).lo.z());
+  return lo;
 }
 
 MotionWorld make_motion_world(geometry::World world) {
@@ -167,13 +176,13 @@ void top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& robo
 void place_on(PathSpec& spec, const MotionWorld& world, const std::string& object, const Region& region, double time,
               double margin) {
   const int obj = spec.frame(object), surface = spec.frame(region.surface);
-  (void)world;
   Switch sw;
   sw.name = "place_" + object;
   sw.time = time;
   sw.frame = object;
   sw.parent = region.surface;
   sw.type = geometry::JointType::kPlanar;
+  sw.planar_height = -world.object_bottom(object);  // bottom on the surface plane, upright
   spec.switches.push_back(sw);
   const std::string tag = "place(" + object + "," + region.surface + ")";
   spec.add(tag, above_region(tag, obj, surface, region.center, region.half, margin), time, time, RowType::kInequality);

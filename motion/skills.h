@@ -32,6 +32,8 @@ struct MotionWorld {
   const RobotInfo& robot(const std::string& name) const;
   // Full extents of an object's first shape (its local AABB).
   Eigen::Vector3d object_size(const std::string& object) const;
+  // Lowest point of an object's shapes in its own frame (z; negative below the origin).
+  double object_bottom(const std::string& object) const;
 };
 
 // Robots from the world's URDF prefixes ("left_" -> robot "left"), objects from its objects.
@@ -59,8 +61,8 @@ constexpr double kGraspFaceMargin = 0.015;
 void top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object,
                int mode, double time);
 // Place upright on a region: the object re-attached to the surface with a planar joint (x, y,
-// yaw left to the optimizer), its origin inside the region with `margin`. The surface height is
-// the one the object started on (planar joint origin), see docs/architecture.md.
+// yaw left to the optimizer), its bottom on the surface frame's x-y plane (the surface top, as
+// for the table frame), its origin inside the region with `margin`.
 void place_on(PathSpec& spec, const MotionWorld& world, const std::string& object, const Region& region,
               double time, double margin = 0.0);
 // Handover: `robot` takes `object` (held by the other gripper) with a side grasp: its TCP z along

@@ -111,6 +111,30 @@ TEST(BoundsTest, PickPlaceEndsWithTheBoxUprightOnTheGoal) {
   EXPECT_GT(box.linear().col(2).z(), 0.999);
 }
 
+// The placement height comes from the surface frame: on a 12 cm platform the box (6 cm high)
+// ends with its origin 3 cm above the platform top, upright, inside the region.
+TEST(BoundsTest, PlacesOnARaisedSurfaceAtItsHeight) {
+  REQUIRE_SOLVER("ipopt");
+  const Scene s = scene("shelf");
+  const BoundResult r = solve_path(s.builder(), 2, options());
+  ASSERT_TRUE(r.feasible) << r.summary();
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  r.problem->slice_kinematics(r.solver.x, r.problem->num_slices() - 1, tree, q);
+  const Eigen::Isometry3d box = tree.pose(tree.frame_index("box"));
+  const Eigen::Isometry3d shelf = tree.pose(tree.frame_index("shelf"));
+  EXPECT_NEAR(shelf.translation().z(), 0.6 + 0.12, 1e-12);
+  EXPECT_NEAR(box.translation().z(), 0.6 + 0.12 + 0.03, 1e-3);
+  EXPECT_GT(box.linear().col(2).z(), 0.999);
+  const Region& goal = s.regions.at("goal");
+  const Eigen::Vector3d local = shelf.inverse(Eigen::Isometry) * box.translation();
+  EXPECT_LE(std::abs(local.x() - goal.center.x()), goal.half.x() + 1e-3);
+  EXPECT_LE(std::abs(local.y() - goal.center.y()), goal.half.y() + 1e-3);
+  // The box was lifted: at the start it rests on the table 12 cm lower.
+  r.problem->slice_kinematics(r.solver.x, 0, tree, q);
+  EXPECT_NEAR(tree.pose(tree.frame_index("box")).translation().z(), 0.63, 1e-9);
+}
+
 // The 4-action handover: grasp(left), handover(right), place(goal), reach(left).
 TEST(BoundsTest, HandoverMovesTheBoxFromTheLeftArmToTheRightArm) {
   REQUIRE_SOLVER("ipopt");
