@@ -347,6 +347,29 @@ TEST(KinematicTreeTest, SwitchesKeepWorldPosesAndExposeCoordinates) {
   expect_same_world_poses(placed, tree);
 }
 
+// set_planar_support: the planar joint's plane moves to the given height above the parent and
+// the child's rotation at yaw 0 becomes the given one: pose = parent * (x, y, h) * Rz(yaw) * R.
+TEST(KinematicTreeTest, PlanarSupportSetsHeightAndReferenceRotation) {
+  KinematicTree tree("world");
+  const int shelf = tree.add_frame("shelf", KinematicTree::kRoot, make_pose(0.2, -0.1, 0.8, 0, 0, 0.4));
+  const int box = tree.add_frame("box", KinematicTree::kRoot, make_pose(0.5, 0.5, 0.3, 0.2, -0.1, 0.7));
+  Eigen::VectorXd q(0);
+  tree.switch_frame(box, shelf, JointType::kPlanar, q);
+  ASSERT_EQ(q.size(), 3);
+  const Eigen::Matrix3d reference(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  tree.set_planar_support(box, 0.05, reference);
+  q << 0.1, -0.2, 0.6;
+  tree.forward(q);
+  const Eigen::Isometry3d parent = tree.pose(shelf);
+  const Eigen::Vector3d expected_p = parent * Eigen::Vector3d(0.1, -0.2, 0.05);
+  const Eigen::Matrix3d expected_r = parent.linear() * Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()) * reference;
+  EXPECT_LT((tree.pose(box).translation() - expected_p).norm(), 1e-12);
+  EXPECT_LT((tree.pose(box).linear() - expected_r).norm(), 1e-12);
+  // Upright: the box's z is the shelf's z whatever the box's rotation before the switch.
+  EXPECT_NEAR(tree.pose(box).linear().col(2).dot(parent.linear().col(2)), 1.0, 1e-12);
+  EXPECT_THROW(tree.set_planar_support(shelf, 0.0, reference), core::InternalError);  // no planar joint
+}
+
 TEST(KinematicTreeTest, SwitchIntoOwnSubtreeIsRejected) {
   TestTree t = all_joint_types();
   Eigen::VectorXd q = Eigen::VectorXd::Zero(t.tree.num_coordinates());
