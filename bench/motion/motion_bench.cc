@@ -1,18 +1,19 @@
 // Path-optimization benchmark: solve time (median of --repeat runs), iterations, variables and
 // Jacobian non-zeros of the pick-place (2 actions) and handover (4 actions) scenes at several
 // steps per phase, per backend side by side; pose and sequence bound times; growth with the
-// number of phases (the handover's first 1..4 actions at 10 steps per phase).
+// number of phases (the handover's first 1..4 actions and a chain of 2..8 pick-place actions at
+// 10 steps per phase). `motion_bench --help` lists the options, e.g.
 //   motion_bench [--repeat N] [--steps 5,10,20] [--solvers ipopt,nlopt/slsqp,ceres/auglag]
-//                [--max-path-variables N]  (nlopt/slsqp: dense, skipped above this size)
-//   Experiment flags: --tuned 0 (Ipopt defaults at the path level), --backend k=v,... (backend
-//   options), --only scene/level[/actions], --collision-curvature 0|1, --cutoff M, --max-iter N (path),
-//   --show-violations 1, --verbosity N, --growth 0.
+//   Experiments: --tuned 0 (Ipopt defaults at the path level), --backend k=v,... (backend
+//   options), --only scene/level[/actions], --collision-curvature 0|1, --cutoff M,
+//   --max-iter N (path), --show-violations 1, --verbosity N, --growth 0.
 #include <algorithm>
 #include <cstdio>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "motion/bounds.h"
 #include "motion/scene.h"
@@ -22,26 +23,19 @@ using namespace dvr;
 
 namespace {
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) out.push_back(item);
-  return out;
-}
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
 
-std::map<std::string, std::string> g_backend;  // --backend k=v,...: Ipopt options for experiments
+std::map<std::string, std::string> g_backend;  // --backend k=v,...: backend options for experiments
 std::string g_only;                            // --only scene/level: run only these rows
 int g_verbosity = 0;
 int g_collision_curvature = -1;                // --collision-curvature 0|1: override the scene's
 double g_cutoff = -1.0;
 int g_max_iter = -1;                           // --max-iter N (with --show-violations 1: the x0 report)
 bool g_show = false;
-bool g_tuned = true;                           // --tuned 0: Ipopt with its defaults only                        // --cutoff M: collision selection distance override
+bool g_tuned = true;                           // --tuned 0: Ipopt with its defaults only
 
 motion::SpecBuilder builder(const motion::Scene& s) {
   return [&s](int n) {
@@ -98,29 +92,33 @@ int main(int argc, char** argv) {
   int max_dense_path = 300;
   std::vector<int> steps = {5, 10, 20};
   std::vector<std::string> solvers = {"ipopt", "nlopt/slsqp", "ceres/auglag"};
-  bool growth = true;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--repeat") repeat = std::stoi(v);
-    else if (k == "--steps") {
-      steps.clear();
-      for (const std::string& s : split(v)) steps.push_back(std::stoi(s));
-    } else if (k == "--solvers") solvers = split(v);
-    else if (k == "--max-path-variables") max_dense_path = std::stoi(v);
-    else if (k == "--growth") growth = v != "0";
-    else if (k == "--only") g_only = v;
-    else if (k == "--collision-curvature") g_collision_curvature = std::stoi(v);
-    else if (k == "--cutoff") g_cutoff = std::stod(v);
-    else if (k == "--max-iter") g_max_iter = std::stoi(v);
-    else if (k == "--tuned") g_tuned = v != "0";
-    else if (k == "--show-violations") g_show = v != "0";
-    else if (k == "--verbosity") g_verbosity = std::stoi(v);
-    else if (k == "--backend") {
-      for (const std::string& kv : split(v)) {
-        const auto eq = kv.find('=');
-        if (eq != std::string::npos) g_backend[kv.substr(0, eq)] = kv.substr(eq + 1);
-      }
+  int growth = 1, tuned = 1, show = 0;
+  std::vector<std::string> backend;
+  CLI::App app{"path-optimization benchmark: bound levels and paths per backend, growth with the phases"};
+  app.add_option("--repeat", repeat, "runs per row (the median is printed)")->check(CLI::PositiveNumber);
+  app.add_option("--steps", steps, "steps per phase of the path rows")->delimiter(',')->check(CLI::Range(1, 100));
+  app.add_option("--solvers", solvers, "backend ids")->delimiter(',');
+  app.add_option("--max-path-variables", max_dense_path, "nlopt backends (dense): skip larger paths");
+  app.add_option("--growth", growth, "1: the growth rows (handover prefixes, pick-place chain)")->check(CLI::Range(0, 1));
+  app.add_option("--only", g_only, "only rows scene/level or scene/level/actions");
+  app.add_option("--collision-curvature", g_collision_curvature, "0|1: override CollisionSpec::curvature")
+      ->check(CLI::Range(0, 1));
+  app.add_option("--cutoff", g_cutoff, "collision selection distance override (m)")->check(CLI::PositiveNumber);
+  app.add_option("--max-iter", g_max_iter, "path-level iteration limit")->check(CLI::NonNegativeNumber);
+  app.add_option("--tuned", tuned, "0: Ipopt defaults at the path level")->check(CLI::Range(0, 1));
+  app.add_option("--show-violations", show, "1: print each row's summary and largest violations")->check(CLI::Range(0, 1));
+  app.add_option("--verbosity", g_verbosity, "solver verbosity")->check(CLI::Range(0, 12));
+  app.add_option("--backend", backend, "backend options key=value")->delimiter(',');
+  CLI11_PARSE(app, argc, argv);
+  g_tuned = tuned != 0;
+  g_show = show != 0;
+  for (const std::string& kv : backend) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::fprintf(stderr, "--backend: expected key=value, got '%s'\n", kv.c_str());
+      return 2;
     }
+    g_backend[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
   const std::string root = DVR_SOURCE_ROOT;
   const motion::Scene pick = motion::load_scene(root + "/motion/scenes/pick_place.yaml");
@@ -150,7 +148,7 @@ int main(int argc, char** argv) {
       row("handover", "path", s, solver, hand, 4, repeat);
     }
   }
-  if (growth && solvers::solver_available("ipopt")) {
+  if (growth != 0 && solvers::solver_available("ipopt")) {
     // Growth with the number of phases. (a) The handover's first 1..4 actions: different
     // actions, so iteration counts differ with the geometry of each prefix. (b) A chain of the
     // same pick-place repeated: the right arm moves the box to the goal and back to its start
