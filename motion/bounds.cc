@@ -66,8 +66,9 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
     // Stop as "acceptable" once the iterates have been feasible (violation <= 1e-4) with an
     // objective that changes by less than 1e-4 relative for 10 iterations, whatever the dual
     // infeasibility: collision rows switch closest features and can leave Ipopt cycling near a
-    // feasible optimum at mu = 1e-11 (the 6-action pick-place chain: 1000 iterations before,
-    // 31 with it). The verdict is about feasibility; the cost of such a point is reported as is.
+    // feasible optimum at mu = 1e-11 (the 6-action pick-place chain of motion_bench: 1000
+    // iterations and the fallback before, 120-155 with it). The verdict is about feasibility;
+    // the cost of such a point is reported as it is.
     so.backend.emplace("acceptable_tol", "1e3");
     so.backend.emplace("acceptable_iter", "10");
     so.backend.emplace("acceptable_obj_change_tol", "1e-4");
@@ -150,12 +151,12 @@ BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, co
 void check_actions(int n) { DVR_DEMAND(n >= 1, "a bound needs at least one action, got " << n); }
 
 // The spec of a key-configuration bound (one slice per action): no end stop; collision rows at
-// the key slices from `first_key` on when BoundOptions::key_collisions, without curvature.
-PathSpec level_spec(const SpecBuilder& build, int n, const BoundOptions& options, int first_key) {
+// every key slice, without curvature, when `key_collisions`.
+PathSpec level_spec(const SpecBuilder& build, int n, bool key_collisions) {
   PathSpec spec = build(n);
   spec.stop_at_end = false;
-  spec.collisions.enabled = spec.collisions.enabled && options.collisions && options.key_collisions;
-  spec.collisions.from = first_key + 1.0;  // phase time of key slice first_key
+  spec.collisions.enabled = spec.collisions.enabled && key_collisions;
+  spec.collisions.from = 0.0;
   spec.collisions.to = -1.0;
   spec.collisions.curvature = false;
   return spec;
@@ -174,9 +175,9 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
   // The newest key configuration only, without collision rows: fast and optimistic. (Collision
   // rows at the newest key would make the greedy chain of pose bounds reject sequences whose
   // earlier keys, fixed at their own pose bounds, leave no collision-free completion: a grasp
-  // chosen too low for the later placement, for example. The sequence bound has them.)
-  PathSpec spec = level_spec(build, n, options, n - 1);
-  spec.collisions.enabled = false;
+  // chosen too low for the later placement, for example. The sequence bound can have them,
+  // BoundOptions::key_collisions.)
+  PathSpec spec = level_spec(build, n, false);
   Timing timing{n, 1, options.phase_duration, 1};
   FixedPrefix fixed;
   if (parent) {
@@ -190,7 +191,7 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
   if (parent && !parent->keys.empty()) {
     for (int j = 0; j < problem->num_active(); ++j) x0[static_cast<std::size_t>(problem->slice_variable(n - 1, j))] = parent->keys.back()[j];
   }
-  BoundResult r = solve_with_collision_rounds(problem, x0, BoundLevel::kPose, n, options);
+  BoundResult r = solve_problem(problem, x0, BoundLevel::kPose, n, options);
   if (parent && !parent->feasible) {
     r.feasible = false;
     r.violations.insert(r.violations.begin(), parent->violations.begin(), parent->violations.end());
@@ -202,7 +203,8 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
 BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOptions& options) {
   check_actions(n);
   core::Stopwatch watch;
-  PathSpec spec = level_spec(build, n, options, 0);  // a relaxation, as the pose bound
+  // A relaxation, as the pose bound (also with key collisions: a subset of the path's rows).
+  PathSpec spec = level_spec(build, n, options.collisions && options.key_collisions);
   Timing timing{n, 1, options.phase_duration, 1};
   auto problem = std::make_shared<PathProblem>(spec, timing);
   BoundResult r = solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, options);
