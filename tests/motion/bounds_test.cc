@@ -95,20 +95,32 @@ TEST(BoundsTest, ReachTargetPose) {
   EXPECT_LT(tcp.linear().col(2).z(), -0.999);
 }
 
+// Pose of `frame` at the last slice of a solved path.
+Eigen::Isometry3d final_pose(const BoundResult& r, const std::string& frame) {
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  r.problem->slice_kinematics(r.solver.x, r.problem->num_slices() - 1, tree, q);
+  return tree.pose(tree.frame_index(frame));
+}
+
+// The box ends upright, its origin `height` above the region's surface frame, inside the region.
+void expect_placed(const BoundResult& r, const Scene& s, const std::string& region, double height) {
+  const Region& goal = s.regions.at(region);
+  const Eigen::Isometry3d box = final_pose(r, "box");
+  const Eigen::Vector3d local = final_pose(r, goal.surface).inverse(Eigen::Isometry) * box.translation();
+  EXPECT_LE(std::abs(local.x() - goal.center.x()), goal.half.x() + 1e-3);
+  EXPECT_LE(std::abs(local.y() - goal.center.y()), goal.half.y() + 1e-3);
+  EXPECT_NEAR(local.z(), height, 1e-3);
+  EXPECT_GT(box.linear().col(2).z(), 0.999);
+}
+
 TEST(BoundsTest, PickPlaceEndsWithTheBoxUprightOnTheGoal) {
   REQUIRE_SOLVER("ipopt");
   const Scene s = scene("pick_place");
   const BoundResult r = solve_path(s.builder(), 2, options());
   ASSERT_TRUE(r.feasible) << r.summary();
-  geometry::KinematicTree tree;
-  Eigen::VectorXd q;
-  r.problem->slice_kinematics(r.solver.x, r.problem->num_slices() - 1, tree, q);
-  const Eigen::Isometry3d box = tree.pose(tree.frame_index("box"));
-  const Region& goal = s.regions.at("goal");
-  EXPECT_LE(std::abs(box.translation().x() - goal.center.x()), goal.half.x() + 1e-3);
-  EXPECT_LE(std::abs(box.translation().y() - goal.center.y()), goal.half.y() + 1e-3);
-  EXPECT_NEAR(box.translation().z(), 0.6 + 0.03, 1e-3);
-  EXPECT_GT(box.linear().col(2).z(), 0.999);
+  expect_placed(r, s, "goal", 0.03);
+  EXPECT_NEAR(final_pose(r, "box").translation().z(), 0.6 + 0.03, 1e-3);
 }
 
 // The placement height comes from the surface frame: on a 12 cm platform the box (6 cm high)
@@ -118,19 +130,12 @@ TEST(BoundsTest, PlacesOnARaisedSurfaceAtItsHeight) {
   const Scene s = scene("shelf");
   const BoundResult r = solve_path(s.builder(), 2, options());
   ASSERT_TRUE(r.feasible) << r.summary();
+  EXPECT_NEAR(final_pose(r, "shelf").translation().z(), 0.6 + 0.12, 1e-12);
+  expect_placed(r, s, "goal", 0.03);
+  EXPECT_NEAR(final_pose(r, "box").translation().z(), 0.6 + 0.12 + 0.03, 1e-3);
+  // The box was lifted: at the start it rests on the table 12 cm lower.
   geometry::KinematicTree tree;
   Eigen::VectorXd q;
-  r.problem->slice_kinematics(r.solver.x, r.problem->num_slices() - 1, tree, q);
-  const Eigen::Isometry3d box = tree.pose(tree.frame_index("box"));
-  const Eigen::Isometry3d shelf = tree.pose(tree.frame_index("shelf"));
-  EXPECT_NEAR(shelf.translation().z(), 0.6 + 0.12, 1e-12);
-  EXPECT_NEAR(box.translation().z(), 0.6 + 0.12 + 0.03, 1e-3);
-  EXPECT_GT(box.linear().col(2).z(), 0.999);
-  const Region& goal = s.regions.at("goal");
-  const Eigen::Vector3d local = shelf.inverse(Eigen::Isometry) * box.translation();
-  EXPECT_LE(std::abs(local.x() - goal.center.x()), goal.half.x() + 1e-3);
-  EXPECT_LE(std::abs(local.y() - goal.center.y()), goal.half.y() + 1e-3);
-  // The box was lifted: at the start it rests on the table 12 cm lower.
   r.problem->slice_kinematics(r.solver.x, 0, tree, q);
   EXPECT_NEAR(tree.pose(tree.frame_index("box")).translation().z(), 0.63, 1e-9);
 }
@@ -165,12 +170,7 @@ TEST(BoundsTest, HandoverMovesTheBoxFromTheLeftArmToTheRightArm) {
   // At the handover slice both grippers hold the box: its pose (now on the right TCP) is where
   // the left grasp puts it (continuity, not a jump).
   EXPECT_LT((box_in_tcp(handover, "left_tcp").matrix() - left_b.matrix()).norm(), 2e-3);
-  p.slice_kinematics(r.solver.x, p.num_slices() - 1, tree, q);
-  const Eigen::Isometry3d box = tree.pose(tree.frame_index("box"));
-  const Region& goal = s.regions.at("goal");
-  EXPECT_LE(std::abs(box.translation().x() - goal.center.x()), goal.half.x() + 1e-3);
-  EXPECT_LE(std::abs(box.translation().y() - goal.center.y()), goal.half.y() + 1e-3);
-  EXPECT_GT(box.linear().col(2).z(), 0.999);
+  expect_placed(r, s, "goal", 0.1);  // the 20 cm box's origin is at half its height
 }
 
 // The scene needs both arms: the box is out of the right arm's reach and the goal out of the
