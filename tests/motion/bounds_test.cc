@@ -103,10 +103,11 @@ Eigen::Isometry3d final_pose(const BoundResult& r, const std::string& frame) {
   return tree.pose(tree.frame_index(frame));
 }
 
-// The box ends upright, its origin `height` above the region's surface frame, inside the region.
-void expect_placed(const BoundResult& r, const Scene& s, const std::string& region, double height) {
+// The object ends upright, its origin `height` above the region's surface frame, inside the region.
+void expect_placed(const BoundResult& r, const Scene& s, const std::string& region, double height,
+                   const std::string& object = "box") {
   const Region& goal = s.regions.at(region);
-  const Eigen::Isometry3d box = final_pose(r, "box");
+  const Eigen::Isometry3d box = final_pose(r, object);
   const Eigen::Vector3d local = final_pose(r, goal.surface).inverse(Eigen::Isometry) * box.translation();
   EXPECT_LE(std::abs(local.x() - goal.center.x()), goal.half.x() + 1e-3);
   EXPECT_LE(std::abs(local.y() - goal.center.y()), goal.half.y() + 1e-3);
@@ -138,6 +139,30 @@ TEST(BoundsTest, PlacesOnARaisedSurfaceAtItsHeight) {
   Eigen::VectorXd q;
   r.problem->slice_kinematics(r.solver.x, 0, tree, q);
   EXPECT_NEAR(tree.pose(tree.frame_index("box")).translation().z(), 0.63, 1e-9);
+}
+
+// A cylinder (top grasp, fingers closing along its y): feasible at every level, carried with the
+// TCP over its top face (2 cm below the top, within the radius), placed upright on the goal.
+TEST(BoundsTest, CylinderIsPickedFromTheTopAndPlacedUpright) {
+  REQUIRE_SOLVER("ipopt");
+  const Scene s = scene("cylinder");
+  const BoundOptions o = options();
+  EXPECT_TRUE(solve_pose_bound(s.builder(), 2, o).feasible);
+  const BoundResult seq = solve_sequence_bound(s.builder(), 2, o);
+  ASSERT_TRUE(seq.feasible) << seq.summary();
+  const BoundResult r = solve_path(s.builder(), 2, o, &seq);
+  ASSERT_TRUE(r.feasible) << r.summary();
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  r.problem->slice_kinematics(r.solver.x, r.problem->switch_slice(0) + 1, tree, q);
+  const Eigen::Isometry3d can = tree.pose(tree.frame_index("can"));
+  const Eigen::Isometry3d tcp = tree.pose(tree.frame_index("right_tcp"));
+  const Eigen::Vector3d in_can = can.inverse(Eigen::Isometry) * tcp.translation();
+  EXPECT_NEAR(in_can.z(), 0.05 - kGraspDepth, 1e-3);
+  EXPECT_LE(in_can.head<2>().norm(), 0.03);
+  EXPECT_LT(tcp.linear().col(2).dot(can.linear().col(2)), -0.999);  // pointing down onto the top
+  EXPECT_NEAR(std::abs(tcp.linear().col(1).dot(can.linear().col(1))), 1.0, 1e-3);  // mode 3: closing along y
+  expect_placed(r, s, "goal", 0.05, "can");
 }
 
 // The 4-action handover: grasp(left), handover(right), place(goal), reach(left).
