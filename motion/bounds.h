@@ -44,8 +44,9 @@ struct BoundOptions {
   // table and of the other arm.
   bool key_collisions = false;
   // Ipopt, path level only: solve first with nlp_scaling_method none, mu_strategy adaptive and
-  // recalc_y yes (unless solver_options.backend sets them; 4-7x fewer iterations on the handover
-  // path), and when that attempt is not feasible, repeat the path from scratch with Ipopt's
+  // recalc_y yes, stopping as "acceptable" when feasible with a stalled objective (unless
+  // solver_options.backend sets these; 4-8x fewer iterations on the handover path, see
+  // docs/architecture.md), and when that attempt is not feasible, repeat the path from scratch with Ipopt's
   // defaults, so that no verdict is worse than with the defaults alone. Iterations and time of
   // both attempts are reported.
   bool tuned_ipopt = true;
