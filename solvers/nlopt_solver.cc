@@ -21,10 +21,8 @@
 // MAXEVAL -> kIterationLimit; MAXTIME -> kTimeLimit; FAILURE -> kInfeasible when the returned
 // point violates constraints (SLSQP's "incompatible constraints"), else kSolverError;
 // INVALID_ARGS, OUT_OF_MEMORY, an evaluator exception -> kSolverError. A stall test (see Context)
-// ends runs that cycle at an infeasible point as kInfeasible. A tolerance stop (FTOL / XTOL /
-// ROUNDOFF) at an infeasible point is restarted from there while restarts keep reducing the
-// violation (backend option `restarts`, default 3). Backend option `objective_scale` (a number
-// or "auto", see gauss_newton_scale) rescales the objective NLopt sees.
+// ends runs that cycle at an infeasible point as kInfeasible. Backend option `objective_scale`
+// (a number or "auto", see gauss_newton_scale) rescales the objective NLopt sees.
 #include <nlopt.h>
 
 #include <algorithm>
@@ -217,7 +215,7 @@ class NloptSolver : public Solver {
   std::vector<std::string> known_options() const {
     std::vector<std::string> keys = {"ftol_rel",           "ftol_abs", "xtol_rel",          "xtol_abs",
                                      "stopval",            "max_evaluations", "constraint_tolerance",
-                                     "max_dense_entries", "stall_evaluations", "objective_scale", "restarts"};
+                                     "max_dense_entries", "stall_evaluations", "objective_scale"};
     if (spec_.algorithm == NLOPT_AUGLAG) {
       for (const char* k : {"local_ftol_rel", "local_xtol_rel", "vector_storage"}) keys.emplace_back(k);
     }
@@ -258,7 +256,6 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
   // iterations (the motion layer's control costs have curvature ~1e5).
   const bool auto_scale = bo.has("objective_scale") && options.backend.at("objective_scale") == "auto";
   const double fixed_scale = auto_scale ? 1.0 : bo.get_double("objective_scale", 1.0, 1e-12);
-  const int restarts = static_cast<int>(bo.get_int("restarts", 3, 0, 1000));
   const int n = program.num_variables();
   const long stall_evaluations = bo.get_int("stall_evaluations", std::max(500L, 20L * (n + 1)), 0);
 
@@ -374,38 +371,9 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
     return result;
   }
 
-  // Restarts: SLSQP (and the others at times) stops on its ftol / xtol test at an infeasible
-  // point when its quasi-Newton model has gone bad. Such a stop is restarted from the point
-  // reached (fresh model, remaining evaluation and time budget) while each restart reduces the
-  // violation by at least 10%, at most `restarts` times.
   double minf = HUGE_VAL;
-  nlopt_result rc = NLOPT_FAILURE;
-  long used = 0;
-  int restarts_done = 0;
-  double last_violation = HUGE_VAL;
-  for (;;) {
-    rc = nlopt_optimize(opt.get(), x.data(), &minf);
-    used += nlopt_get_numevals(opt.get());
-    const bool tolerance_stop = rc == NLOPT_FTOL_REACHED || rc == NLOPT_XTOL_REACHED || rc == NLOPT_ROUNDOFF_LIMITED;
-    if (!tolerance_stop || ctx.error || ctx.stalled || restarts_done >= restarts || used >= max_evaluations) break;
-    double violation = 0.0;
-    try {
-      violation = assembly.max_violation(x.data());
-    } catch (...) {
-      break;  // the final re-check reports it
-    }
-    if (violation <= options.feasibility_tolerance || violation > 0.9 * last_violation) break;
-    last_violation = violation;
-    check(nlopt_set_maxeval(opt.get(), static_cast<int>(max_evaluations - used)));
-    if (options.time_limit_seconds > 0) {
-      const double left = options.time_limit_seconds - watch.seconds();
-      if (left <= 0) break;
-      check(nlopt_set_maxtime(opt.get(), left));
-    }
-    ++restarts_done;
-    if (options.verbosity >= 2) core::logger().info("{}: restart {} at max violation {:.3g}", id(), restarts_done, violation);
-  }
-  result.evaluations = static_cast<int>(used);
+  const nlopt_result rc = nlopt_optimize(opt.get(), x.data(), &minf);
+  result.evaluations = nlopt_get_numevals(opt.get());
   result.iterations = result.evaluations;
   const char* errmsg = nlopt_get_errmsg(opt.get());
   result.message = std::string("NLopt: ") + nlopt_result_to_string(rc) + (errmsg ? std::string(": ") + errmsg : "");

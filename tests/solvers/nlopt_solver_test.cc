@@ -371,19 +371,16 @@ TEST(NloptSolver, ObjectiveScaleKeepsTheOptimumAndAutoHelpsStiffObjectives) {
   EXPECT_LT(evaluations["auto"], evaluations["1"]) << "auto " << evaluations["auto"] << ", unscaled " << evaluations["1"];
 }
 
-TEST(NloptSolver, ObjectiveScaleAndRestartsAreValidated) {
+TEST(NloptSolver, ObjectiveScaleIsValidated) {
   auto s = solver_or_skip("nlopt/slsqp");
   SKIP_IF_UNAVAILABLE(s, "nlopt/slsqp");
   tp::TestProgram t = tp::bound_active();
   for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
-           {"objective_scale", "big"}, {"objective_scale", "0"}, {"restarts", "-1"}, {"restarts", "x"}}) {
+           {"objective_scale", "big"}, {"objective_scale", "0"}, {"objective_scale", "-1"}}) {
     Options o;
     o.backend[key] = value;
     EXPECT_THROW(s->solve(t.program, t.x0, o), core::InputError) << key << "=" << value;
   }
-  Options o = default_options();
-  o.backend["restarts"] = "0";
-  expect_optimum(s->solve(t.program, t.x0, o), t, tolerance_for("nlopt/slsqp"));
 }
 
 }  // namespace
