@@ -25,7 +25,7 @@ struct MotionArgs {
   int tile = 160;
   int verbosity = 0;
   int actions = 0;  // 0: all
-  int max_iterations = 1000;
+  int max_iterations = 0;  // 0: the backend's default below
   std::vector<std::string> backend;  // key=value
   bool solve_infeasible_path = false;
 };
@@ -43,7 +43,11 @@ int run(const MotionArgs& a, bool render) {
   options.solver = a.solver;
   options.steps_per_phase = a.steps;
   options.solver_options.verbosity = a.verbosity;
-  options.solver_options.max_iterations = a.max_iterations;
+  // Iterations mean different things per backend: Ipopt iterations, Ceres inner trust-region
+  // steps (the augmented Lagrangian needs several hundred per outer round on a 20-step handover),
+  // NLopt objective evaluations.
+  const int default_iterations = a.solver.rfind("ceres/", 0) == 0 ? 5000 : a.solver.rfind("nlopt/", 0) == 0 ? 3000 : 1000;
+  options.solver_options.max_iterations = a.max_iterations > 0 ? a.max_iterations : default_iterations;
   options.solve_infeasible_paths = a.solve_infeasible_path;
   for (const std::string& kv : a.backend) {
     const auto eq = kv.find('=');
@@ -85,7 +89,9 @@ void add_motion(CLI::App& root, CommandContext& context) {
     c->add_option("--json", args->json, "write the trajectory as JSON");
     c->add_option("--actions", args->actions, "solve only the first N actions (default: all)")->check(CLI::Range(1, 1000));
     c->add_option("--verbosity", args->verbosity, "solver verbosity (0 silent, 1 summary, 2+ backend output)");
-    c->add_option("--max-iterations", args->max_iterations, "solver iteration limit")->check(CLI::Range(1, 1000000));
+    c->add_option("--max-iterations", args->max_iterations,
+                  "solver iteration limit (default: ipopt 1000, ceres/* 5000 inner steps, nlopt/* 3000 evaluations)")
+        ->check(CLI::Range(1, 1000000));
     c->add_option("--backend-option", args->backend, "backend option key=value (repeatable)");
   };
   CLI::App* solve = motion->add_subcommand("solve", "solve a scene at a bound level and print the verdict");
