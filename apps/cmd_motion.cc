@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "core/atomic_file.h"
 #include "motion/bounds.h"
 #include "motion/scene.h"
 #include "motion/trajectory.h"
@@ -63,6 +64,9 @@ int run(const MotionArgs& a, bool render) {
   }
   const int n = a.actions > 0 ? a.actions : all;
   const motion::BoundLevel level = render ? motion::BoundLevel::kPath : parse_level(a.level);
+  // Fail on an unwritable output before solving, not after.
+  if (!a.json.empty()) core::require_writable(a.json);
+  if (!a.png.empty()) core::require_writable(a.png);
   const motion::BoundResult r = motion::solve_bound(level, scene.builder(), n, options);
   std::cout << scene.name << ":";
   for (int i = 0; i < n; ++i) std::cout << ' ' << scene.actions[static_cast<std::size_t>(i)].describe();

@@ -225,6 +225,7 @@ void run_compare(CompareArgs args, CommandContext& context) {
     for (auto& p : solvers::load_problem_file(file, load_options)) problems.push_back(std::move(p));
   }
 
+  if (!args.json_out.empty()) core::require_writable(args.json_out);  // before the long part
   std::vector<Record> records;
   core::ProgressBar progress("solving", problems.size() * backends.size());
   for (const auto& problem : problems) {

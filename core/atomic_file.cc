@@ -43,6 +43,10 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+void require_writable(const std::string& path) {
+  AtomicFile probe(path);  // not committed: the destructor removes the temporary
+}
+
 void write_file_atomically(const std::string& path, const std::string& content, bool binary) {
   AtomicFile file(path, binary ? std::ios::out | std::ios::trunc | std::ios::binary
                                : std::ios::out | std::ios::trunc);

@@ -28,6 +28,9 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Checks before a long computation that `path` can be written (creates and removes the
+// temporary next to it); throws core::InputError naming the path otherwise.
+void require_writable(const std::string& path);
 // Convenience: writes `content` atomically.
 void write_file_atomically(const std::string& path, const std::string& content, bool binary = false);
 // Reads a whole file; throws InputError naming the file when it cannot be read.

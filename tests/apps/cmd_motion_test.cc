@@ -84,6 +84,11 @@ TEST(MotionCli, BadInputIsAOneLineError) {
   expect_one_line_error(actions, "--actions");
   const DvrRun option = run_dvr("motion solve " + scene("pick_place") + " --backend-option max_iter");
   expect_one_line_error(option, "key=value");
+  // An output that cannot be written is reported before solving: nothing on stdout.
+  const DvrRun json = run_dvr("motion solve " + scene("pick_place") + " --json no_such_folder/t.json");
+  expect_one_line_error(json, "no_such_folder/t.json: cannot create output file");
+  const DvrRun png = run_dvr("motion render " + scene("pick_place") + " -o no_such_folder/s.png");
+  expect_one_line_error(png, "no_such_folder/s.png: cannot create output file");
 }
 
 TEST(MotionCli, MalformedSceneNamesFileAndKey) {

@@ -176,6 +176,11 @@ TEST(SolversCli, BadOptionIsAOneLineErrorWithExitCode2) {
   EXPECT_FALSE(std::ifstream(json_path).good()) << "no JSON file is left behind";
 }
 
+TEST(SolversCli, UnwritableJsonIsReportedBeforeSolving) {
+  const DvrRun r = run_dvr("solvers compare --json no_such_folder/out.json");
+  expect_one_line_error(r, "no_such_folder/out.json: cannot create output file");  // no table printed
+}
+
 TEST(SolversCli, MissingOrMalformedProblemFileIsAOneLineErrorWithExitCode2) {
   expect_one_line_error(run_dvr("solvers compare --problems does/not/exist.json"), "does/not/exist.json");
 

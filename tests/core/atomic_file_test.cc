@@ -45,6 +45,21 @@ TEST(AtomicFile, UnwritableTargetIsAnInputErrorNamingThePath) {
   }
 }
 
+TEST(RequireWritable, LeavesTheFolderAsItWasOrNamesTheUnwritablePath) {
+  auto dir = testing::scratch_dir();
+  require_writable(dir + "/new.txt");
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "neither the target nor a temporary is left";
+  write_file_atomically(dir + "/old.txt", "kept");
+  require_writable(dir + "/old.txt");
+  EXPECT_EQ(read_file(dir + "/old.txt"), "kept");
+  try {
+    require_writable(dir + "/missing/x.txt");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing/x.txt: cannot create output file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ReadFile, MissingFileIsInputError) { EXPECT_THROW(read_file("/nonexistent/x"), InputError); }
 
 }  // namespace
