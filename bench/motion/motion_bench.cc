@@ -6,7 +6,8 @@
 //   motion_bench [--repeat N] [--steps 5,10,20] [--solvers ipopt,nlopt/slsqp,ceres/auglag]
 //   Experiments: --tuned 0 (Ipopt defaults at the path level), --backend k=v,... (backend
 //   options), --only scene/level[/actions], --collision-curvature 0|1, --cutoff M,
-//   --max-iter N (path), --show-violations 1, --verbosity N, --growth 0, --collisions 0.
+//   --max-iter N (path), --show-violations 1, --verbosity N, --growth 0, --collisions 0,
+//   --key-collisions 1.
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -37,6 +38,7 @@ int g_max_iter = -1;                           // --max-iter N (with --show-viol
 bool g_show = false;
 bool g_tuned = true;                           // --tuned 0: Ipopt with its defaults only
 bool g_collisions = true;                      // --collisions 0: no collision rows at any level
+bool g_key_collisions = false;                 // --key-collisions 1: BoundOptions::key_collisions
 
 motion::SpecBuilder builder(const motion::Scene& s) {
   return [&s](int n) {
@@ -56,6 +58,7 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
   o.solver_options.verbosity = g_verbosity;
   o.tuned_ipopt = g_tuned;
   o.collisions = g_collisions;
+  o.key_collisions = g_key_collisions;
   o.solve_infeasible_paths = true;  // the path rows measure path solves
   o.solver_options.backend = g_backend;
   o.steps_per_phase = steps;
@@ -94,7 +97,7 @@ int main(int argc, char** argv) {
   int max_dense_path = 300;
   std::vector<int> steps = {5, 10, 20};
   std::vector<std::string> solvers = {"ipopt", "nlopt/slsqp", "ceres/auglag"};
-  int growth = 1, tuned = 1, show = 0, collisions = 1;
+  int growth = 1, tuned = 1, show = 0, collisions = 1, key_collisions = 0;
   std::vector<std::string> backend;
   CLI::App app{"path-optimization benchmark: bound levels and paths per backend, growth with the phases"};
   app.add_option("--repeat", repeat, "runs per row (the median is printed)")->check(CLI::PositiveNumber);
@@ -108,6 +111,8 @@ int main(int argc, char** argv) {
   app.add_option("--cutoff", g_cutoff, "collision selection distance override (m)")->check(CLI::PositiveNumber);
   app.add_option("--max-iter", g_max_iter, "path-level iteration limit")->check(CLI::NonNegativeNumber);
   app.add_option("--collisions", collisions, "0: no collision rows (to isolate their cost)")->check(CLI::Range(0, 1));
+  app.add_option("--key-collisions", key_collisions, "1: collision rows at the sequence bound's keys")
+      ->check(CLI::Range(0, 1));
   app.add_option("--tuned", tuned, "0: Ipopt defaults at the path level")->check(CLI::Range(0, 1));
   app.add_option("--show-violations", show, "1: print each row's summary and largest violations")->check(CLI::Range(0, 1));
   app.add_option("--verbosity", g_verbosity, "solver verbosity")->check(CLI::Range(0, 12));
@@ -115,6 +120,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   g_tuned = tuned != 0;
   g_collisions = collisions != 0;
+  g_key_collisions = key_collisions != 0;
   g_show = show != 0;
   for (const std::string& kv : backend) {
     const auto eq = kv.find('=');
