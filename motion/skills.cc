@@ -63,6 +63,26 @@ class SelectFeature final : public Feature {
 
 Eigen::Vector3d unit(int axis, double sign) { return sign * Eigen::Vector3d::Unit(axis); }
 
+// A free-joint switch of `object` to the gripper's `tcp` at `time`, initialized with the TCP at
+// `tcp_position` in object coordinates, its z and y axes along `tcp_z` and `tcp_y` (object axes).
+void add_gripper_switch(PathSpec& spec, const std::string& name, double time, const std::string& object,
+                        const std::string& tcp, const Eigen::Vector3d& tcp_z, const Eigen::Vector3d& tcp_y,
+                        const Eigen::Vector3d& tcp_position) {
+  Switch sw;
+  sw.name = name;
+  sw.time = time;
+  sw.frame = object;
+  sw.parent = tcp;
+  sw.type = geometry::JointType::kFree;
+  Eigen::Isometry3d tcp_pose = Eigen::Isometry3d::Identity();
+  tcp_pose.linear().col(2) = tcp_z;
+  tcp_pose.linear().col(1) = tcp_y;
+  tcp_pose.linear().col(0) = tcp_y.cross(tcp_z);
+  tcp_pose.translation() = tcp_position;
+  sw.initial = tcp_pose.inverse(Eigen::Isometry);
+  spec.switches.push_back(sw);
+}
+
 }  // namespace
 
 const RobotInfo& MotionWorld::robot(const std::string& name) const {
@@ -130,22 +150,9 @@ void top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& robo
   const double sign = (mode % 2 == 1) ? 1.0 : -1.0;
   const std::string tag = "grasp(" + robot + "," + object + "," + std::to_string(mode) + ")";
 
-  Switch sw;
-  sw.name = "grasp_" + robot + "_" + object;
-  sw.time = time;
-  sw.frame = object;
-  sw.parent = r.tcp;
-  sw.type = geometry::JointType::kFree;
   // Initial guess: the object below the TCP as the grasp asks (TCP axes in object coordinates).
-  Eigen::Matrix3d tcp_in_obj;
-  tcp_in_obj.col(2) = -Eigen::Vector3d::UnitZ();
-  tcp_in_obj.col(1) = unit(a, sign);
-  tcp_in_obj.col(0) = tcp_in_obj.col(1).cross(tcp_in_obj.col(2));
-  Eigen::Isometry3d tcp_pose = Eigen::Isometry3d::Identity();
-  tcp_pose.linear() = tcp_in_obj;
-  tcp_pose.translation() = Eigen::Vector3d(0.0, 0.0, 0.5 * size.z() - kGraspDepth);
-  sw.initial = tcp_pose.inverse(Eigen::Isometry);
-  spec.switches.push_back(sw);
+  add_gripper_switch(spec, "grasp_" + robot + "_" + object, time, object, r.tcp, -Eigen::Vector3d::UnitZ(),
+                     unit(a, sign), Eigen::Vector3d(0.0, 0.0, 0.5 * size.z() - kGraspDepth));
 
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   spec.add(tag + ".down_x", axis_alignment(tag + ".down_x", tcp, Eigen::Vector3d::UnitX(), obj, z), time, time,
@@ -199,21 +206,8 @@ void handover(PathSpec& spec, const MotionWorld& world, const std::string& robot
   const double sign = (mode % 2 == 1) ? 1.0 : -1.0;
   const std::string tag = "handover(" + robot + "," + object + "," + std::to_string(mode) + ")";
 
-  Switch sw;
-  sw.name = "handover_" + robot + "_" + object;
-  sw.time = time;
-  sw.frame = object;
-  sw.parent = r.tcp;
-  sw.type = geometry::JointType::kFree;
-  Eigen::Matrix3d tcp_in_obj;
-  tcp_in_obj.col(2) = unit(a, sign);
-  tcp_in_obj.col(1) = Eigen::Vector3d::Unit(b);
-  tcp_in_obj.col(0) = tcp_in_obj.col(1).cross(tcp_in_obj.col(2));
-  Eigen::Isometry3d tcp_pose = Eigen::Isometry3d::Identity();
-  tcp_pose.linear() = tcp_in_obj;
-  tcp_pose.translation() = Eigen::Vector3d(0.0, 0.0, -0.25 * size.z());
-  sw.initial = tcp_pose.inverse(Eigen::Isometry);
-  spec.switches.push_back(sw);
+  add_gripper_switch(spec, "handover_" + robot + "_" + object, time, object, r.tcp, unit(a, sign),
+                     Eigen::Vector3d::Unit(b), Eigen::Vector3d(0.0, 0.0, -0.25 * size.z()));
 
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   spec.add(tag + ".level", axis_alignment(tag + ".level", tcp, z, obj, z), time, time, RowType::kEquality);
