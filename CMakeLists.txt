@@ -2,8 +2,8 @@ cmake_minimum_required(VERSION 3.20)
 project(dvr VERSION 0.1.0 LANGUAGES CXX)
 
 # Task and motion planning in the logic-geometric programming style.
-# Modules (dependencies point downward): apps -> domains -> learning -> logic -> motion
-# -> solvers -> geometry -> core. Each module is one static library with explicit sources.
+# Modules (dependencies point downward): apps -> domains -> planning -> learning -> logic,
+# motion -> solvers -> geometry -> core (logic and motion do not know each other). Each module is one static library with explicit sources.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,6 +38,7 @@ add_subdirectory(geometry)
 add_subdirectory(solvers)
 add_subdirectory(motion)
 add_subdirectory(logic)
+add_subdirectory(planning)
 add_subdirectory(domains)
 add_subdirectory(apps)
 

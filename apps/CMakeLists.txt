@@ -1,13 +1,10 @@
-# The `dvr` executable. Each verb is one cmd_*.cc file listed here.
-add_executable(dvr
-  main.cc
-  cmd_solvers.cc
-  cmd_render.cc
-  cmd_count.cc
-  cmd_world.cc
-  cmd_motion.cc
-)
-target_link_libraries(dvr PRIVATE dvr_motion dvr_kinematics dvr_solvers dvr_geometry dvr_domains dvr_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The `dvr` executable: main.cc dispatches to the verbs, one apps/cmd_*.cc file each (found by
+# name, each registers itself with DVR_REGISTER_COMMAND).
+file(GLOB DVR_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+add_executable(dvr main.cc ${DVR_COMMAND_SOURCES})
+target_link_libraries(dvr PRIVATE dvr_planning dvr_motion dvr_kinematics dvr_solvers dvr_geometry dvr_core
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+dvr_link_domains(dvr)
 dvr_target_settings(dvr)
 set_target_properties(dvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # `dvr solvers compare` finds the shipped problem files from any working directory of a checkout.

@@ -1,4 +1,4 @@
-// `dvr motion solve SCENE` solves a motion scene (motion/scenes/*.yaml) at a bound level and
+// `dvr motion solve SCENE` solves a motion scene (domains/pick_place/motion_scenes/*.yaml) at a bound level and
 // prints the verdict; `dvr motion render SCENE -o sheet.png` solves the path and writes the
 // contact sheet of top-down key frames with the gripper paths. Exit code 0 when feasible, 3 when
 // the scene is infeasible (a normal outcome, not an error), 2 for bad input.
@@ -9,8 +9,8 @@
 
 #include "apps/command.h"
 #include "core/atomic_file.h"
+#include "domains/pick_place/motion_scene.h"
 #include "motion/bounds.h"
-#include "motion/scene.h"
 #include "motion/trajectory.h"
 
 namespace dvr::apps {
@@ -39,7 +39,7 @@ motion::BoundLevel parse_level(const std::string& s) {
 }
 
 int run(const MotionArgs& a, bool render) {
-  const motion::Scene scene = motion::load_scene(a.scene);
+  const domains::pick_place::MotionScene scene = domains::pick_place::load_motion_scene(a.scene);
   motion::BoundOptions options;
   options.solver = a.solver;
   options.steps_per_phase = a.steps;
@@ -87,7 +87,7 @@ void add_motion(CLI::App& root, CommandContext& context) {
   motion->require_subcommand(1);
   auto args = std::make_shared<MotionArgs>();
   auto common = [args](CLI::App* c) {
-    c->add_option("scene", args->scene, "scene file (motion/scenes/*.yaml)")->required()->check(CLI::ExistingFile);
+    c->add_option("scene", args->scene, "scene file (domains/pick_place/motion_scenes/*.yaml)")->required()->check(CLI::ExistingFile);
     c->add_option("--solver", args->solver, "NLP backend id (ipopt, nlopt/slsqp, ceres/auglag)");
     c->add_option("--steps", args->steps, "slices per phase at the path level")->check(CLI::Range(1, 100));
     c->add_option("--json", args->json, "write the trajectory as JSON");

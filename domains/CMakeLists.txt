@@ -1,15 +1,15 @@
-# Module domains. Symbolic part (issue 5): the shipped PDDL files, embedded into the library at
-# configure time so that `dvr` works from any directory, and problem generators per domain.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/pick_place/domain.pddl DVR_PICK_PLACE_PDDL)
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/pushing/domain.pddl DVR_PUSHING_PDDL)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/pick_place/domain.pddl ${CMAKE_CURRENT_SOURCE_DIR}/pushing/domain.pddl)
-configure_file(embedded_pddl.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_pddl.cc @ONLY)
-
+# Module domains: one folder per domain (its PDDL, skills, scenes, sampler, planner config and
+# registration). Every sub-folder with a CMakeLists.txt is a domain: it adds its sources to
+# dvr_domains and registers itself from its own files (static registrations), so adding a domain
+# edits no list here. Executables link dvr_domains through dvr_link_domains() (whole archive), so
+# that the linker keeps registrations nobody references by name.
 dvr_library(dvr_domains
-  SOURCES
-    ${CMAKE_CURRENT_BINARY_DIR}/embedded_pddl.cc
-    symbolic_domains.cc
-    pick_place/problem.cc
-    pushing/problem.cc
-  PUBLIC_DEPS dvr_logic dvr_core)
+  SOURCES symbolic_domains.cc
+  PUBLIC_DEPS dvr_planning dvr_logic dvr_motion dvr_core)
+
+file(GLOB DVR_DOMAIN_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${DVR_DOMAIN_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -28,8 +28,15 @@ class SymbolicDomain {
   virtual std::string object_name(int index) const = 0;
 };
 
-// Built-in entries: "pick_place", "pushing".
-const core::Registry<SymbolicDomain>& symbolic_domains();
+// Every domain folder registers its entry from its own files (DVR_REGISTER_SYMBOLIC_DOMAIN).
+core::Registry<SymbolicDomain>& symbolic_domains();
+
+struct SymbolicDomainRegistration {
+  SymbolicDomainRegistration(const std::string& name, core::Registry<SymbolicDomain>::Factory factory,
+                             const std::string& summary) {
+    symbolic_domains().add(name, std::move(factory), summary);
+  }
+};
 
 // Throws InputError(key = `what`) unless `name` is a PDDL identifier [a-z][a-z0-9_-]*.
 void require_pddl_name(const std::string& name, const std::string& what);

@@ -15,9 +15,15 @@ dvr_library(dvr_geometry
 
 # dvr_kinematics: kinematic trees, forward kinematics and Jacobians, URDF loading (urdfdom; TinyXML
 # for the validation pass that gives errors with line numbers), world files.
+# Robot descriptions shipped with dvr (domains/assets/*.urdf) are built in: a world file names
+# them as `urdf: "dvr:panda.urdf"` (geometry/world.h).
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+file(GLOB DVR_BUILTIN_URDFS ${PROJECT_SOURCE_DIR}/domains/assets/*.urdf)
+dvr_embed_files(${CMAKE_CURRENT_BINARY_DIR}/builtin_urdfs.cc NAMESPACE dvr::geometry FUNCTION builtin_urdf
+                FILES ${DVR_BUILTIN_URDFS})
 dvr_library(dvr_kinematics
   SOURCES
+    ${CMAKE_CURRENT_BINARY_DIR}/builtin_urdfs.cc
     kinematics.cc
     urdf.cc
     world.cc

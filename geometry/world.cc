@@ -93,10 +93,19 @@ World world_from_config(const core::ConfigNode& root, const std::string& base_di
       options.prefix = item.get<std::string>("prefix", "");
       options.parent = resolve_parent(tree, item);
       if (auto pose = item.find("pose")) options.base = pose_from_config(*pose);
-      std::filesystem::path urdf = item.get<std::string>("urdf");
-      if (urdf.is_relative()) urdf = std::filesystem::path(base_dir) / urdf;
-      if (!std::filesystem::exists(urdf)) item["urdf"].fail("URDF file '" + urdf.string() + "' does not exist");
-      UrdfRobot robot = at_node(item, [&] { return add_urdf_file(tree, urdf.string(), options); });
+      const std::string urdf_name = item.get<std::string>("urdf");
+      UrdfRobot robot;
+      if (urdf_name.rfind(kBuiltinPrefix, 0) == 0) {
+        const std::string asset = urdf_name.substr(std::string(kBuiltinPrefix).size());
+        const std::string* xml = builtin_urdf(asset);
+        if (!xml) item["urdf"].fail(core::expected_got("a built-in robot (dvr:panda.urdf)", "'" + urdf_name + "'"));
+        robot = at_node(item, [&] { return add_urdf_string(tree, *xml, urdf_name, options); });
+      } else {
+        std::filesystem::path urdf = urdf_name;
+        if (urdf.is_relative()) urdf = std::filesystem::path(base_dir) / urdf;
+        if (!std::filesystem::exists(urdf)) item["urdf"].fail("URDF file '" + urdf.string() + "' does not exist");
+        robot = at_node(item, [&] { return add_urdf_file(tree, urdf.string(), options); });
+      }
       const int n = static_cast<int>(robot.coordinates.size());
       std::vector<double> values(n, 0.0);
       if (auto h = item.find("home")) {

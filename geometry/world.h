@@ -8,7 +8,8 @@
 //       pose: {xyz: [0, 0, 0.6], rpy: [0, 0, 0]}
 //       shapes: [{name: top, pose: {xyz: [0, 0, -0.05]}, shape: {type: box, size: [2.3, 1.24, 0.1]}}]
 //   robots:
-//     - urdf: panda.urdf                     # relative to the world file's folder
+//     - urdf: panda.urdf                     # relative to the world file's folder, or a
+//                                            # built-in robot: "dvr:panda.urdf" (domains/assets)
 //       prefix: left_
 //       parent: table
 //       pose: {xyz: [-0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}
@@ -44,6 +45,11 @@ struct World {
   std::vector<int> static_frames;  // frames of the `frames:` section
   std::vector<int> objects;        // frames of the `objects:` section
 };
+
+// A `urdf:` value with this prefix names a robot description built into the binary.
+constexpr const char* kBuiltinPrefix = "dvr:";
+// The text of built-in URDF `name` ("panda.urdf"), nullptr when there is none.
+const std::string* builtin_urdf(const std::string& name);
 
 World load_world(const std::string& path);
 // `base_dir` resolves relative URDF paths.

@@ -1,6 +1,8 @@
 // bfs: breadth-first over goal-reaching sequences in order of length, solving the path NLP of
 // every leaf as soon as it is created. All leaves of length d are solved before any of length
 // d + 1, so the first feasible one is a shortest feasible sequence (ground truth for data sets).
+// With SearchOptions::prune, every new node first gets that bound and an infeasible one cuts its
+// subtree (a leaf whose bound is infeasible is not path-solved).
 #include <deque>
 
 #include "logic/search_run.h"
@@ -28,6 +30,15 @@ class BfsSearch : public SearchStrategy {
       frontier.pop_front();
       const auto children = run.expand(id);
       for (NodeId c = children.first; c < children.second; ++c) {
+        if (options_.prune != SearchOptions::Prune::kNone) {
+          if (run.should_stop()) return run.finish(SearchStatus::kExhausted);
+          const BoundLevel level =
+              options_.prune == SearchOptions::Prune::kPose ? BoundLevel::kPose : BoundLevel::kSequence;
+          if (!run.evaluate(c, level)) {
+            run.prune(c);
+            continue;
+          }
+        }
         if (!tree.node(c).is_leaf()) {
           if (tree.can_expand(c)) frontier.push_back(c);
           continue;

@@ -7,14 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "core/bound_level.h"
 #include "logic/task.h"
 
 namespace dvr::logic {
 
-// The three LGP bound levels, from cheapest to exact.
-enum class BoundLevel : std::uint8_t { kPose = 0, kSequence = 1, kPath = 2 };
-constexpr int kNumBoundLevels = 3;
-const char* bound_level_name(BoundLevel level);  // "pose", "sequence", "path"
+// The three LGP bound levels (core/bound_level.h, shared with motion/).
+using core::BoundLevel;
+using core::bound_level_name;
+using core::kNumBoundLevels;
 
 struct Evaluation {
   bool feasible = false;

@@ -63,7 +63,7 @@ void validate_search_options(const SearchOptions& o, const core::InputLocation& 
 
 SearchOptions parse_search_options(const core::ConfigNode& section) {
   section.require_only_keys({"strategy", "time_budget", "max_length", "max_solutions", "threshold_mode", "threshold",
-                             "cost_threshold", "discount", "classifier_threshold", "trace"});
+                             "cost_threshold", "discount", "classifier_threshold", "prune", "trace"});
   SearchOptions o;
   o.strategy = section.get<std::string>("strategy", o.strategy);
   o.time_budget = section.get<double>("time_budget", o.time_budget);
@@ -79,6 +79,18 @@ SearchOptions parse_search_options(const core::ConfigNode& section) {
       o.threshold_mode = ThresholdMode::kFixed;
     } else {
       mode->fail(core::expected_got("relaxed, none or fixed", "'" + text + "'"));
+    }
+  }
+  if (auto prune = section.find("prune")) {
+    const std::string text = prune->as<std::string>();
+    if (text == "none") {
+      o.prune = SearchOptions::Prune::kNone;
+    } else if (text == "pose") {
+      o.prune = SearchOptions::Prune::kPose;
+    } else if (text == "sequence") {
+      o.prune = SearchOptions::Prune::kSequence;
+    } else {
+      prune->fail(core::expected_got("none, pose or sequence", "'" + text + "'"));
     }
   }
   o.threshold = section.get<double>("threshold", o.threshold);

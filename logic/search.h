@@ -33,11 +33,18 @@ struct SearchOptions {
   double cost_threshold = 1.0;   // cost: predicted cost (>= 0)
   double discount = 0.5;         // in (0, 1)
   double classifier_threshold = 0.5;  // classifier: prune when the prediction is below
+  // bfs: solve this bound on every new node and cut the subtree of an infeasible one (none: solve
+  // only the leaves' paths). The sequence bound of a prefix is a relaxation of every completion,
+  // so pruning by it keeps bfs complete (given a solver that finds feasible points); the pose
+  // bound fixes earlier keys greedily and is not (see docs/architecture.md).
+  enum class Prune { kNone, kPose, kSequence };
+  Prune prune = Prune::kNone;
   bool trace = true;
 };
 
 // Reads a "search" section: strategy, time_budget, max_length, max_solutions, threshold_mode
-// (relaxed | none | fixed), threshold, cost_threshold, discount, classifier_threshold, trace.
+// (relaxed | none | fixed), threshold, cost_threshold, discount, classifier_threshold, prune
+// (none | pose | sequence), trace.
 // Unknown keys and out-of-range values throw core::InputError naming file, line and key.
 SearchOptions parse_search_options(const core::ConfigNode& section);
 // Throws InputError(key) for inconsistent values (shared by the parser and programmatic use).

@@ -6,18 +6,6 @@
 
 namespace dvr::logic {
 
-const char* bound_level_name(BoundLevel level) {
-  switch (level) {
-    case BoundLevel::kPose:
-      return "pose";
-    case BoundLevel::kSequence:
-      return "sequence";
-    case BoundLevel::kPath:
-      return "path";
-  }
-  return "?";
-}
-
 Tree::Tree(const Task& task, int max_length) : space_(task), max_length_(max_length) {
   DVR_DEMAND(max_length >= 0 && max_length < kUnreachable, "max_length = " << max_length);
   space_.compute_goal_distances(space_.initial(), max_length);

@@ -8,15 +8,6 @@
 
 namespace dvr::motion {
 
-const char* to_string(BoundLevel level) {
-  switch (level) {
-    case BoundLevel::kPose: return "pose";
-    case BoundLevel::kSequence: return "sequence";
-    case BoundLevel::kPath: return "path";
-  }
-  return "?";
-}
-
 std::string BoundResult::summary() const {
   std::ostringstream out;
   out << to_string(level) << " bound (" << num_actions << " actions): " << (feasible ? "feasible" : "infeasible")

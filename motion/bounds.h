@@ -21,13 +21,15 @@
 
 #include <Eigen/Core>
 
+#include "core/bound_level.h"
 #include "motion/path_problem.h"
 #include "solvers/solver.h"
 
 namespace dvr::motion {
 
-enum class BoundLevel { kPose, kSequence, kPath };
-const char* to_string(BoundLevel level);
+// The level enum is shared with logic/ (core/bound_level.h).
+using core::BoundLevel;
+inline const char* to_string(BoundLevel level) { return core::bound_level_name(level); }
 
 struct BoundOptions {
   BoundOptions() { solver_options.tolerance = 1e-6; }

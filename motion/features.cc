@@ -522,4 +522,60 @@ void CollisionFeature::evaluate(SliceState* const* states, double* y, Eigen::Mat
   }
 }
 
+namespace {
+
+// Selects some rows of a feature (a z-row equality out of a 3-vector, for example).
+class SelectFeature final : public Feature {
+ public:
+  SelectFeature(FeaturePtr base, std::vector<int> rows) : base_(std::move(base)), rows_(std::move(rows)) {
+    y_.resize(base_->dim());
+  }
+  std::string name() const override { return base_->name(); }
+  int dim() const override { return static_cast<int>(rows_.size()); }
+  int num_states() const override { return base_->num_states(); }
+  std::string row_name(int row) const override { return base_->row_name(rows_[static_cast<std::size_t>(row)]); }
+  void dependencies(const SliceState& state, int s, int row, std::vector<int>& coords) const override {
+    base_->dependencies(state, s, rows_[static_cast<std::size_t>(row)], coords);
+  }
+  void reserve(int n) override {
+    base_->reserve(n);
+    for (int i = 0; i < base_->num_states(); ++i) full_.emplace_back();
+  }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    const int ns = base_->num_states();
+    if (J) {
+      ptrs_.resize(static_cast<std::size_t>(ns));  // no-op after the first call
+      full_.resize(static_cast<std::size_t>(ns));
+      for (int i = 0; i < ns; ++i) {
+        Eigen::MatrixXd& f = full_[static_cast<std::size_t>(i)];
+        if (f.rows() != base_->dim() || f.cols() != states[i]->num_coordinates()) {
+          f.resize(base_->dim(), states[i]->num_coordinates());
+        }
+        f.setZero();
+        ptrs_[static_cast<std::size_t>(i)] = &f;
+      }
+    }
+    base_->evaluate(states, y_.data(), J ? ptrs_.data() : nullptr);
+    for (std::size_t r = 0; r < rows_.size(); ++r) {
+      y[r] = y_[rows_[r]];
+      if (J) {
+        for (int i = 0; i < ns; ++i) J[i]->row(static_cast<long>(r)) = full_[static_cast<std::size_t>(i)].row(rows_[r]);
+      }
+    }
+  }
+
+ private:
+  FeaturePtr base_;
+  std::vector<int> rows_;
+  Eigen::VectorXd y_;
+  std::vector<Eigen::MatrixXd> full_;
+  std::vector<Eigen::MatrixXd*> ptrs_;
+};
+
+}  // namespace
+
+FeaturePtr select_rows(FeaturePtr base, std::vector<int> rows) {
+  return std::make_shared<SelectFeature>(std::move(base), std::move(rows));
+}
+
 }  // namespace dvr::motion

@@ -58,6 +58,8 @@ FeaturePtr negative_distance(std::string name, int frame_a, geometry::DistanceSh
 // A constant row (no dependencies): used for structurally impossible requests (a grasp wider
 // than the gripper opens), so that they appear in violation reports by name.
 FeaturePtr constant(std::string name, double value);
+// Rows `rows` (indices into base's rows) of a feature, e.g. the z row of a 3-vector.
+FeaturePtr select_rows(FeaturePtr base, std::vector<int> rows);
 // k-order backward difference of `base` over states t-k .. t, divided by tau^k (k = 1: velocity,
 // k = 2: acceleration). num_states() = base->num_states() + k; base must read one state.
 FeaturePtr difference(FeaturePtr base, int order, double tau);

@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "motion/bounds.h"
-#include "motion/skills.h"
+#include "motion/motion_world.h"
 
 namespace dvr::motion {
 

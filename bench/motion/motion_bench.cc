@@ -17,7 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "motion/bounds.h"
-#include "motion/scene.h"
+#include "domains/pick_place/motion_scene.h"
 #include "solvers/solver.h"
 
 using namespace dvr;
@@ -40,7 +40,7 @@ bool g_tuned = true;                           // --tuned 0: Ipopt with its defa
 bool g_collisions = true;                      // --collisions 0: no collision rows at any level
 bool g_key_collisions = false;                 // --key-collisions 1: BoundOptions::key_collisions
 
-motion::SpecBuilder builder(const motion::Scene& s) {
+motion::SpecBuilder builder(const domains::pick_place::MotionScene& s) {
   return [&s](int n) {
     motion::PathSpec spec = s.spec(n);
     if (g_collision_curvature >= 0) spec.collisions.curvature = g_collision_curvature != 0;
@@ -49,7 +49,7 @@ motion::SpecBuilder builder(const motion::Scene& s) {
   };
 }
 
-void row(const char* scene, const char* level, int steps, const std::string& solver, const motion::Scene& s, int n,
+void row(const char* scene, const char* level, int steps, const std::string& solver, const domains::pick_place::MotionScene& s, int n,
          int repeat) {
   const std::string id = std::string(scene) + "/" + level;
   if (!g_only.empty() && g_only != id && g_only != id + "/" + std::to_string(n)) return;
@@ -131,9 +131,9 @@ int main(int argc, char** argv) {
     g_backend[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
   const std::string root = DVR_SOURCE_ROOT;
-  const motion::Scene pick = motion::load_scene(root + "/motion/scenes/pick_place.yaml");
-  const motion::Scene hand = motion::load_scene(root + "/motion/scenes/handover.yaml");
-  const motion::Scene infeasible = motion::load_scene(root + "/motion/scenes/infeasible.yaml");
+  const domains::pick_place::MotionScene pick = domains::pick_place::load_motion_scene(root + "/domains/pick_place/motion_scenes/pick_place.yaml");
+  const domains::pick_place::MotionScene hand = domains::pick_place::load_motion_scene(root + "/domains/pick_place/motion_scenes/handover.yaml");
+  const domains::pick_place::MotionScene infeasible = domains::pick_place::load_motion_scene(root + "/domains/pick_place/motion_scenes/infeasible.yaml");
   std::printf("%-11s %-8s %2s %5s %-13s %9s %6s %8s %6s %8s\n", "scene", "level", "n", "steps", "solver", "ms(med)",
               "iters", "ms/iter", "vars", "nnz");
   for (const std::string& solver : solvers) {
@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
     // same pick-place repeated: the right arm moves the box to the goal and back to its start
     // square, 2..8 actions; the per-iteration time isolates the cost of the problem size.
     for (int n = 1; n <= 4; ++n) row("handover", "path", 10, "ipopt", hand, n, repeat);
-    motion::Scene chain = pick;
+    domains::pick_place::MotionScene chain = pick;
     chain.name = "chain";
     motion::Region home;
     home.surface = "table";
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
     chain.regions["home"] = home;
     chain.actions.clear();
     for (int k = 0; k < 4; ++k) {
-      motion::Action grasp = pick.actions[0], place = pick.actions[1];
+      domains::pick_place::Action grasp = pick.actions[0], place = pick.actions[1];
       place.region = k % 2 == 0 ? "goal" : "home";
       chain.actions.push_back(grasp);
       chain.actions.push_back(place);

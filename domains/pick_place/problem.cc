@@ -5,13 +5,11 @@
 #include "domains/symbolic_domains.h"
 
 namespace dvr::domains {
-namespace embedded {
-const std::string& pick_place_domain();
-}
-
 namespace pick_place {
 
-const std::string& domain_text() { return embedded::pick_place_domain(); }
+const std::string* embedded_file(const std::string& name);  // generated (domains/pick_place/CMakeLists.txt)
+
+const std::string& domain_text() { return *embedded_file("domain.pddl"); }
 
 const logic::Domain& domain() {
   static const logic::Domain kDomain = logic::parse_domain(domain_text(), kDomainSource);

@@ -5,13 +5,11 @@
 #include "domains/symbolic_domains.h"
 
 namespace dvr::domains {
-namespace embedded {
-const std::string& pushing_domain();
-}
-
 namespace pushing {
 
-const std::string& domain_text() { return embedded::pushing_domain(); }
+const std::string* embedded_file(const std::string& name);  // generated (domains/pushing/CMakeLists.txt)
+
+const std::string& domain_text() { return *embedded_file("domain.pddl"); }
 
 const logic::Domain& domain() {
   static const logic::Domain kDomain = logic::parse_domain(domain_text(), kDomainSource);

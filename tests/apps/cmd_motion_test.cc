@@ -11,7 +11,7 @@
 namespace dvr::testing {
 namespace {
 
-std::string scene(const std::string& name) { return quoted(source_dir() + "/motion/scenes/" + name + ".yaml"); }
+std::string scene(const std::string& name) { return quoted(source_dir() + "/domains/pick_place/motion_scenes/" + name + ".yaml"); }
 
 // Width and height from a PNG's IHDR chunk (bytes 16-23, big-endian), 0 x 0 if not a PNG.
 std::pair<int, int> png_size(const std::string& path) {

@@ -5,3 +5,5 @@ dvr_test(motion_test
     features_test.cc
     trajectory_test.cc
   DEPS dvr_motion nlohmann_json::nlohmann_json)
+# The bound and trajectory tests solve the pick-and-place motion scenes (domains/pick_place).
+dvr_link_domains(motion_test)

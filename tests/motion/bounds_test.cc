@@ -5,14 +5,14 @@
 
 #include <gtest/gtest.h>
 
-#include "motion/scene.h"
+#include "domains/pick_place/motion_scene.h"
 #include "solvers/solver.h"
 #include "tests/testing/test_paths.h"
 
 namespace dvr::motion {
 namespace {
 
-Scene scene(const std::string& name) { return load_scene(dvr::testing::source_dir() + "/motion/scenes/" + name + ".yaml"); }
+domains::pick_place::MotionScene scene(const std::string& name) { return domains::pick_place::load_motion_scene(dvr::testing::source_dir() + "/domains/pick_place/motion_scenes/" + name + ".yaml"); }
 
 BoundOptions options(const std::string& solver = "ipopt") {
   BoundOptions o;
@@ -29,7 +29,7 @@ BoundOptions options(const std::string& solver = "ipopt") {
 
 TEST(BoundsTest, PickPlaceIsFeasibleAtEveryLevel) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("pick_place");
+  const domains::pick_place::MotionScene s = scene("pick_place");
   const BoundOptions o = options();
   const BoundResult pose = solve_pose_bound(s.builder(), 2, o);
   EXPECT_TRUE(pose.feasible) << pose.summary();
@@ -41,7 +41,7 @@ TEST(BoundsTest, PickPlaceIsFeasibleAtEveryLevel) {
 
 TEST(BoundsTest, BoxOutOfReachIsInfeasibleAtEveryLevel) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("infeasible");
+  const domains::pick_place::MotionScene s = scene("infeasible");
   const BoundOptions o = options();
   for (BoundLevel level : {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath}) {
     const BoundResult r = solve_bound(level, s.builder(), 2, o);
@@ -65,7 +65,7 @@ TEST(BoundsTest, BoxOutOfReachIsInfeasibleAtEveryLevel) {
 // (BoundOptions::tuned_ipopt).
 TEST(BoundsTest, OutOfReachPathSolvedAnywayIsInfeasible) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("infeasible");
+  const domains::pick_place::MotionScene s = scene("infeasible");
   BoundOptions o = options();
   o.solve_infeasible_paths = true;
   const BoundResult r = solve_path(s.builder(), 2, o);
@@ -78,11 +78,11 @@ TEST(BoundsTest, OutOfReachPathSolvedAnywayIsInfeasible) {
 
 TEST(BoundsTest, ReachTargetPose) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("pick_place");
+  const domains::pick_place::MotionScene s = scene("pick_place");
   const Eigen::Vector3d target(0.5, 0.1, 0.9);
   SpecBuilder build = [&](int) {
     PathSpec spec = base_spec(s.world, true);
-    reach(spec, s.world, "right", target, 1.0);
+    domains::pick_place::reach(spec, s.world, "right", target, 1.0);
     return spec;
   };
   const BoundResult r = solve_path(build, 1, options());
@@ -104,7 +104,7 @@ Eigen::Isometry3d final_pose(const BoundResult& r, const std::string& frame) {
 }
 
 // The object ends upright, its origin `height` above the region's surface frame, inside the region.
-void expect_placed(const BoundResult& r, const Scene& s, const std::string& region, double height,
+void expect_placed(const BoundResult& r, const domains::pick_place::MotionScene& s, const std::string& region, double height,
                    const std::string& object = "box") {
   const Region& goal = s.regions.at(region);
   const Eigen::Isometry3d box = final_pose(r, object);
@@ -117,7 +117,7 @@ void expect_placed(const BoundResult& r, const Scene& s, const std::string& regi
 
 TEST(BoundsTest, PickPlaceEndsWithTheBoxUprightOnTheGoal) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("pick_place");
+  const domains::pick_place::MotionScene s = scene("pick_place");
   const BoundResult r = solve_path(s.builder(), 2, options());
   ASSERT_TRUE(r.feasible) << r.summary();
   expect_placed(r, s, "goal", 0.03);
@@ -128,7 +128,7 @@ TEST(BoundsTest, PickPlaceEndsWithTheBoxUprightOnTheGoal) {
 // ends with its origin 3 cm above the platform top, upright, inside the region.
 TEST(BoundsTest, PlacesOnARaisedSurfaceAtItsHeight) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("shelf");
+  const domains::pick_place::MotionScene s = scene("shelf");
   const BoundResult r = solve_path(s.builder(), 2, options());
   ASSERT_TRUE(r.feasible) << r.summary();
   EXPECT_NEAR(final_pose(r, "shelf").translation().z(), 0.6 + 0.12, 1e-12);
@@ -145,7 +145,7 @@ TEST(BoundsTest, PlacesOnARaisedSurfaceAtItsHeight) {
 // TCP over its top face (2 cm below the top, within the radius), placed upright on the goal.
 TEST(BoundsTest, CylinderIsPickedFromTheTopAndPlacedUpright) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("cylinder");
+  const domains::pick_place::MotionScene s = scene("cylinder");
   const BoundOptions o = options();
   EXPECT_TRUE(solve_pose_bound(s.builder(), 2, o).feasible);
   const BoundResult seq = solve_sequence_bound(s.builder(), 2, o);
@@ -158,7 +158,7 @@ TEST(BoundsTest, CylinderIsPickedFromTheTopAndPlacedUpright) {
   const Eigen::Isometry3d can = tree.pose(tree.frame_index("can"));
   const Eigen::Isometry3d tcp = tree.pose(tree.frame_index("right_tcp"));
   const Eigen::Vector3d in_can = can.inverse(Eigen::Isometry) * tcp.translation();
-  EXPECT_NEAR(in_can.z(), 0.05 - kGraspDepth, 1e-3);
+  EXPECT_NEAR(in_can.z(), 0.05 - domains::pick_place::kGraspDepth, 1e-3);
   EXPECT_LE(in_can.head<2>().norm(), 0.03);
   EXPECT_LT(tcp.linear().col(2).dot(can.linear().col(2)), -0.999);  // pointing down onto the top
   EXPECT_NEAR(std::abs(tcp.linear().col(1).dot(can.linear().col(1))), 1.0, 1e-3);  // mode 3: closing along y
@@ -168,7 +168,7 @@ TEST(BoundsTest, CylinderIsPickedFromTheTopAndPlacedUpright) {
 // The 4-action handover: grasp(left), handover(right), place(goal), reach(left).
 TEST(BoundsTest, HandoverMovesTheBoxFromTheLeftArmToTheRightArm) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("handover");
+  const domains::pick_place::MotionScene s = scene("handover");
   ASSERT_EQ(s.actions.size(), 4u);
   const BoundOptions o = options();
   EXPECT_TRUE(solve_pose_bound(s.builder(), 4, o).feasible);
@@ -202,12 +202,12 @@ TEST(BoundsTest, HandoverMovesTheBoxFromTheLeftArmToTheRightArm) {
 // left arm's, already at the pose bound (the relaxation), so no single-arm skeleton exists.
 TEST(BoundsTest, HandoverSceneNeedsBothArms) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("handover");
-  Scene right_picks = s;
+  const domains::pick_place::MotionScene s = scene("handover");
+  domains::pick_place::MotionScene right_picks = s;
   right_picks.actions = {s.actions[0]};
   right_picks.actions[0].robot = "right";
   EXPECT_FALSE(solve_pose_bound(right_picks.builder(), 1, options()).feasible);
-  Scene left_places = s;
+  domains::pick_place::MotionScene left_places = s;
   left_places.actions = {s.actions[0], s.actions[2]};
   EXPECT_TRUE(solve_pose_bound(left_places.builder(), 1, options()).feasible);
   EXPECT_FALSE(solve_pose_bound(left_places.builder(), 2, options()).feasible);
@@ -219,7 +219,7 @@ TEST(BoundsTest, HandoverSceneNeedsBothArms) {
 // puts the right arm into the table (the relaxation ignores collisions).
 TEST(BoundsTest, KeyCollisionsKeepSequenceKeysClear) {
   REQUIRE_SOLVER("ipopt");
-  const Scene s = scene("handover");
+  const domains::pick_place::MotionScene s = scene("handover");
   BoundOptions o = options();
   o.key_collisions = true;
   const BoundResult with = solve_sequence_bound(s.builder(), 4, o);
@@ -251,7 +251,7 @@ TEST(BoundsTest, BackendsAgreeOnFeasibility) {
     BoundOptions o = options(id);
     o.solver_options.max_iterations = id == "ceres/auglag" ? 5000 : 1000;
     for (const std::string name : {"pick_place", "handover", "infeasible"}) {
-      const Scene s = scene(name);
+      const domains::pick_place::MotionScene s = scene(name);
       const int n = static_cast<int>(s.actions.size());
       const bool expected = name != "infeasible";
       for (BoundLevel level : {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath}) {

@@ -8,7 +8,7 @@
 #include "core/rng.h"
 #include "geometry/world.h"
 #include "motion/path_problem.h"
-#include "motion/skills.h"
+#include "motion/motion_world.h"
 #include "tests/testing/jacobian_check.h"
 #include "tests/testing/test_paths.h"
 

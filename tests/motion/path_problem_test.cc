@@ -7,7 +7,7 @@
 #include "core/rng.h"
 #include "solvers/assembly.h"
 #include "solvers/solver.h"
-#include "motion/scene.h"
+#include "domains/pick_place/motion_scene.h"
 #include "tests/motion/toy_world.h"
 #include "tests/testing/test_paths.h"
 #include "tests/testing/jacobian_check.h"
@@ -156,7 +156,7 @@ TEST(PathProblemTest, SwitchCarriesTheBoxToItsTarget) {
 // The finite-difference second derivatives of the constraint rows (grasps, handover, placement,
 // pose continuity at the switches) against central differences of their analytic Jacobians.
 TEST(PathProblemTest, ConstraintHessiansMatchFiniteDifferences) {
-  const Scene scene = load_scene(dvr::testing::source_dir() + "/motion/scenes/handover.yaml");
+  const domains::pick_place::MotionScene scene = domains::pick_place::load_motion_scene(dvr::testing::source_dir() + "/domains/pick_place/motion_scenes/handover.yaml");
   PathSpec spec = scene.spec(static_cast<int>(scene.actions.size()));
   spec.collisions.enabled = false;
   PathProblem p(spec, Timing{static_cast<int>(scene.actions.size()), 2, 1.0, 2});
@@ -176,7 +176,7 @@ TEST(PathProblemTest, ConstraintHessiansMatchFiniteDifferences) {
 // point, and leave the shared slice states at that point: the same values with and without the
 // reuse, and every evaluator's rows afterwards as before.
 TEST(PathProblemTest, ConstraintHessianReuseIsExact) {
-  const Scene scene = load_scene(dvr::testing::source_dir() + "/motion/scenes/handover.yaml");
+  const domains::pick_place::MotionScene scene = domains::pick_place::load_motion_scene(dvr::testing::source_dir() + "/domains/pick_place/motion_scenes/handover.yaml");
   PathSpec spec = scene.spec(static_cast<int>(scene.actions.size()));
   PathProblem p(spec, Timing{static_cast<int>(scene.actions.size()), 2, 1.0, 2});
   const std::vector<double> x = random_point(p, 7), y = random_point(p, 8);

@@ -11,14 +11,14 @@
 
 #include "core/atomic_file.h"
 #include "geometry/distance.h"
-#include "motion/scene.h"
+#include "domains/pick_place/motion_scene.h"
 #include "solvers/solver.h"
 #include "tests/testing/test_paths.h"
 
 namespace dvr::motion {
 namespace {
 
-Scene scene(const std::string& name) { return load_scene(dvr::testing::source_dir() + "/motion/scenes/" + name + ".yaml"); }
+domains::pick_place::MotionScene scene(const std::string& name) { return domains::pick_place::load_motion_scene(dvr::testing::source_dir() + "/domains/pick_place/motion_scenes/" + name + ".yaml"); }
 
 BoundOptions options(int steps) {
   BoundOptions o;
@@ -29,7 +29,7 @@ BoundOptions options(int steps) {
 
 TEST(TrajectoryTest, JsonReadsBackToTheSolvedPath) {
   if (!solvers::solver_available("ipopt")) GTEST_SKIP() << "ipopt: not available in this build";
-  const Scene s = scene("pick_place");
+  const domains::pick_place::MotionScene s = scene("pick_place");
   const BoundResult r = solve_path(s.builder(), 2, options(5));
   ASSERT_TRUE(r.feasible) << r.summary();
   const Trajectory traj = make_trajectory(r, s.world, s.name);
@@ -108,7 +108,7 @@ double min_wall_distance(const BoundResult& r, int between) {
 
 TEST(TrajectoryTest, ObstacleBetweenStartAndGoalIsAvoided) {
   if (!solvers::solver_available("ipopt")) GTEST_SKIP() << "ipopt: not available in this build";
-  const Scene s = scene("obstacle");
+  const domains::pick_place::MotionScene s = scene("obstacle");
   // Rows constrain the slices only: at 10 steps per phase the interpolated configurations
   // between two slices came 6 mm into the wall; at 20 they keep clear.
   BoundOptions o = options(20);

@@ -15,12 +15,12 @@ world:
           pose: {xyz: [0, 0, -0.05]}
           shape: {type: box, size: [2.3, 1.24, 0.1]}
   robots:
-    - urdf: ../../domains/assets/panda.urdf
+    - urdf: "dvr:panda.urdf"
       prefix: left_
       parent: table
       pose: {xyz: [-0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}
       home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]
-    - urdf: ../../domains/assets/panda.urdf
+    - urdf: "dvr:panda.urdf"
       prefix: right_
       parent: table
       pose: {xyz: [0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}

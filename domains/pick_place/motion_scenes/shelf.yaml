@@ -1,8 +1,9 @@
-# Pick and place with an obstacle: a wall on the table between the box and the goal square, so
-# that the straight (collision-free only without the wall) motion must go over it.
-name: obstacle
+# Pick a box from the table with the right arm and place it on a goal square on top of a 12 cm
+# high platform: the placement height comes from the surface frame (the platform's top), not from
+# the height the box started at.
+name: shelf
 world:
-  name: obstacle
+  name: shelf
   frames:
     - name: table
       parent: world
@@ -11,19 +12,20 @@ world:
         - name: table_top
           pose: {xyz: [0, 0, -0.05]}
           shape: {type: box, size: [2.3, 1.24, 0.1]}
-    - name: wall
+    - name: shelf
       parent: table
-      pose: {xyz: [0.53, 0.2, 0.1]}
+      pose: {xyz: [0.35, 0.3, 0.12]}
       shapes:
-        - name: wall
-          shape: {type: box, size: [0.04, 0.5, 0.2]}
+        - name: platform
+          pose: {xyz: [0, 0, -0.06]}
+          shape: {type: box, size: [0.2, 0.2, 0.12]}
   robots:
-    - urdf: ../../domains/assets/panda.urdf
+    - urdf: "dvr:panda.urdf"
       prefix: left_
       parent: table
       pose: {xyz: [-0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}
       home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]
-    - urdf: ../../domains/assets/panda.urdf
+    - urdf: "dvr:panda.urdf"
       prefix: right_
       parent: table
       pose: {xyz: [0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}
@@ -35,7 +37,7 @@ world:
       shapes:
         - shape: {type: box, size: [0.05, 0.05, 0.06]}
 regions:
-  goal: {surface: table, center: [0.35, 0.3], half: [0.06, 0.06]}
+  goal: {surface: shelf, center: [0, 0], half: [0.05, 0.05]}
 actions:
   - {skill: grasp, robot: right, object: box, mode: 1}
   - {skill: place, object: box, region: goal}

@@ -1,9 +1,7 @@
-# Pick a box from the table with the right arm and place it on a goal square on top of a 12 cm
-# high platform: the placement height comes from the surface frame (the platform's top), not from
-# the height the box started at.
-name: shelf
+# A box out of both arms' reach (far corner of the table): every bound level says infeasible.
+name: infeasible
 world:
-  name: shelf
+  name: infeasible
   frames:
     - name: table
       parent: world
@@ -12,20 +10,13 @@ world:
         - name: table_top
           pose: {xyz: [0, 0, -0.05]}
           shape: {type: box, size: [2.3, 1.24, 0.1]}
-    - name: shelf
-      parent: table
-      pose: {xyz: [0.35, 0.3, 0.12]}
-      shapes:
-        - name: platform
-          pose: {xyz: [0, 0, -0.06]}
-          shape: {type: box, size: [0.2, 0.2, 0.12]}
   robots:
-    - urdf: ../../domains/assets/panda.urdf
+    - urdf: "dvr:panda.urdf"
       prefix: left_
       parent: table
       pose: {xyz: [-0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}
       home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]
-    - urdf: ../../domains/assets/panda.urdf
+    - urdf: "dvr:panda.urdf"
       prefix: right_
       parent: table
       pose: {xyz: [0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}
@@ -33,11 +24,11 @@ world:
   objects:
     - name: box
       parent: table
-      pose: {xyz: [0.7, 0.1, 0.03]}
+      pose: {xyz: [0.0, 0.58, 0.03]}
       shapes:
         - shape: {type: box, size: [0.05, 0.05, 0.06]}
 regions:
-  goal: {surface: shelf, center: [0, 0], half: [0.05, 0.05]}
+  goal: {surface: table, center: [0.3, 0.1], half: [0.06, 0.06]}
 actions:
   - {skill: grasp, robot: right, object: box, mode: 1}
   - {skill: place, object: box, region: goal}

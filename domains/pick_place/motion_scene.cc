@@ -1,11 +1,11 @@
-#include "motion/scene.h"
+#include "domains/pick_place/motion_scene.h"
 
 #include <filesystem>
 
 #include "core/config.h"
 #include "core/error.h"
 
-namespace dvr::motion {
+namespace dvr::domains::pick_place {
 
 std::string Action::describe() const {
   std::string s = skill + "(";
@@ -16,7 +16,7 @@ std::string Action::describe() const {
   return s + ")";
 }
 
-void apply_action(PathSpec& spec, const Scene& scene, const Action& a, double time) {
+void apply_action(PathSpec& spec, const MotionScene& scene, const Action& a, double time) {
   if (a.skill == "grasp") {
     top_grasp(spec, scene.world, a.robot, a.object, a.mode, time);
   } else if (a.skill == "place") {
@@ -33,27 +33,27 @@ void apply_action(PathSpec& spec, const Scene& scene, const Action& a, double ti
   }
 }
 
-PathSpec Scene::spec(int n) const {
+PathSpec MotionScene::spec(int n) const {
   DVR_DEMAND(n >= 0 && n <= static_cast<int>(actions.size()), "scene has " << actions.size() << " actions, asked " << n);
-  PathSpec s = base_spec(world, collisions);
+  PathSpec s = motion::base_spec(world, collisions);
   for (int i = 0; i < n; ++i) apply_action(s, *this, actions[static_cast<std::size_t>(i)], i + 1.0);
   return s;
 }
 
-SpecBuilder Scene::builder() const {
+SpecBuilder MotionScene::builder() const {
   return [this](int n) { return spec(n); };
 }
 
-Scene load_scene(const std::string& path) {
+MotionScene load_motion_scene(const std::string& path) {
   const core::ConfigNode root = core::ConfigNode::load_file(path);
   root.require_only_keys({"name", "world", "regions", "actions", "collisions"});
-  Scene scene;
+  MotionScene scene;
   scene.source = path;
   scene.name = root.get<std::string>("name", std::filesystem::path(path).stem().string());
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   geometry::World w = geometry::world_from_config(root["world"], base_dir);
   w.source = path;
-  scene.world = make_motion_world(std::move(w));
+  scene.world = motion::make_motion_world(std::move(w));
   scene.collisions = root.get<bool>("collisions", true);
   if (auto regions = root.find("regions")) {
     for (const std::string& name : regions->keys()) {
@@ -90,7 +90,7 @@ Scene load_scene(const std::string& path) {
     }
     if (!a.robot.empty()) {
       bool found = false;
-      for (const RobotInfo& r : scene.world.robots) found = found || r.name == a.robot;
+      for (const motion::RobotInfo& r : scene.world.robots) found = found || r.name == a.robot;
       if (!found) item["robot"].fail("unknown robot '" + a.robot + "'");
     }
     if (!a.object.empty() && !scene.world.world.tree.find_frame(a.object)) item["object"].fail("unknown object '" + a.object + "'");
@@ -101,4 +101,4 @@ Scene load_scene(const std::string& path) {
   return scene;
 }
 
-}  // namespace dvr::motion
+}  // namespace dvr::domains::pick_place

@@ -1,65 +1,19 @@
-#include "motion/skills.h"
+#include "domains/pick_place/skills.h"
 
 #include <algorithm>
 #include <limits>
 
 #include "core/error.h"
 
-namespace dvr::motion {
+namespace dvr::domains::pick_place {
+
+using namespace motion;
 
 using solvers::RowType;
 
 namespace {
 
 core::InputLocation key(const std::string& k) { return {"", 0, 0, k}; }
-
-// Selects some rows of a feature (a z-row equality out of a 3-vector, for example).
-class SelectFeature final : public Feature {
- public:
-  SelectFeature(FeaturePtr base, std::vector<int> rows) : base_(std::move(base)), rows_(std::move(rows)) {
-    y_.resize(base_->dim());
-  }
-  std::string name() const override { return base_->name(); }
-  int dim() const override { return static_cast<int>(rows_.size()); }
-  int num_states() const override { return base_->num_states(); }
-  std::string row_name(int row) const override { return base_->row_name(rows_[static_cast<std::size_t>(row)]); }
-  void dependencies(const SliceState& state, int s, int row, std::vector<int>& coords) const override {
-    base_->dependencies(state, s, rows_[static_cast<std::size_t>(row)], coords);
-  }
-  void reserve(int n) override {
-    base_->reserve(n);
-    for (int i = 0; i < base_->num_states(); ++i) full_.emplace_back();
-  }
-  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
-    const int ns = base_->num_states();
-    if (J) {
-      ptrs_.resize(static_cast<std::size_t>(ns));  // no-op after the first call
-      full_.resize(static_cast<std::size_t>(ns));
-      for (int i = 0; i < ns; ++i) {
-        Eigen::MatrixXd& f = full_[static_cast<std::size_t>(i)];
-        if (f.rows() != base_->dim() || f.cols() != states[i]->num_coordinates()) {
-          f.resize(base_->dim(), states[i]->num_coordinates());
-        }
-        f.setZero();
-        ptrs_[static_cast<std::size_t>(i)] = &f;
-      }
-    }
-    base_->evaluate(states, y_.data(), J ? ptrs_.data() : nullptr);
-    for (std::size_t r = 0; r < rows_.size(); ++r) {
-      y[r] = y_[rows_[r]];
-      if (J) {
-        for (int i = 0; i < ns; ++i) J[i]->row(static_cast<long>(r)) = full_[static_cast<std::size_t>(i)].row(rows_[r]);
-      }
-    }
-  }
-
- private:
-  FeaturePtr base_;
-  std::vector<int> rows_;
-  Eigen::VectorXd y_;
-  std::vector<Eigen::MatrixXd> full_;
-  std::vector<Eigen::MatrixXd*> ptrs_;
-};
 
 Eigen::Vector3d unit(int axis, double sign) { return sign * Eigen::Vector3d::Unit(axis); }
 
@@ -84,60 +38,6 @@ void add_gripper_switch(PathSpec& spec, const std::string& name, double time, co
 }
 
 }  // namespace
-
-const RobotInfo& MotionWorld::robot(const std::string& name) const {
-  for (const RobotInfo& r : robots) {
-    if (r.name == name) return r;
-  }
-  throw core::InputError(key("robot"), "unknown robot '" + name + "'");
-}
-
-Eigen::Vector3d MotionWorld::object_size(const std::string& object) const {
-  const geometry::Frame& f = world.tree.frame(world.tree.frame_index(object));
-  if (f.shapes.empty()) throw core::InputError(key("object"), "object '" + object + "' has no shape");
-  const geometry::Aabb box = f.shapes.front().shape->local_aabb();
-  return box.hi - box.lo;
-}
-
-double MotionWorld::object_bottom(const std::string& object) const {
-  const geometry::Frame& f = world.tree.frame(world.tree.frame_index(object));
-  if (f.shapes.empty()) throw core::InputError(key("object"), "object '" + object + "' has no shape");
-  double lo = std::numeric_limits<double>::infinity();
-  for (const geometry::AttachedShape& s : f.shapes) lo = std::min(lo, s.shape->aabb(s.pose).lo.z());
-  return lo;
-}
-
-MotionWorld make_motion_world(geometry::World world) {
-  MotionWorld mw;
-  for (const geometry::UrdfRobot& r : world.robots) {
-    RobotInfo info;
-    info.name = r.prefix;
-    if (!info.name.empty() && info.name.back() == '_') info.name.pop_back();
-    info.base = r.prefix + "link0";
-    info.hand = r.prefix + "hand";
-    info.tcp = r.prefix + "tcp";
-    for (int j = 1; j <= 7; ++j) info.joints.push_back(r.prefix + "joint" + std::to_string(j));
-    for (const std::string& f : {info.base, info.hand, info.tcp}) world.tree.frame_index(f);
-    mw.robots.push_back(std::move(info));
-  }
-  for (int o : world.objects) mw.objects.push_back(world.tree.frame(o).name);
-  mw.world = std::move(world);
-  return mw;
-}
-
-PathSpec base_spec(const MotionWorld& world, bool collisions) {
-  PathSpec spec;
-  spec.tree = world.world.tree;
-  spec.start = world.world.home;
-  for (const RobotInfo& r : world.robots) {
-    spec.active.insert(spec.active.end(), r.joints.begin(), r.joints.end());
-    spec.collisions.robot_roots.push_back(r.base);
-    spec.collisions.grippers.push_back(r.hand);
-  }
-  spec.collisions.objects = world.objects;
-  spec.collisions.enabled = collisions;
-  return spec;
-}
 
 void top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object,
                int mode, double time) {
@@ -173,7 +73,7 @@ void top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& robo
                                       0.0, {0, 1}),
            time, time, RowType::kInequality);
   spec.add(tag + ".depth",
-           std::make_shared<SelectFeature>(relative_position(tag + ".depth", tcp, obj), std::vector<int>{2}), time,
+           select_rows(relative_position(tag + ".depth", tcp, obj), {2}), time,
            time, RowType::kEquality, 1.0, Eigen::VectorXd::Constant(1, 0.5 * size.z() - kGraspDepth));
   if (size[a] > kMaxGraspWidth) {
     spec.add(tag + ".width", constant(tag + ".width", size[a] - kMaxGraspWidth), time, time, RowType::kInequality);
@@ -245,4 +145,4 @@ void reach(PathSpec& spec, const MotionWorld& world, const std::string& robot, c
            Eigen::VectorXd::Constant(1, -0.5));
 }
 
-}  // namespace dvr::motion
+}  // namespace dvr::domains::pick_place

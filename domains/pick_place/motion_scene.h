@@ -1,4 +1,4 @@
-// Motion scene files (motion/scenes/*.yaml): a world (inline, geometry/world.h format) plus a
+// Motion scene files (domains/pick_place/motion_scenes/*.yaml, read by `dvr motion solve`): a world (inline, geometry/world.h format) plus a
 // task: named regions and an action sequence of skills, e.g.
 //   world: {name: .., frames: [..], robots: [..], objects: [..]}
 //   regions: {goal: {surface: table, center: [0.3, 0.3], half: [0.08, 0.08]}}
@@ -16,10 +16,12 @@
 
 #include <Eigen/Core>
 
+#include "domains/pick_place/skills.h"
 #include "motion/bounds.h"
-#include "motion/skills.h"
 
-namespace dvr::motion {
+namespace dvr::domains::pick_place {
+
+using motion::SpecBuilder;
 
 struct Action {
   std::string skill;   // grasp | place | handover | reach
@@ -31,7 +33,7 @@ struct Action {
   std::string describe() const;
 };
 
-struct Scene {
+struct MotionScene {
   std::string name;
   std::string source;
   MotionWorld world;
@@ -44,8 +46,8 @@ struct Scene {
   SpecBuilder builder() const;
 };
 
-Scene load_scene(const std::string& path);
+MotionScene load_motion_scene(const std::string& path);
 // Applies one action at phase time `time`.
-void apply_action(PathSpec& spec, const Scene& scene, const Action& action, double time);
+void apply_action(PathSpec& spec, const MotionScene& scene, const Action& action, double time);
 
-}  // namespace dvr::motion
+}  // namespace dvr::domains::pick_place

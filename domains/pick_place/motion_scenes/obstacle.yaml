@@ -1,7 +1,8 @@
-# A box out of both arms' reach (far corner of the table): every bound level says infeasible.
-name: infeasible
+# Pick and place with an obstacle: a wall on the table between the box and the goal square, so
+# that the straight (collision-free only without the wall) motion must go over it.
+name: obstacle
 world:
-  name: infeasible
+  name: obstacle
   frames:
     - name: table
       parent: world
@@ -10,13 +11,19 @@ world:
         - name: table_top
           pose: {xyz: [0, 0, -0.05]}
           shape: {type: box, size: [2.3, 1.24, 0.1]}
+    - name: wall
+      parent: table
+      pose: {xyz: [0.53, 0.2, 0.1]}
+      shapes:
+        - name: wall
+          shape: {type: box, size: [0.04, 0.5, 0.2]}
   robots:
-    - urdf: ../../domains/assets/panda.urdf
+    - urdf: "dvr:panda.urdf"
       prefix: left_
       parent: table
       pose: {xyz: [-0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}
       home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]
-    - urdf: ../../domains/assets/panda.urdf
+    - urdf: "dvr:panda.urdf"
       prefix: right_
       parent: table
       pose: {xyz: [0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}
@@ -24,11 +31,11 @@ world:
   objects:
     - name: box
       parent: table
-      pose: {xyz: [0.0, 0.58, 0.03]}
+      pose: {xyz: [0.7, 0.1, 0.03]}
       shapes:
         - shape: {type: box, size: [0.05, 0.05, 0.06]}
 regions:
-  goal: {surface: table, center: [0.3, 0.1], half: [0.06, 0.06]}
+  goal: {surface: table, center: [0.35, 0.3], half: [0.06, 0.06]}
 actions:
   - {skill: grasp, robot: right, object: box, mode: 1}
   - {skill: place, object: box, region: goal}

@@ -1,0 +1,172 @@
+#include "domains/pick_place/domain.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "core/error.h"
+#include "domains/pick_place/problem.h"
+#include "domains/pick_place/skills.h"
+#include "domains/symbolic_domains.h"
+#include "motion/trajectory.h"
+#include "planning/domain.h"
+#include "planning/scene.h"
+
+namespace dvr::domains::pick_place {
+
+const std::string* embedded_file(const std::string& name);  // generated (CMakeLists.txt)
+
+motion::Region table_region(const motion::MotionWorld& world, double margin) {
+  const geometry::Frame& table = world.world.tree.frame(world.world.tree.frame_index(world.table));
+  geometry::Aabb box;
+  box.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  box.hi = -box.lo;
+  for (const geometry::AttachedShape& s : table.shapes) {
+    const geometry::Aabb b = s.shape->aabb(s.pose);
+    box.lo = box.lo.cwiseMin(b.lo);
+    box.hi = box.hi.cwiseMax(b.hi);
+  }
+  if (table.shapes.empty()) throw core::InputError(core::InputLocation{world.world.source, 0, 0, "frames.table"}, "the table frame has no shape");
+  motion::Region r;
+  r.surface = world.table;
+  r.center = 0.5 * (box.lo + box.hi).head<2>();
+  r.half = (0.5 * (box.hi - box.lo).head<2>().array() - margin).max(0.01).matrix();
+  return r;
+}
+
+namespace {
+
+int mode_number(const std::string& mode) {
+  // m1 .. m4 (the domain's constants)
+  DVR_DEMAND(mode.size() == 2 && mode[0] == 'm' && mode[1] >= '1' && mode[1] <= '4', "unknown grasp mode " << mode);
+  return mode[1] - '0';
+}
+
+class PickPlaceDomain final : public planning::Domain {
+ public:
+  std::string name() const override { return "pick_place"; }
+  std::set<std::string> scene_keys() const override { return {"goal"}; }
+
+  void load_scene(const core::ConfigNode& root, planning::PlanningScene& scene) const override {
+    const core::ConfigNode g = root["goal"];
+    g.require_only_keys({"object", "region"});
+    auto goal = std::make_shared<Goal>();
+    goal->object = g.get<std::string>("object");
+    goal->region = g.get<std::string>("region");
+    bool known = false;
+    for (const std::string& o : scene.world.objects) known = known || o == goal->object;
+    if (!known) g["object"].fail("unknown object '" + goal->object + "' (the world's objects are the movable ones)");
+    if (!scene.regions.count(goal->region)) g["region"].fail("unknown region '" + goal->region + "'");
+    for (const auto& kv : scene.regions) {
+      if (kv.first != goal->region) {
+        root["regions"][kv.first].fail("pick_place places on the table or the goal region only; region '" + kv.first +
+                                       "' is not used");
+      }
+    }
+    for (std::size_t i = 0; i < scene.world.objects.size(); ++i) {
+      const std::string& o = scene.world.objects[i];
+      try {
+        require_pddl_name(o, "world.objects[" + std::to_string(i) + "].name");
+      } catch (const core::InputError& e) {
+        root["world"].fail(e.what());
+      }
+    }
+    if (scene.world.robots.empty()) root["world"].fail("pick_place needs robots (left_ and right_ Pandas)");
+    for (const motion::RobotInfo& r : scene.world.robots) {
+      if (r.name != "left" && r.name != "right") {
+        root["world"].fail("pick_place arms are 'left' and 'right' (robot prefixes left_ and right_), got '" + r.name + "'");
+      }
+    }
+    scene.data = goal;
+  }
+
+  logic::Task make_task(const planning::PlanningScene& scene) const override {
+    const Goal& goal = scene.domain_data<Goal>();
+    return pick_place::make_task(scene.world.objects, goal.object);
+  }
+
+  motion::PathSpec spec(const planning::PlanningScene& scene, const logic::Task& task,
+                        const std::vector<logic::ActionId>& sequence, int n) const override {
+    DVR_DEMAND(n >= 0 && n <= static_cast<int>(sequence.size()), "spec of " << n << " of " << sequence.size() << " actions");
+    const Goal& goal = scene.domain_data<Goal>();
+    motion::PathSpec spec = motion::base_spec(scene.world, scene.collisions);
+    std::map<std::string, std::string> holder;  // object -> arm holding it
+    for (int i = 0; i < n; ++i) {
+      const logic::ActionId a = sequence[static_cast<std::size_t>(i)];
+      const std::string& op = task.schema(a).name;
+      const std::vector<int>& args = task.arguments(a);
+      const std::string arm = task.object_name(args.at(0));
+      const std::string object = task.object_name(args.at(1));
+      const double time = i + 1.0;
+      if (op == "grasp") {
+        const int mode = mode_number(task.object_name(args.at(2)));
+        auto it = holder.find(object);
+        if (it != holder.end() && it->second != arm) {
+          handover(spec, scene.world, arm, object, mode, time);
+        } else {
+          top_grasp(spec, scene.world, arm, object, mode, time);
+        }
+        holder[object] = arm;
+      } else if (op == "place") {
+        const std::string surface = task.object_name(args.at(2));
+        const motion::Region region = surface == "goal" ? scene.regions.at(goal.region) : table_region(scene.world);
+        place_on(spec, scene.world, object, region, time);
+        holder.erase(object);
+      } else {
+        DVR_DEMAND(false, "pick_place has no operator '" << op << "'");
+      }
+    }
+    return spec;
+  }
+
+  std::string check_solution(const planning::PlanningScene& scene, const logic::Task&,
+                             const std::vector<logic::ActionId>&, const motion::BoundResult& path) const override {
+    const Goal& goal = scene.domain_data<Goal>();
+    const motion::Region& region = scene.regions.at(goal.region);
+    const motion::Trajectory t = motion::make_trajectory(path, scene.world, scene.name);
+    std::size_t k = 0;
+    while (k < t.objects.size() && t.objects[k] != goal.object) ++k;
+    if (k == t.objects.size()) return "the trajectory has no object '" + goal.object + "'";
+    geometry::KinematicTree tree = scene.world.world.tree;
+    tree.forward(scene.world.world.home);
+    const Eigen::Isometry3d surface = tree.pose(tree.frame_index(region.surface));
+    const Eigen::Isometry3d pose = surface.inverse() * t.object_poses.back()[k];
+    const Eigen::Vector2d offset = pose.translation().head<2>() - region.center;
+    constexpr double kTolerance = 2e-3;  // m: the bound's feasibility tolerance plus slack
+    std::ostringstream why;
+    if ((offset.cwiseAbs() - region.half).maxCoeff() > kTolerance) {
+      why << goal.object << " ends at (" << pose.translation().x() << ", " << pose.translation().y()
+          << ") in " << region.surface << " coordinates, outside the region";
+    }
+    const double bottom = pose.translation().z() + scene.world.object_bottom(goal.object);
+    if (std::abs(bottom) > kTolerance) why << (why.tellp() ? "; " : "") << goal.object << "'s bottom is " << bottom << " m above the surface";
+    const double tilt = std::acos(std::clamp(pose.linear()(2, 2), -1.0, 1.0));
+    if (tilt > 1e-2) why << (why.tellp() ? "; " : "") << goal.object << " is tilted by " << tilt << " rad";
+    return why.str();
+  }
+
+  const std::string& default_planner_config() const override { return *embedded_file("planner.yaml"); }
+  std::string default_planner_config_source() const override { return "domains/pick_place/planner.yaml"; }
+};
+
+DVR_REGISTER_DOMAIN("pick_place", PickPlaceDomain,
+                    "two Panda arms, boxes and cylinders, top grasps in 4 modes, handovers, a goal region");
+
+class PickPlaceSymbolic : public SymbolicDomain {
+ public:
+  const std::string& domain_text() const override { return pick_place::domain_text(); }
+  std::string domain_source() const override { return kDomainSource; }
+  logic::Task make_task(const std::vector<SymbolicObject>& objects) const override {
+    DVR_DEMAND(!objects.empty(), "no objects");
+    std::vector<std::string> names;
+    for (const auto& o : objects) names.push_back(o.name);
+    return pick_place::make_task(names, names[0]);
+  }
+  std::string object_name(int index) const override { return "b" + std::to_string(index + 1); }
+};
+
+const SymbolicDomainRegistration kSymbolic("pick_place", [] { return std::make_unique<PickPlaceSymbolic>(); },
+                                           "two arms, boxes, surfaces table and goal, grasp modes 1..4");
+
+}  // namespace
+}  // namespace dvr::domains::pick_place

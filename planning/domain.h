@@ -1,0 +1,67 @@
+// A geometric domain: what joins a PDDL domain (logic/) to motion skills (motion/) so that a
+// planning scene can be planned. A domain reads its own keys of a scene file (the goal, a tool),
+// grounds the scene's PDDL task, and turns a grounded action sequence into the objectives and
+// kinematic switches of a path problem. Each domain folder registers one instance under its
+// name with DVR_REGISTER_DOMAIN (domains/<name>/domain.cc); scene files pick it by `domain:`.
+#pragma once
+
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "core/registry.h"
+#include "logic/task.h"
+#include "motion/bounds.h"
+#include "motion/motion_world.h"
+
+namespace dvr::planning {
+
+struct PlanningScene;
+
+class Domain {
+ public:
+  virtual ~Domain() = default;
+  virtual std::string name() const = 0;
+  // Top-level scene-file keys this domain reads besides the common ones (name, domain, world,
+  // regions, collisions), e.g. {"goal"}.
+  virtual std::set<std::string> scene_keys() const = 0;
+  // Reads and validates the domain's keys of `root` into `scene` (its `data`), checking names
+  // against the loaded world and regions. Throws core::InputError naming file, line and key.
+  virtual void load_scene(const core::ConfigNode& root, PlanningScene& scene) const = 0;
+  // The grounded PDDL task of the scene (objects, initial state, goal).
+  virtual logic::Task make_task(const PlanningScene& scene) const = 0;
+  // The path spec of the first `num_actions` actions of `sequence` (action i ends at phase time
+  // i + 1): the scene's start plus each action's skills.
+  virtual motion::PathSpec spec(const PlanningScene& scene, const logic::Task& task,
+                                const std::vector<logic::ActionId>& sequence, int num_actions) const = 0;
+  // An independent check of a path-feasible solution of the whole `sequence`, from the solved
+  // trajectory rather than the NLP's rows (e.g. the target lies in the goal region, upright).
+  // Returns "" when the goal holds, otherwise what is wrong.
+  virtual std::string check_solution(const PlanningScene& scene, const logic::Task& task,
+                                     const std::vector<logic::ActionId>& sequence,
+                                     const motion::BoundResult& path) const = 0;
+  // The planner configuration shipped with the domain (YAML text; domains/<name>/planner.yaml).
+  virtual const std::string& default_planner_config() const = 0;
+  virtual std::string default_planner_config_source() const = 0;  // "domains/<name>/planner.yaml"
+};
+
+using DomainRegistry = core::Registry<Domain>;
+DomainRegistry& domain_registry();
+// The registered domain `name` (one shared instance per name); unknown names throw InputError
+// at `where` listing the known ones.
+std::shared_ptr<const Domain> find_domain(const std::string& name, const core::InputLocation& where = {});
+
+struct DomainRegistration {
+  DomainRegistration(const std::string& name, DomainRegistry::Factory factory, const std::string& summary) {
+    domain_registry().add(name, std::move(factory), summary);
+  }
+};
+
+}  // namespace dvr::planning
+
+// Registers a geometric domain class (default-constructible) under `name` from its own file.
+#define DVR_REGISTER_DOMAIN(name, Class, summary)                                  \
+  static const ::dvr::planning::DomainRegistration dvr_domain_registration_##Class{ \
+      name, [] { return std::make_unique<Class>(); }, summary}
