@@ -46,7 +46,9 @@ case "$mode" in
   run)
     install_packages
     build
-    "$build_dir/dvr" solvers compare
+    # The main job: plan the shipped handover scene (the left arm picks the box, hands it to
+    # the right arm, which places it on the goal) and write a picture of the plan.
+    "$build_dir/dvr" plan domains/pick_place/scenes/handover.yaml --render plan.png --json plan.json
     ;;
   test)
     install_packages

@@ -1,0 +1,75 @@
+// Command-line tests of `dvr plan`: the plan on stdout, exit codes (0 solved, 3 no feasible
+// sequence, 4 time budget, 2 bad input), the result and trajectory JSON and the contact sheet.
+#include <algorithm>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/apps/dvr_cli.h"
+
+namespace dvr::testing {
+namespace {
+
+std::string scene(const std::string& name) { return quoted(source_dir() + "/domains/pick_place/scenes/" + name + ".yaml"); }
+
+TEST(PlanCli, DirectSceneIsPlannedWithResultTrajectoryAndPicture) {
+  const DvrRun r = run_dvr("plan " + scene("direct") + " --json result.json --trajectory traj.json --render plan.png");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("plan (2 actions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(place right b1 goal)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("NLPs: pose "), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(r.dir + "/result.json"));
+  EXPECT_TRUE(j.at("solved").get<bool>());
+  EXPECT_EQ(j.at("status").get<std::string>(), "solved");
+  EXPECT_EQ(j.at("length").get<int>(), 2);
+  ASSERT_EQ(j.at("sequence").size(), 2u);
+  EXPECT_EQ(j.at("sequence")[1].get<std::string>(), "(place right b1 goal)");
+  EXPECT_GE(j.at("nlps").at("path").get<int>(), 1);
+  EXPECT_GT(j.at("seconds").get<double>(), 0.0);
+  const nlohmann::json t = nlohmann::json::parse(slurp(r.dir + "/traj.json"));
+  EXPECT_TRUE(t.at("feasible").get<bool>());
+  EXPECT_EQ(t.at("slices").size(), 2u * 10u + 1u);  // 10 steps per phase plus the start
+  const auto& end = t.at("slices").back().at("objects").at("b1").at("xyz");
+  EXPECT_NEAR(end[0].get<double>(), 0.45, 0.06 + 1e-3);
+  EXPECT_NEAR(end[1].get<double>(), 0.3, 0.06 + 1e-3);
+  EXPECT_FALSE(slurp(r.dir + "/plan.png").empty());
+}
+
+TEST(PlanCli, UngraspableObjectExitsThree) {
+  const DvrRun r = run_dvr("plan " + scene("too_wide") + " --json result.json");
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("no feasible action sequence of length <= 6"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(r.dir + "/result.json"));
+  EXPECT_FALSE(j.at("solved").get<bool>());
+  EXPECT_EQ(j.at("status").get<std::string>(), "infeasible");
+  EXPECT_TRUE(j.at("length").is_null());
+}
+
+TEST(PlanCli, SpentTimeBudgetExitsFour) {
+  const DvrRun r = run_dvr("plan " + scene("occupied") + " --time-budget 1e-6 --json result.json");
+  EXPECT_EQ(r.exit_code, 4) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(r.dir + "/result.json"));
+  EXPECT_EQ(j.at("status").get<std::string>(), "budget");
+}
+
+TEST(PlanCli, BadInputIsOneLineWithExitTwo) {
+  const std::string dir = scratch_dir();
+  std::ofstream(dir + "/bad.yaml") << "name: x\ndomain: pick_place\nworld: {frames: []\n";
+  for (const std::string& args :
+       {"plan " + quoted(dir + "/bad.yaml"), "plan " + scene("direct") + " --strategy dfs",
+        "plan " + scene("direct") + " --max-length 0", "plan " + quoted(dir + "/missing.yaml"),
+        "plan " + scene("direct") + " --json " + quoted(dir + "/no/such/dir/r.json")}) {
+    SCOPED_TRACE(args);
+    const DvrRun r = run_dvr(args);
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("dvr: error: ", 0), 0u) << r.err;
+  }
+  const DvrRun r = run_dvr("plan " + quoted(dir + "/bad.yaml"));
+  EXPECT_NE(r.err.find("bad.yaml:"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace dvr::testing

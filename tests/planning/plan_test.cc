@@ -1,0 +1,139 @@
+// plan_scene on the shipped pick-and-place scenes: bfs finds each scene's hand-derived shortest
+// length (see the comment at the top of each scene file) or reports that none exists; multibound
+// returns plans whose path is feasible and whose final object pose lies in the goal region,
+// upright and resting on the table, checked here from the trajectory, independently of the NLP.
+#include "planning/planner.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "domains/pick_place/domain.h"
+#include "motion/trajectory.h"
+#include "tests/testing/test_paths.h"
+
+namespace dvr::planning {
+namespace {
+
+PlanningScene scene(const std::string& name) {
+  return load_planning_scene(dvr::testing::source_dir() + "/domains/pick_place/scenes/" + name + ".yaml");
+}
+
+PlannerConfig config(const PlanningScene& s, const std::string& strategy) {
+  PlannerConfig c = default_planner_config(*s.domain);
+  c.search.strategy = strategy;
+  c.search.time_budget = 0;  // none: the verdicts must not depend on the machine's speed
+  return c;
+}
+
+// The target's final pose from the trajectory: inside the goal square (table coordinates, the
+// table frame is at z = 0.6 with identity rotation in every shipped scene), its bottom on the
+// table top and its z axis vertical.
+void expect_on_goal(const PlanningScene& s, const PlanResult& r) {
+  ASSERT_TRUE(r.solved);
+  ASSERT_NE(r.path, nullptr);
+  ASSERT_TRUE(r.path->feasible);
+  const auto& goal = s.domain_data<domains::pick_place::Goal>();
+  const motion::Region& region = s.regions.at(goal.region);
+  const motion::Trajectory t = motion::make_trajectory(*r.path, s.world, s.name);
+  std::size_t k = 0;
+  while (k < t.objects.size() && t.objects[k] != goal.object) ++k;
+  ASSERT_LT(k, t.objects.size());
+  const Eigen::Isometry3d& start = t.object_poses.front()[k];
+  const Eigen::Isometry3d& end = t.object_poses.back()[k];
+  const Eigen::Vector3d p = end.translation() - Eigen::Vector3d(0, 0, 0.6);
+  EXPECT_LE(std::abs(p.x() - region.center.x()), region.half.x() + 1e-3) << p.transpose();
+  EXPECT_LE(std::abs(p.y() - region.center.y()), region.half.y() + 1e-3) << p.transpose();
+  // Resting: the same height above the table as at the start (every object starts on the table).
+  EXPECT_NEAR(end.translation().z(), start.translation().z(), 1e-3);
+  EXPECT_GT(end.linear()(2, 2), std::cos(0.01));
+}
+
+struct Expected {
+  const char* scene;
+  int length;  // 0: no solution
+};
+
+class BfsShortest : public ::testing::TestWithParam<Expected> {};
+
+TEST_P(BfsShortest, FindsTheHandDerivedShortestLength) {
+  const Expected e = GetParam();
+  const PlanningScene s = scene(e.scene);
+  const PlanResult r = plan_scene(s, config(s, "bfs"));
+  if (e.length == 0) {
+    EXPECT_FALSE(r.solved) << r.sequence.size();
+    EXPECT_EQ(r.status, "infeasible");
+    EXPECT_EQ(plan_exit_code(r), 3);
+    EXPECT_EQ(r.nlps.solves[2], 0);  // the sequence bounds decide
+    return;
+  }
+  ASSERT_TRUE(r.solved) << r.status;
+  EXPECT_EQ(r.length(), e.length);
+  EXPECT_EQ(plan_exit_code(r), 0);
+  // The plan ends by placing b1 on the goal.
+  EXPECT_EQ(r.sequence.back().rfind("(place ", 0), 0u) << r.sequence.back();
+  EXPECT_NE(r.sequence.back().find(" b1 goal)"), std::string::npos) << r.sequence.back();
+  expect_on_goal(s, r);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, BfsShortest,
+                         ::testing::Values(Expected{"direct", 2}, Expected{"cylinder", 2}, Expected{"handover", 3},
+                                           Expected{"occupied", 3}, Expected{"five_boxes", 2},
+                                           Expected{"too_wide", 0}, Expected{"out_of_reach", 0}),
+                         [](const auto& info) { return std::string(info.param.scene); });
+
+TEST(Multibound, PlansAreFeasibleAndPutTheTargetOnTheGoal) {
+  for (const char* name : {"direct", "cylinder", "handover"}) {
+    SCOPED_TRACE(name);
+    const PlanningScene s = scene(name);
+    const PlanResult r = plan_scene(s, config(s, "multibound"));
+    expect_on_goal(s, r);
+    EXPECT_GE(r.nlps.solves[0], r.length());  // a pose bound per action of the plan at least
+    EXPECT_GE(r.nlps.solves[2], 1);
+    // The JSON says the same as the result.
+    const nlohmann::json j = nlohmann::json::parse(plan_json(r));
+    EXPECT_TRUE(j.at("solved").get<bool>());
+    EXPECT_EQ(j.at("status").get<std::string>(), "solved");
+    EXPECT_EQ(j.at("length").get<int>(), r.length());
+    EXPECT_EQ(j.at("sequence").get<std::vector<std::string>>(), r.sequence);
+    EXPECT_EQ(j.at("nlps").at("pose").get<long>(), r.nlps.solves[0]);
+    EXPECT_EQ(j.at("nlps").at("path").get<long>(), r.nlps.solves[2]);
+    EXPECT_NEAR(j.at("seconds").get<double>(), r.seconds, 1e-9);
+  }
+}
+
+TEST(Multibound, ReportsNoSolutionForUngraspableObjects) {
+  const PlanningScene s = scene("too_wide");
+  const PlanResult r = plan_scene(s, config(s, "multibound"));
+  EXPECT_FALSE(r.solved);
+  EXPECT_EQ(r.status, "infeasible");
+  EXPECT_EQ(r.nlps.solves[2], 0);
+}
+
+TEST(PlannerConfig, BadFilesNameTheKey) {
+  auto error = [](const std::string& text) -> std::string {
+    try {
+      parse_planner_config(core::ConfigNode::load_string(text, "planner.yaml"));
+    } catch (const core::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::string e = error("search: {strategy: dfs, max_length: 4}\n");
+  EXPECT_NE(e.find("planner.yaml:1"), std::string::npos) << e;
+  EXPECT_NE(e.find("dfs"), std::string::npos) << e;
+  e = error("search: {strategy: bfs}\n");
+  EXPECT_NE(e.find("max_length"), std::string::npos) << e;
+  e = error("search: {strategy: bfs, max_length: 4, prune: maybe}\n");
+  EXPECT_NE(e.find("prune"), std::string::npos) << e;
+  e = error("search: {strategy: bfs, max_length: 4}\nbounds: {steps_per_phase: 0}\n");
+  EXPECT_NE(e.find("planner.yaml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("steps_per_phase"), std::string::npos) << e;
+  e = error("search: {strategy: bfs, max_length: 4}\nbounds: {solver: magic}\n");
+  EXPECT_NE(e.find("magic"), std::string::npos) << e;
+  e = error("search: {strategy: bfs, max_length: 4}\nplanner: 1\n");
+  EXPECT_NE(e.find("planner"), std::string::npos) << e;
+  EXPECT_EQ(error("search: {strategy: bfs, max_length: 4}\n"), "");
+}
+
+}  // namespace
+}  // namespace dvr::planning
