@@ -6,5 +6,6 @@ dvr_library(dvr_planning
     scene.cc
     evaluator.cc
     planner.cc
+    eval.cc
   PUBLIC_DEPS dvr_logic dvr_motion dvr_core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

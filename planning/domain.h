@@ -5,6 +5,7 @@
 // name with DVR_REGISTER_DOMAIN (domains/<name>/domain.cc); scene files pick it by `domain:`.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <set>
 #include <string>
@@ -19,6 +20,16 @@
 namespace dvr::planning {
 
 struct PlanningScene;
+
+// What to sample (dvr scenes sample, dvr eval, dvr datagen); each domain documents its ranges.
+struct SampleOptions {
+  int objects = 2;
+  std::vector<std::string> shapes;  // empty: the domain's default shapes
+  double occupied_fraction = -1;    // < 0: the domain's default (pick_place: 0.5)
+};
+
+// The name of sampled scene `index` of `seed`: "s<seed>_<index, 6 digits>".
+std::string sampled_scene_name(std::uint64_t seed, std::uint64_t index);
 
 class Domain {
  public:
@@ -42,6 +53,12 @@ class Domain {
   virtual std::string check_solution(const PlanningScene& scene, const logic::Task& task,
                                      const std::vector<logic::ActionId>& sequence,
                                      const motion::BoundResult& path) const = 0;
+  // The YAML text of sampled scene `index` of `seed` (a planning scene file named `name`),
+  // independent of every other index, byte-identical for the same arguments. Throws
+  // core::InputError for options out of range (naming the option) and core::Error when the
+  // domain has no sampler.
+  virtual std::string sample_scene(const SampleOptions& options, std::uint64_t seed, std::uint64_t index,
+                                   const std::string& name) const;
   // The planner configuration shipped with the domain (YAML text; domains/<name>/planner.yaml).
   virtual const std::string& default_planner_config() const = 0;
   virtual std::string default_planner_config_source() const = 0;  // "domains/<name>/planner.yaml"

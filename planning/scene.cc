@@ -1,5 +1,6 @@
 #include "planning/scene.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "core/error.h"
@@ -19,6 +20,17 @@ std::shared_ptr<const Domain> find_domain(const std::string& name, const core::I
   std::shared_ptr<const Domain> d = domain_registry().create(name, where);
   instances[name] = d;
   return d;
+}
+
+std::string sampled_scene_name(std::uint64_t seed, std::uint64_t index) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "s%llu_%06llu", static_cast<unsigned long long>(seed),
+                static_cast<unsigned long long>(index));
+  return buffer;
+}
+
+std::string Domain::sample_scene(const SampleOptions&, std::uint64_t, std::uint64_t, const std::string&) const {
+  throw core::Error("domain '" + name() + "' has no scene sampler");
 }
 
 motion::Region parse_region(const core::ConfigNode& r, const motion::MotionWorld& world) {
