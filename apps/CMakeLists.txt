@@ -6,6 +6,7 @@ add_executable(dvr
   cmd_count.cc
   cmd_world.cc
   cmd_motion.cc
+  cmd_scenes.cc
 )
 target_link_libraries(dvr PRIVATE dvr_motion dvr_kinematics dvr_solvers dvr_geometry dvr_domains dvr_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 dvr_target_settings(dvr)

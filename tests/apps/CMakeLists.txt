@@ -22,3 +22,9 @@ dvr_test(dvr_apps_motion_cli_tests
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(dvr_apps_motion_cli_tests PRIVATE DVR_BINARY="$<TARGET_FILE:dvr>")
 add_dependencies(dvr_apps_motion_cli_tests dvr)
+
+dvr_test(dvr_apps_scenes_cli_tests
+  SOURCES cmd_scenes_test.cc
+  DEPS)
+target_compile_definitions(dvr_apps_scenes_cli_tests PRIVATE DVR_BINARY="$<TARGET_FILE:dvr>")
+add_dependencies(dvr_apps_scenes_cli_tests dvr)

@@ -1,0 +1,206 @@
+// `dvr scenes sample --domain pick_place --count K --seed S -o DIR [--objects N]
+// [--shapes box,cylinder] [--start I] [--occupied F]`: writes the planning scenes I .. I+K-1 of
+// seed S as DIR/s<S>_<index, 6 digits>.yaml (docs/planning_scenes.md, "Sampled scenes"). Scene i
+// depends only on the options, S and i, so runs can be sharded with --start and resumed: a file
+// that already holds exactly the scene is kept, a file with other content is an error (it was
+// sampled with other options), and every file is written under a temporary name and renamed.
+// Exit 0 when done, 2 for bad options, 130 when interrupted (rerun the same command to resume).
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "apps/command.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/progress.h"
+#include "domains/pick_place/sampler.h"
+
+namespace dvr::apps {
+namespace {
+
+struct SampleArgs {
+  std::string domain;
+  int objects = 2;
+  long count = 0;
+  std::uint64_t seed = 0;
+  std::string output;
+  std::vector<std::string> shapes = {"box"};
+  std::uint64_t start = 0;
+  double occupied = 0.5;
+};
+
+core::InputError option_error(const std::string& option, const std::string& message) {
+  return core::InputError(core::InputLocation{"", 0, 0, option}, message);
+}
+
+// One sampled scene: its file text and "key=value" tags that the summary line counts.
+struct SampledScene {
+  std::string yaml;
+  std::vector<std::string> tags;
+};
+// Validates the options when made (core::InputError naming the command-line option), then
+// returns scene `index` named `name`.
+using SceneGenerator = std::function<SampledScene(std::uint64_t index, const std::string& name)>;
+
+// ---- Domain table: the samplers this verb knows. To be replaced by the domain registry (issue
+// ---- 10, item 2) once it exists: each entry then becomes that domain's registered sampler.
+SceneGenerator make_pick_place_generator(const SampleArgs& args) {
+  domains::pick_place::SamplerOptions options;
+  options.objects = args.objects;
+  options.shapes = args.shapes;
+  options.occupied_fraction = args.occupied;
+  try {
+    options.validate();
+  } catch (const core::InputError& e) {
+    // The library names its option fields; the user typed flags.
+    static const std::map<std::string, std::string> kFlags = {
+        {"objects", "--objects"}, {"shapes", "--shapes"}, {"occupied_fraction", "--occupied"}};
+    const auto flag = kFlags.find(e.location().key);
+    throw option_error(flag != kFlags.end() ? flag->second : e.location().key, e.message());
+  }
+  const std::uint64_t seed = args.seed;
+  return [options, seed](std::uint64_t index, const std::string& name) {
+    namespace pp = domains::pick_place;
+    const pp::SceneParams params = pp::sample_scene(options, seed, index);
+    auto reach = [](pp::ArmReach r) -> std::string {
+      return r.left && r.right ? "both" : r.left ? "left only" : r.right ? "right only" : "neither";
+    };
+    const pp::ArmReach b1 = pp::object_reach(params.objects[0]), goal = pp::goal_reach(params);
+    // What the reach model says the task needs: one arm that reaches both, a handover, or nothing.
+    const std::string task = (b1.left && goal.left) || (b1.right && goal.right) ? "one arm"
+                             : (b1.left || b1.right) && (goal.left || goal.right) ? "handover"
+                                                                                   : "out of reach";
+    return SampledScene{pp::scene_yaml(params, name),
+                        {std::string("goal=") + (params.goal_occupied() ? "occupied" : "free"),
+                         "b1 reachable by=" + reach(b1), "goal reachable by=" + reach(goal),
+                         "b1 to the goal (reach model)=" + task}};
+  };
+}
+
+struct DomainSampler {
+  const char* domain;
+  SceneGenerator (*make)(const SampleArgs&);
+};
+const DomainSampler kDomainSamplers[] = {
+    {"pick_place", &make_pick_place_generator},
+};
+// ---- End of the domain table.
+
+SceneGenerator find_generator(const SampleArgs& args) {
+  std::string known;
+  for (const DomainSampler& d : kDomainSamplers) {
+    if (args.domain == d.domain) return d.make(args);
+    known += (known.empty() ? "" : ", ") + std::string(d.domain);
+  }
+  throw option_error("--domain", "unknown domain '" + args.domain + "' (known: " + known + ")");
+}
+
+void run_sample(const SampleArgs& args, CommandContext& context) {
+  SceneGenerator generate = find_generator(args);
+  if (args.count < 1) throw option_error("--count", core::expected_got("at least 1 scene", std::to_string(args.count)));
+  if (args.start > UINT64_MAX - static_cast<std::uint64_t>(args.count)) {
+    throw option_error("--start", "start + count exceeds the index range");
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(args.output, ec);
+  if (ec || !std::filesystem::is_directory(args.output)) {
+    throw core::InputError(core::InputLocation{args.output, 0, 0, ""},
+                           "cannot create the output directory" + (ec ? " (" + ec.message() + ")" : std::string()));
+  }
+  const auto path_of = [&](std::uint64_t index) {
+    return (std::filesystem::path(args.output) / (domains::pick_place::scene_name(args.seed, index) + ".yaml")).string();
+  };
+  core::require_writable(path_of(args.start));  // before the loop: one clear line, no partial run
+
+  std::map<std::string, std::map<std::string, long>> tally;  // key -> value -> scenes
+  long written = 0, kept = 0;
+  core::ProgressBar progress("sampling scenes", static_cast<std::size_t>(args.count));
+  for (long k = 0; k < args.count; ++k) {
+    if (core::interrupt_requested()) break;
+    const std::uint64_t index = args.start + static_cast<std::uint64_t>(k);
+    const std::string path = path_of(index);
+    const SampledScene scene = generate(index, domains::pick_place::scene_name(args.seed, index));
+    if (std::filesystem::exists(path)) {
+      // Files are only ever renamed into place when complete, so an existing file is either
+      // exactly this scene (kept) or the output of other options (refused, never overwritten).
+      if (core::read_file(path) != scene.yaml) {
+        throw core::InputError(core::InputLocation{path, 0, 0, ""},
+                               "exists with other content (sampled with other options?); remove it or choose another "
+                               "directory");
+      }
+      ++kept;
+    } else {
+      core::write_file_atomically(path, scene.yaml);
+      ++written;
+    }
+    for (const std::string& tag : scene.tags) {
+      const auto eq = tag.find('=');
+      ++tally[tag.substr(0, eq)][tag.substr(eq + 1)];
+    }
+    progress.advance();
+  }
+  progress.finish();
+  const long done = written + kept;
+  std::cout << "wrote " << written << " scenes, kept " << kept << " existing: " << path_of(args.start);
+  if (done > 1) std::cout << " .. " << path_of(args.start + static_cast<std::uint64_t>(done - 1));
+  std::cout << "\n";
+  for (const auto& [key, values] : tally) {
+    std::cout << key << ":";
+    const char* separator = " ";
+    for (const auto& [value, n] : values) {
+      std::cout << separator << value << " " << n;
+      separator = ", ";
+    }
+    std::cout << " (of " << done << ")\n";
+  }
+  if (done < args.count) {
+    std::cout << "interrupted after " << done << " of " << args.count << " scenes; rerun the same command to resume\n";
+    context.exit_code = 130;
+    return;
+  }
+  context.exit_code = 0;
+}
+
+// CLI11 would wrap "-1" into 2^64 - 1 for an unsigned option (and saturate 2^64), and its range
+// check prints 300 digits.
+const CLI::Validator kUnsigned(
+    [](std::string& text) {
+      errno = 0;
+      const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+      if (digits && (std::strtoull(text.c_str(), nullptr, 10), errno == 0)) return std::string();
+      return "expected an integer in 0 .. 2^64-1, got '" + text + "'";
+    },
+    "");
+
+void add_scenes(CLI::App& root, CommandContext& context) {
+  CLI::App* scenes = root.add_subcommand("scenes", "planning scenes: sample random ones for datasets and benchmarks");
+  scenes->require_subcommand(1);
+  auto args = std::make_shared<SampleArgs>();
+  CLI::App* sample = scenes->add_subcommand(
+      "sample", "write scenes START .. START+COUNT-1 of a seed as DIR/s<seed>_<index>.yaml (resumable)");
+  sample->add_option("--domain", args->domain, "domain whose scenes to sample (pick_place)")->required();
+  sample->add_option("--objects", args->objects, "objects per scene, 1..8 (b1 is the target; default 2)");
+  sample->add_option("--count", args->count, "number of scenes")->required();
+  sample->add_option("--seed", args->seed, "seed of the scene set")->required()->check(kUnsigned);
+  sample->add_option("-o,--output", args->output, "output directory (created if missing)")->required();
+  sample->add_option("--shapes", args->shapes, "comma-separated object shapes drawn uniformly: box, cylinder (default box)")
+      ->delimiter(',');
+  sample->add_option("--start", args->start, "index of the first scene (shards, default 0)")->check(kUnsigned);
+  sample->add_option("--occupied", args->occupied, "fraction of scenes with b2 on the goal, 0..1 (default 0.5)");
+  sample->callback([args, &context] { run_sample(*args, context); });
+}
+
+}  // namespace
+DVR_REGISTER_COMMAND(add_scenes);
+}  // namespace dvr::apps

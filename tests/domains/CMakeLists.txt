@@ -1,0 +1,5 @@
+# Tests of module domains (sampler; the symbolic pick_place / pushing problems are tested with
+# logic in tests/logic). The world-loading and inverse-kinematics checks need dvr_kinematics.
+dvr_test(dvr_domains_tests
+  SOURCES pick_place/sampler_test.cc
+  DEPS dvr_domains dvr_kinematics)
