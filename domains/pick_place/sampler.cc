@@ -139,12 +139,13 @@ bool rectangles_overlap(const Footprint& a, const Footprint& b) {
   return true;
 }
 
-// Euclidean gap between two footprints, 0 when they touch or overlap.
+// Euclidean gap between two footprints when they are apart, 0 when they touch, negative (not a
+// penetration depth) when they overlap: a zero clearance must still reject overlaps.
 double gap(const Footprint& a, const Footprint& b) {
-  if (a.disc && b.disc) return std::max(0.0, norm(a.centre - b.centre) - a.radius - b.radius);
-  if (a.disc) return std::max(0.0, point_rectangle_distance(a.centre, b) - a.radius);
-  if (b.disc) return std::max(0.0, point_rectangle_distance(b.centre, a) - b.radius);
-  if (rectangles_overlap(a, b)) return 0.0;
+  if (a.disc && b.disc) return norm(a.centre - b.centre) - a.radius - b.radius;
+  if (a.disc) return point_rectangle_distance(a.centre, b) - a.radius;
+  if (b.disc) return point_rectangle_distance(b.centre, a) - b.radius;
+  if (rectangles_overlap(a, b)) return -1.0;
   // Disjoint convex polygons: the closest pair involves a corner of one and an edge of the other.
   double d = 1e300;
   for (int i = 0; i < 4; ++i) {

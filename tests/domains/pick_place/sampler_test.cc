@@ -136,6 +136,31 @@ TEST(SceneSampler, BoxesOnlyUnlessCylindersAreAsked) {
   }
 }
 
+TEST(SceneSampler, SomeObjectsAreTooWideForTheGripperInOneOrBothDirections) {
+  // Sides uniform in [3, 8] cm and a 7 cm graspable width: a box is too wide in exactly one
+  // direction with probability 2 * 0.2 * 0.8 = 0.32, in both with 0.04; a cylinder with 0.2.
+  int boxes = 0, one_way = 0, both_ways = 0, cylinders = 0, wide_cylinders = 0;
+  for (std::uint64_t i = 0; i < 500; ++i) {
+    for (const ObjectParams& o : sample_scene(mixed(4), 13, i).objects) {
+      const bool wide_x = o.size[0] > 0.07, wide_y = o.size[1] > 0.07;
+      if (o.shape == ObjectShape::kBox) {
+        ++boxes;
+        one_way += wide_x != wide_y;
+        both_ways += wide_x && wide_y;
+      } else {
+        ++cylinders;
+        wide_cylinders += wide_x;
+      }
+    }
+  }
+  auto expect_binomial = [](int hits, int n, double p) {
+    EXPECT_NEAR(hits, n * p, 4 * std::sqrt(n * p * (1 - p))) << hits << " of " << n << ", expected p = " << p;
+  };
+  expect_binomial(one_way, boxes, 0.32);
+  expect_binomial(both_ways, boxes, 0.04);
+  expect_binomial(wide_cylinders, cylinders, 0.2);
+}
+
 // --- This test's own footprint geometry: rectangles as centre, half sizes and axes; exact
 // --- point-to-shape distances; separating axes for overlap.
 struct Outline {
@@ -236,47 +261,72 @@ double gap_between(const Outline& a, const Outline& b) {
   return d;
 }
 
-TEST(SceneSampler, FootprintsNeverOverlapAndLeaveRoomForAFinger) {
-  int checked_pairs = 0, close_pairs = 0;
-  for (int objects : {2, 4, 8}) {
-    for (std::uint64_t i = 0; i < 100; ++i) {
-      const SceneParams p = sample_scene(mixed(objects), 5, i);
-      const Outline goal = square(p.goal_x, p.goal_y, p.goal_half);
-      std::vector<Outline> outlines;
-      for (const ObjectParams& o : p.objects) outlines.push_back(outline_of(o));
-      for (std::size_t a = 0; a < outlines.size(); ++a) {
-        const bool on_goal = a == 1 && p.objects[1].x == p.goal_x && p.objects[1].y == p.goal_y;
-        if (!on_goal) {
-          ASSERT_FALSE(overlap(outlines[a], goal)) << "scene " << i << " object " << a << " on the goal square";
-          EXPECT_GE(gap_between(outlines[a], goal), kClearance - 1e-9) << "scene " << i << " object " << a;
-        }
-        for (const auto& base : {Eigen::Vector2d(-0.4, -0.3), Eigen::Vector2d(0.4, -0.3)}) {
-          EXPECT_GE(distance_to(outlines[a], base), kBaseKeepOut + kClearance - 1e-9) << "scene " << i << " object " << a;
-        }
-        // Rests on the table top (2.3 x 1.24 m).
-        const Outline& s = outlines[a];
-        if (s.round) {
-          EXPECT_LE(std::fabs(s.centre.x()) + s.half.x(), 1.15 + 1e-12);
-          EXPECT_LE(std::fabs(s.centre.y()) + s.half.x(), 0.62 + 1e-12);
-        } else {
-          for (const Eigen::Vector2d& q : corners(s)) {
-            EXPECT_LE(std::fabs(q.x()), 1.15 + 1e-12);
-            EXPECT_LE(std::fabs(q.y()), 0.62 + 1e-12);
-          }
-        }
-        for (std::size_t b = a + 1; b < outlines.size(); ++b) {
-          ASSERT_FALSE(overlap(outlines[a], outlines[b])) << "scene " << i << " objects " << a << ", " << b;
-          const double gap = gap_between(outlines[a], outlines[b]);
-          EXPECT_GE(gap, kClearance - 1e-9) << "scene " << i << " objects " << a << ", " << b;
-          ++checked_pairs;
-          close_pairs += gap < kClearance + 0.02;
-        }
+struct LayoutCounts {
+  int pairs = 0;        // object pairs checked
+  int close_pairs = 0;  // of them, less than 2 cm above the clearance
+};
+
+// Every rule of the documented layout, checked with this file's geometry.
+void expect_valid_layout(const SceneParams& p, double clearance, const std::string& label, LayoutCounts& counts) {
+  const Outline goal = square(p.goal_x, p.goal_y, p.goal_half);
+  std::vector<Outline> outlines;
+  for (const ObjectParams& o : p.objects) outlines.push_back(outline_of(o));
+  for (std::size_t a = 0; a < outlines.size(); ++a) {
+    const bool on_goal = a == 1 && p.objects[1].x == p.goal_x && p.objects[1].y == p.goal_y;
+    if (!on_goal) {
+      ASSERT_FALSE(overlap(outlines[a], goal)) << label << " object " << a << " on the goal square";
+      EXPECT_GE(gap_between(outlines[a], goal), clearance - 1e-9) << label << " object " << a;
+    }
+    for (const auto& base : {Eigen::Vector2d(-0.4, -0.3), Eigen::Vector2d(0.4, -0.3)}) {
+      EXPECT_GE(distance_to(outlines[a], base), kBaseKeepOut + clearance - 1e-9) << label << " object " << a;
+    }
+    // Rests on the table top (2.3 x 1.24 m).
+    const Outline& s = outlines[a];
+    if (s.round) {
+      EXPECT_LE(std::fabs(s.centre.x()) + s.half.x(), 1.15 + 1e-12);
+      EXPECT_LE(std::fabs(s.centre.y()) + s.half.x(), 0.62 + 1e-12);
+    } else {
+      for (const Eigen::Vector2d& q : corners(s)) {
+        EXPECT_LE(std::fabs(q.x()), 1.15 + 1e-12);
+        EXPECT_LE(std::fabs(q.y()), 0.62 + 1e-12);
       }
     }
+    for (std::size_t b = a + 1; b < outlines.size(); ++b) {
+      ASSERT_FALSE(overlap(outlines[a], outlines[b])) << label << " objects " << a << ", " << b;
+      const double gap = gap_between(outlines[a], outlines[b]);
+      EXPECT_GE(gap, clearance - 1e-9) << label << " objects " << a << ", " << b;
+      ++counts.pairs;
+      counts.close_pairs += gap < clearance + 0.02;
+    }
   }
-  EXPECT_GT(checked_pairs, 1000);
+}
+
+TEST(SceneSampler, FootprintsNeverOverlapAndLeaveRoomForAFinger) {
+  LayoutCounts counts;
+  for (int objects : {2, 4, 8}) {
+    for (std::uint64_t i = 0; i < 100; ++i) {
+      expect_valid_layout(sample_scene(mixed(objects), 5, i), kClearance, "scene " + std::to_string(i), counts);
+    }
+  }
+  EXPECT_GT(counts.pairs, 1000);
   // Dense scenes do pack objects near the limit: the check above is not vacuous.
-  EXPECT_GT(close_pairs, 10);
+  EXPECT_GT(counts.close_pairs, 10);
+}
+
+TEST(SceneSampler, WithoutClearanceShapesStillNeverOverlap) {
+  // Boxes up to 30 cm long and 1 cm thin can cross like a plus sign with every corner away from
+  // the other's edges, and a large disc can swallow a small box: with a zero clearance only real
+  // overlap tests reject those.
+  SamplerOptions o;
+  o.objects = 5;
+  o.shapes = {"box", "cylinder"};
+  o.box_side = {0.01, 0.3};
+  o.cylinder_diameter = {0.01, 0.3};
+  o.clearance = 0.0;
+  o.occupied_fraction = 0.0;
+  LayoutCounts counts;
+  for (std::uint64_t i = 0; i < 300; ++i) expect_valid_layout(sample_scene(o, 6, i), 0.0, "scene " + std::to_string(i), counts);
+  EXPECT_GT(counts.close_pairs, 20);  // pairs within 2 cm: the layouts are tight
 }
 
 TEST(SceneSampler, TheOwnGeometryOfThisTestDetectsOverlapAndGaps) {
