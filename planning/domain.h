@@ -28,6 +28,13 @@ struct SampleOptions {
   double occupied_fraction = -1;    // < 0: the domain's default (pick_place: 0.5)
 };
 
+// One sampled scene: the planning scene file's text and "key=value" tags that summaries count
+// (e.g. "goal=occupied").
+struct SampledScene {
+  std::string yaml;
+  std::vector<std::string> tags;
+};
+
 // The name of sampled scene `index` of `seed`: "s<seed>_<index, 6 digits>".
 std::string sampled_scene_name(std::uint64_t seed, std::uint64_t index);
 
@@ -53,11 +60,11 @@ class Domain {
   virtual std::string check_solution(const PlanningScene& scene, const logic::Task& task,
                                      const std::vector<logic::ActionId>& sequence,
                                      const motion::BoundResult& path) const = 0;
-  // The YAML text of sampled scene `index` of `seed` (a planning scene file named `name`),
-  // independent of every other index, byte-identical for the same arguments. Throws
-  // core::InputError for options out of range (naming the option) and core::Error when the
-  // domain has no sampler.
-  virtual std::string sample_scene(const SampleOptions& options, std::uint64_t seed, std::uint64_t index,
+  // Sampled scene `index` of `seed` (a planning scene file named `name`), independent of every
+  // other index, byte-identical for the same arguments. Throws core::InputError for options out
+  // of range (its key: objects, shapes or occupied_fraction) and core::Error when the domain has
+  // no sampler.
+  virtual SampledScene sample_scene(const SampleOptions& options, std::uint64_t seed, std::uint64_t index,
                                    const std::string& name) const;
   // The planner configuration shipped with the domain (YAML text; domains/<name>/planner.yaml).
   virtual const std::string& default_planner_config() const = 0;

@@ -64,7 +64,7 @@ void run_eval_job(const EvalOptions& o, const EvalJob& job) {
   fs::create_directories(fs::path(o.out_dir) / "runs");
   const fs::path scene_file = scenes / (name + ".yaml");
   // Sampling is deterministic: a scene written by another job (or shard) is the same text.
-  const std::string text = domain->sample_scene(o.sample, o.seed, job.index, name);
+  const std::string text = domain->sample_scene(o.sample, o.seed, job.index, name).yaml;
   if (!fs::exists(scene_file)) core::write_file_atomically(scene_file.string(), text);
   const PlanningScene scene = planning_scene_from_string(text, scene_file.string(), scenes.string());
   PlannerConfig config = o.config.empty() ? default_planner_config(*scene.domain) : load_planner_config(o.config);

@@ -29,7 +29,7 @@ std::string sampled_scene_name(std::uint64_t seed, std::uint64_t index) {
   return buffer;
 }
 
-std::string Domain::sample_scene(const SampleOptions&, std::uint64_t, std::uint64_t, const std::string&) const {
+SampledScene Domain::sample_scene(const SampleOptions&, std::uint64_t, std::uint64_t, const std::string&) const {
   throw core::Error("domain '" + name() + "' has no scene sampler");
 }
 

@@ -7,4 +7,5 @@ target_sources(dvr_domains PRIVATE
   problem.cc
   skills.cc
   motion_scene.cc
+  sampler.cc
   domain.cc)

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "domains/pick_place/problem.h"
+#include "domains/pick_place/sampler.h"
 #include "domains/pick_place/skills.h"
 #include "domains/symbolic_domains.h"
 #include "motion/trajectory.h"
@@ -143,6 +144,27 @@ class PickPlaceDomain final : public planning::Domain {
     const double tilt = std::acos(std::clamp(pose.linear()(2, 2), -1.0, 1.0));
     if (tilt > 1e-2) why << (why.tellp() ? "; " : "") << goal.object << " is tilted by " << tilt << " rad";
     return why.str();
+  }
+
+  planning::SampledScene sample_scene(const planning::SampleOptions& request, std::uint64_t seed, std::uint64_t index,
+                                      const std::string& name) const override {
+    SamplerOptions options;
+    options.objects = request.objects;
+    if (!request.shapes.empty()) options.shapes = request.shapes;
+    if (request.occupied_fraction >= 0) options.occupied_fraction = request.occupied_fraction;
+    options.validate();
+    const SceneParams params = pick_place::sample_scene(options, seed, index);
+    auto reach = [](ArmReach r) -> std::string {
+      return r.left && r.right ? "both" : r.left ? "left only" : r.right ? "right only" : "neither";
+    };
+    const ArmReach b1 = object_reach(params.objects[0]), goal = goal_reach(params);
+    // What the reach model says the task needs: one arm that reaches both, a handover, or nothing.
+    const std::string task = (b1.left && goal.left) || (b1.right && goal.right) ? "one arm"
+                             : (b1.left || b1.right) && (goal.left || goal.right) ? "handover"
+                                                                                   : "out of reach";
+    return {scene_yaml(params, name),
+            {std::string("goal=") + (params.goal_occupied() ? "occupied" : "free"), "b1 reachable by=" + reach(b1),
+             "goal reachable by=" + reach(goal), "b1 to the goal (reach model)=" + task}};
   }
 
   const std::string& default_planner_config() const override { return *embedded_file("planner.yaml"); }
