@@ -34,3 +34,9 @@ dvr_test(dvr_apps_scenes_cli_tests
   DEPS)
 target_compile_definitions(dvr_apps_scenes_cli_tests PRIVATE DVR_BINARY="$<TARGET_FILE:dvr>")
 add_dependencies(dvr_apps_scenes_cli_tests dvr)
+
+dvr_test(dvr_apps_eval_cli_tests
+  SOURCES cmd_eval_test.cc
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(dvr_apps_eval_cli_tests PRIVATE DVR_BINARY="$<TARGET_FILE:dvr>")
+add_dependencies(dvr_apps_eval_cli_tests dvr)

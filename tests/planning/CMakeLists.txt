@@ -5,5 +5,6 @@ dvr_test(planning_test
     scene_test.cc
     evaluator_test.cc
     plan_test.cc
+    eval_test.cc
   DEPS dvr_planning nlohmann_json::nlohmann_json)
 dvr_link_domains(planning_test)
