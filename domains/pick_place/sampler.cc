@@ -40,7 +40,7 @@ std::string fmt(double v, const char* format = "%.6g") {
 }
 
 // Our own uniform draw from the raw 64-bit engine: std::uniform_real_distribution is
-// implementation-defined, and datasets must be byte-identical across standard libraries.
+// implementation-defined, and datasets should be byte-identical across standard libraries.
 double unit(core::Rng& rng) { return static_cast<double>(rng.engine()() >> 11) * 0x1.0p-53; }
 double uniform(core::Rng& rng, const Range& r) { return r.lo + (r.hi - r.lo) * unit(rng); }
 
