@@ -1,5 +1,7 @@
 #include "domains/pick_place/sampler.h"
 
+#include "planning/domain.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -403,12 +405,7 @@ std::string scene_yaml(const SceneParams& p, const std::string& name) {
   return out;
 }
 
-std::string scene_name(std::uint64_t seed, std::uint64_t index) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "s%llu_%06llu", static_cast<unsigned long long>(seed),
-                static_cast<unsigned long long>(index));
-  return buffer;
-}
+std::string scene_name(std::uint64_t seed, std::uint64_t index) { return planning::sampled_scene_name(seed, index); }
 
 ArmReach reach_point(double x, double y) {
   auto within = [&](const std::array<double, 2>& base) {
