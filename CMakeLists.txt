@@ -22,6 +22,7 @@ option(DVR_WITH_IPOPT "Build the Ipopt backend" ON)
 option(DVR_WITH_NLOPT "Build the NLopt backends" ON)
 option(DVR_WITH_CERES "Build the Ceres augmented-Lagrangian backend" ON)
 option(DVR_WITH_KDL "Build the Orocos KDL comparison benchmark" ON)
+option(DVR_WITH_TORCH "Build the learned predictor and training with libtorch" ON)
 
 # Use ccache when the machine has it (developer speed only; never required).
 find_program(DVR_CCACHE ccache)
@@ -38,6 +39,7 @@ add_subdirectory(geometry)
 add_subdirectory(solvers)
 add_subdirectory(motion)
 add_subdirectory(logic)
+add_subdirectory(learning)
 add_subdirectory(domains)
 add_subdirectory(apps)
 

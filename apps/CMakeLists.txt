@@ -6,8 +6,9 @@ add_executable(dvr
   cmd_count.cc
   cmd_world.cc
   cmd_motion.cc
+  cmd_model.cc
 )
-target_link_libraries(dvr PRIVATE dvr_motion dvr_kinematics dvr_solvers dvr_geometry dvr_domains dvr_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(dvr PRIVATE dvr_learning dvr_motion dvr_kinematics dvr_solvers dvr_geometry dvr_domains dvr_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 dvr_target_settings(dvr)
 set_target_properties(dvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # `dvr solvers compare` finds the shipped problem files from any working directory of a checkout.

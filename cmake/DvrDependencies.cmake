@@ -13,6 +13,30 @@ if(NOT CLI11_FOUND)
 endif()
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
+# HDF5 C++ API for datasets (serial build; FindHDF5 needs only the CXX component here, asking for
+# C as well would require the C language to be enabled).
+find_package(HDF5 REQUIRED COMPONENTS CXX)
+# FindHDF5's hdf5::hdf5_cpp target lacks the C library it needs (H5C++ calls into libhdf5), and
+# HDF5_CXX_LIBRARIES drags in static libpthread.a / libdl.a stubs: link only the two HDF5 libraries.
+add_library(dvr_hdf5 INTERFACE)
+target_include_directories(dvr_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(dvr_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+foreach(lib IN LISTS HDF5_CXX_LIBRARIES)
+  if(lib MATCHES "hdf5")
+    target_link_libraries(dvr_hdf5 INTERFACE ${lib})
+  endif()
+endforeach()
+
+# libtorch (Debian's libtorch-dev ships TorchConfig.cmake): only learning/network.cc includes it.
+if(DVR_WITH_TORCH)
+  find_package(Torch QUIET CONFIG)
+  if(NOT Torch_FOUND)
+    message(WARNING "libtorch not found: the learned predictor and training are stubs")
+    set(DVR_WITH_TORCH OFF)
+  else()
+    message(STATUS "libtorch ${Torch_VERSION}: learning/ builds the network")
+  endif()
+endif()
 
 if(DVR_WITH_IPOPT)
   pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)

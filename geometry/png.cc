@@ -9,30 +9,43 @@
 
 namespace dvr::geometry {
 
-std::string encode_png_gray8(int width, int height, const std::vector<std::uint8_t>& pixels) {
-  DVR_DEMAND(width > 0 && height > 0 && pixels.size() == static_cast<std::size_t>(width) * height,
-             "png: " << width << " x " << height << " image with " << pixels.size() << " pixels");
+namespace {
+
+std::string encode(int width, int height, const std::vector<std::uint8_t>& pixels, int channels) {
+  DVR_DEMAND(width > 0 && height > 0 && pixels.size() == static_cast<std::size_t>(width) * height * channels,
+             "png: " << width << " x " << height << " x " << channels << " image with " << pixels.size() << " bytes");
   png_image image;
   std::memset(&image, 0, sizeof image);
   image.version = PNG_IMAGE_VERSION;
   image.width = static_cast<png_uint_32>(width);
   image.height = static_cast<png_uint_32>(height);
-  image.format = PNG_FORMAT_GRAY;
+  image.format = channels == 3 ? PNG_FORMAT_RGB : PNG_FORMAT_GRAY;
+  const int stride = width * channels;
   png_alloc_size_t size = 0;
   // First call measures, second call writes.
-  if (!png_image_write_to_memory(&image, nullptr, &size, 0, pixels.data(), width, nullptr)) {
+  if (!png_image_write_to_memory(&image, nullptr, &size, 0, pixels.data(), stride, nullptr)) {
     const std::string message = image.message;
     png_image_free(&image);
     throw core::Error("png encoding failed: " + message);
   }
   std::string out(size, '\0');
-  if (!png_image_write_to_memory(&image, out.data(), &size, 0, pixels.data(), width, nullptr)) {
+  if (!png_image_write_to_memory(&image, out.data(), &size, 0, pixels.data(), stride, nullptr)) {
     const std::string message = image.message;
     png_image_free(&image);
     throw core::Error("png encoding failed: " + message);
   }
   out.resize(size);
   return out;
+}
+
+}  // namespace
+
+std::string encode_png_gray8(int width, int height, const std::vector<std::uint8_t>& pixels) {
+  return encode(width, height, pixels, 1);
+}
+
+std::string encode_png_rgb8(int width, int height, const std::vector<std::uint8_t>& pixels) {
+  return encode(width, height, pixels, 3);
 }
 
 std::vector<std::uint8_t> decode_png_gray8(const std::string& bytes, int* width, int* height, const std::string& source) {

@@ -1,11 +1,11 @@
-// guided: the learned planner's search. Expandable nodes and leaves are kept by prediction;
-// the expandable node with the highest prediction is expanded, each child scored with one
-// predictor step from its parent's stored state. Leaves whose prediction is at least the
-// threshold get their path NLP, highest first. When no leaf passes (and no expandable node
+// guided: the learned planner's search. Expandable nodes and leaves are kept by prediction; the
+// expandable node with the highest prediction is expanded, its children scored together by one
+// Predictor::step_batch call from the parent's stored state. Leaves whose prediction is at least
+// the threshold get their path NLP, highest first. When no leaf passes (and no expandable node
 // does either, or none is left), the threshold is relaxed by the discount factor; with nothing
 // left to expand it is relaxed until the best leaf passes, so every leaf is eventually solved
-// (completeness). Ablations: threshold_mode none (every leaf solved as soon as it is the best)
-// and fixed (no relaxation: leaves below the threshold are never solved).
+// (completeness). Ablations: threshold_mode none (every leaf solved as soon as it is the best) and
+// fixed (no relaxation: leaves below the threshold are never solved).
 //
 // cost: the same with a predicted cost, lowest first: a leaf passes when its predicted cost is
 // at most the cost threshold, and relaxation raises the threshold (threshold / discount).
@@ -62,8 +62,10 @@ class GuidedSearch : public SearchStrategy {
         const NodeId id = expandable.top().second;
         expandable.pop();
         const auto children = run.expand(id);
+        // All siblings in one batched predictor call (a network shares the parent's work).
+        const std::vector<double>& values = run.predict_children(children.first, children.second);
         for (NodeId c = children.first; c < children.second; ++c) {
-          const double value = run.predict(c);
+          const double value = values[c - children.first];
           const double score = by_cost_ ? -value : value;
           if (tree.node(c).is_leaf()) {
             leaves.emplace(score, c);

@@ -53,6 +53,16 @@ class Predictor {
   virtual PredictorState initial(const Task& task) = 0;
   // The prediction for the sequence "parent's sequence + action".
   virtual Prediction step(const Task& task, const PredictorState& parent, ActionId action) = 0;
+  // The predictions for all children of one node ("parent's sequence + actions[i]"), in order.
+  // Expanding a node queries all its children at once; a network answers them in one batched
+  // step. The default loops over step().
+  virtual std::vector<Prediction> step_batch(const Task& task, const PredictorState& parent,
+                                             const std::vector<ActionId>& actions) {
+    std::vector<Prediction> out;
+    out.reserve(actions.size());
+    for (ActionId a : actions) out.push_back(step(task, parent, a));
+    return out;
+  }
 };
 
 }  // namespace dvr::logic

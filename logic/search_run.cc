@@ -82,7 +82,29 @@ void SearchRun::start_predictor() {
 double SearchRun::predict(NodeId child) {
   const Node& n = tree_->node(child);
   DVR_DEMAND(n.parent != kNoNode, "the root is not predicted");
-  Prediction p = inputs_.predictor->step(*inputs_.task, tree_->predictor_state(n.parent), n.action);
+  return store_prediction(child, inputs_.predictor->step(*inputs_.task, tree_->predictor_state(n.parent), n.action));
+}
+
+const std::vector<double>& SearchRun::predict_children(NodeId first, NodeId last) {
+  child_actions_.clear();
+  child_values_.clear();
+  if (first >= last) return child_values_;
+  const NodeId parent = tree_->node(first).parent;
+  DVR_DEMAND(parent != kNoNode, "the root is not predicted");
+  for (NodeId c = first; c < last; ++c) {
+    DVR_DEMAND(tree_->node(c).parent == parent, "predict_children: nodes of different parents");
+    child_actions_.push_back(tree_->node(c).action);
+  }
+  std::vector<Prediction> predictions =
+      inputs_.predictor->step_batch(*inputs_.task, tree_->predictor_state(parent), child_actions_);
+  DVR_DEMAND(predictions.size() == child_actions_.size(),
+             "step_batch returned " << predictions.size() << " predictions for " << child_actions_.size() << " actions");
+  for (NodeId c = first; c < last; ++c) child_values_.push_back(store_prediction(c, std::move(predictions[c - first])));
+  return child_values_;
+}
+
+double SearchRun::store_prediction(NodeId child, Prediction p) {
+  const Node& n = tree_->node(child);
   if (kind_ == PredictionKind::kFeasibility) {
     DVR_DEMAND(std::isfinite(p.value) && p.value >= 0 && p.value <= 1,
                "predictor returned " << p.value << ", expected a probability in [0, 1]");

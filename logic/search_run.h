@@ -36,6 +36,9 @@ class SearchRun {
   void start_predictor();
   // One predictor step from the parent's stored state; the value is stored in the child.
   double predict(NodeId child);
+  // The same for all children [first, last) of one node in one Predictor::step_batch call; returns
+  // their values in order. Counted and traced per child like predict().
+  const std::vector<double>& predict_children(NodeId first, NodeId last);
   void prune(NodeId id);
   void relaxed(double threshold);
   // Records a path-feasible node; true when max_solutions are reached.
@@ -45,6 +48,7 @@ class SearchRun {
 
  private:
   void event(TraceKind kind, NodeId node, std::uint8_t level, bool feasible, double value);
+  double store_prediction(NodeId child, Prediction p);
 
   SearchInputs inputs_;
   SearchOptions options_;
@@ -54,6 +58,8 @@ class SearchRun {
   SearchResult result_;
   std::optional<SearchStatus> stopped_;
   std::vector<ActionId> scratch_;
+  std::vector<ActionId> child_actions_;
+  std::vector<double> child_values_;
 };
 
 // Registration of the built-in strategies (one function per file).

@@ -5,7 +5,7 @@ target_link_libraries(dvr_testing PUBLIC dvr_core dvr_solvers Eigen3::Eigen GTes
 dvr_target_settings(dvr_testing)
 target_compile_definitions(dvr_testing PRIVATE DVR_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-foreach(module core geometry solvers motion logic apps)
+foreach(module core geometry solvers motion logic learning apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -222,6 +222,33 @@ TEST(GuidedSearch, AGoodPredictorNeedsOneNlp) {
   EXPECT_EQ(r.counters.relaxations, 0);
 }
 
+// A predictor that answers whole sibling sets (as the network does) and records the calls.
+class BatchingPredictor : public FakePredictor {
+ public:
+  using FakePredictor::FakePredictor;
+  std::vector<Prediction> step_batch(const Task& task, const PredictorState& parent,
+                                     const std::vector<ActionId>& actions) override {
+    batch_sizes.push_back(actions.size());
+    return FakePredictor::step_batch(task, parent, actions);  // the default loop over step()
+  }
+  std::vector<std::size_t> batch_sizes;
+};
+
+TEST(GuidedSearch, ScoresAllChildrenOfAnExpandedNodeInOneBatchedCall) {
+  // The same search as above: 4 expansions creating 1, 8, 9 and 1 children.
+  FakeEvaluator evaluator({{kLong, 1.0}});
+  BatchingPredictor predictor([](const std::string& t) { return prefix_score(t, kLong, 0.9, 0.2); });
+  SearchResult r = run(options_for("guided", 4), pushing4(), evaluator, &predictor);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pushing4()), kLong);
+  EXPECT_EQ(predictor.batch_sizes, (std::vector<std::size_t>{1, 8, 9, 1}));
+  EXPECT_EQ(r.counters.predictor_queries, 19);
+  EXPECT_EQ(predictor.missing_parent_states, 0);
+  std::size_t predict_events = 0;
+  for (const TraceEvent& e : r.trace) predict_events += e.kind == TraceKind::kPredict;
+  EXPECT_EQ(predict_events, 19u);
+}
+
 // Completeness: the adversary scores the only feasible leaf (and its own prefixes) lowest, 0.
 TEST(GuidedSearch, WithRelaxationFindsTheLeafAnAdversarialPredictorScoresLowest) {
   FakeEvaluator evaluator({{kLong, 1.0}});

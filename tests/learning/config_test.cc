@@ -1,0 +1,77 @@
+// Model / training configs: the shipped files parse and match their domains; bad keys and values
+// name file, line and key. No libtorch needed.
+#include "learning/model_config.h"
+
+#include <gtest/gtest.h>
+
+#include "domains/pick_place/problem.h"
+#include "domains/pushing/problem.h"
+#include "tests/testing/test_paths.h"
+
+namespace dvr::learning {
+namespace {
+
+core::InputError parse_error(const std::string& text) {
+  try {
+    parse_learning_config(core::ConfigNode::load_string(text, "m.yaml"));
+  } catch (const core::InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return core::InputError({}, "");
+}
+
+TEST(LearningConfig, ShippedConfigsMatchTheDomainsOperatorKeys) {
+  const auto pp = load_learning_config(dvr::testing::source_dir() + "/learning/configs/pick_place.yaml");
+  EXPECT_EQ(pp.model.num_operator_keys, domains::pick_place::make_task({"b1", "b2"}, "b1").num_operator_keys());
+  EXPECT_EQ(pp.model.conv_channels, (std::vector<int>{5, 10, 10}));
+  EXPECT_EQ(pp.model.image.resolution, 64);
+  EXPECT_EQ(pp.model.feature_side(), 8);
+  const auto push = load_learning_config(dvr::testing::source_dir() + "/learning/configs/pushing.yaml");
+  EXPECT_EQ(push.model.num_operator_keys,
+            domains::pushing::make_task({{"o1", 4}, {"o2", 3}}, "o1").num_operator_keys());
+}
+
+TEST(LearningConfig, ModelConfigRoundTripsThroughItsYaml) {
+  ModelConfig c;
+  c.variant = Variant::kCost;
+  c.num_operator_keys = 7;
+  c.image.resolution = 32;
+  c.conv_channels = {4, 8};
+  c.head_widths = {};
+  c.cost_scale = 0.1;
+  const ModelConfig back = parse_model_config(core::ConfigNode::load_string(model_config_yaml(c), "x"));
+  EXPECT_TRUE(back == c);
+}
+
+TEST(LearningConfig, UnknownKeysAndBadValuesNameTheirKeyAndLine) {
+  auto e = parse_error("model:\n  operator_keys: 3\n  hiden_size: 10\n");
+  EXPECT_EQ(e.location().file, "m.yaml");
+  EXPECT_EQ(e.location().line, 3);
+  EXPECT_NE(std::string(e.what()).find("hiden_size"), std::string::npos) << e.what();
+
+  e = parse_error("model:\n  operator_keys: 3\n  encoder:\n    conv_channels: [5, 0, 10]\n");
+  EXPECT_EQ(e.location().line, 4);
+  EXPECT_NE(std::string(e.what()).find("conv_channels"), std::string::npos) << e.what();
+
+  e = parse_error("model:\n  operator_keys: 3\n  variant: feasable\n");
+  EXPECT_NE(std::string(e.what()).find("model.variant"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("feasibility, cost or classifier"), std::string::npos) << e.what();
+
+  e = parse_error("model:\n  operator_keys: 3\ntraining:\n  batch_feasible: -1\n");
+  EXPECT_EQ(e.location().line, 4);
+  EXPECT_NE(std::string(e.what()).find("training.batch_feasible"), std::string::npos) << e.what();
+
+  e = parse_error("model:\n  operator_keys: 3\ntraining:\n  learning_rate: fast\n");
+  EXPECT_NE(std::string(e.what()).find("training.learning_rate"), std::string::npos) << e.what();
+
+  e = parse_error("model:\n  variant: cost\n");
+  EXPECT_NE(std::string(e.what()).find("operator_keys"), std::string::npos) << e.what();
+
+  // Three poolings by 2 need at least 8 pixels.
+  e = parse_error("model:\n  operator_keys: 3\n  image:\n    resolution: 4\n");
+  EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
+}
+
+}  // namespace
+}  // namespace dvr::learning
