@@ -18,7 +18,7 @@ struct ModelInfoOptions {
 
 void run_model_info(const ModelInfoOptions& options, CommandContext& context) {
   if (!learning::torch_available()) {
-    std::cerr << "dvr: error: dvr model info: libtorch: not available in this build\n";
+    std::cerr << "dvr: error: dvr model info: " << learning::torch_unavailable_reason() << "\n";
     context.exit_code = 2;
     return;
   }

@@ -5,8 +5,11 @@
 // GRU cell (initial state zero); dense ReLU layers and one linear output follow: sigmoid for
 // feasibility / classifier, cost_scale * softplus for cost.
 //
-// In a build without libtorch every constructor throws core::NotAvailableError
-// ("libtorch: not available in this build"); torch_available() tells beforehand.
+// The libtorch code is a plugin (libdvr_torch.so) loaded on the first network, so processes that
+// plan without a network never pay libtorch's start-up cost (see learning/torch_plugin.h). In a
+// build without libtorch, or when the plugin cannot be loaded, every constructor throws
+// core::NotAvailableError ("libtorch: not available in this build"); torch_available() tells
+// beforehand.
 #pragma once
 
 #include <cstdint>
@@ -20,8 +23,13 @@
 
 namespace dvr::learning {
 
-// True when this build has libtorch.
+// True when this build has libtorch and its plugin loads (the first call loads it, ~0.6 s CPU).
 bool torch_available();
+// "" when available, else the message of the core::NotAvailableError the network would throw
+// ("libtorch: not available in this build", with the plugin's load error when there is one).
+std::string torch_unavailable_reason();
+// Throws that core::NotAvailableError unless torch_available().
+void require_torch();
 // libtorch's intra-op thread count for the whole process (n >= 1). Until called, dvr sets 1 thread
 // when the first network is created: search steps are tiny and several planner processes share
 // the machine, and one thread keeps training bitwise reproducible. Training sets

@@ -56,7 +56,8 @@ struct NetworkPredictor::Impl {
   logic::PredictorState root;
 
   // Scratch reused between calls (the search calls from one thread at a time).
-  Vector gh, hidden_next;
+  Vector gh;
+  Eigen::ArrayXf rz, candidate;
   Matrix batch_hidden, batch_y;
 
   void encode(const logic::Task& task) {
@@ -101,18 +102,17 @@ struct NetworkPredictor::Impl {
     return sigmoid(raw);
   }
 
-  // h' for one action from the parent's recurrent projection gh = W_hh h + b_hh.
+  // h' for one action from the parent's recurrent projection gh = W_hh h + b_hh. Vectorized
+  // array expressions (Eigen's exp and tanh for float): the gates dominate a step's time.
   template <typename Out>
-  void gru(logic::ActionId action, const Eigen::Map<const Vector>& h, Out&& out) const {
+  void gru(logic::ActionId action, const Eigen::Map<const Vector>& h, Out&& out) {
     const int n = config.hidden_size;
     DVR_DEMAND(action < images.num_actions(), "action " << action << " of " << images.num_actions());
     const auto gi = input_gates.col(action);
-    for (int i = 0; i < n; ++i) {
-      const float r = sigmoid(gi(i) + gh(i));
-      const float z = sigmoid(gi(n + i) + gh(n + i));
-      const float c = std::tanh(gi(2 * n + i) + r * gh(2 * n + i));
-      out(i) = (1.0f - z) * c + z * h(i);
-    }
+    rz = gi.head(2 * n).array() + gh.head(2 * n).array();
+    rz = 1.0f / (1.0f + (-rz).exp());
+    candidate = (gi.tail(n).array() + rz.head(n) * gh.tail(n).array()).tanh();
+    out = ((1.0f - rz.tail(n)) * candidate + rz.tail(n) * h.array()).matrix();
   }
 
   void recurrent(const Hidden& parent) {
@@ -151,7 +151,8 @@ NetworkPredictor::NetworkPredictor(std::shared_ptr<const Network> network, Scene
   m.network = std::move(network);
   m.images = std::move(images);
   m.gh.resize(h3);
-  m.hidden_next.resize(m.config.hidden_size);
+  m.rz.resize(2 * m.config.hidden_size);
+  m.candidate.resize(m.config.hidden_size);
 }
 
 NetworkPredictor::~NetworkPredictor() = default;

@@ -459,7 +459,7 @@ std::vector<EpochMetrics> history_from_json(const std::string& text, const std::
 
 TrainingResult train(const Dataset& data, SceneImageSource& source, const LearningConfig& config,
                      const TrainingOptions& options) {
-  if (!torch_available()) throw core::NotAvailableError("libtorch");
+  require_torch();
   validate_dataset(data);
   validate_model_config(config.model);
   const TrainingConfig& tc = config.training;
