@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "learning/model_file.h"
 #include "learning/network.h"
 #include "learning/scene_images.h"
 #include "logic/interfaces.h"
@@ -23,6 +24,8 @@ class NetworkPredictor : public logic::Predictor {
   // checked there) and match the network's image settings. Throws core::Error otherwise, and
   // core::NotAvailableError without libtorch.
   NetworkPredictor(std::shared_ptr<const Network> network, SceneImages images);
+  // The usual way: a model from load_model() (the file's network is shared, not copied).
+  NetworkPredictor(const Model& model, SceneImages images) : NetworkPredictor(model.network, std::move(images)) {}
   ~NetworkPredictor() override;
 
   logic::PredictionKind kind() const override;
