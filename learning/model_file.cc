@@ -116,7 +116,7 @@ Container decode(const std::string& path, const std::string& expected_kind) {
   const std::size_t body = bytes.size() - kTail;
   if (get<std::uint64_t>(bytes, body) != fnv1a(bytes.data(), body)) fail("corrupt file (checksum mismatch)");
   const std::string kind = c.header.value("kind", "");
-  if (kind != expected_kind) fail("a dvr " + (kind.empty() ? std::string("?") : kind) + " file");
+  if (kind != expected_kind) fail("this is a dvr " + (kind.empty() ? std::string("?") : kind) + " file");
   const std::size_t payload = kFixedHead + header_size;
   try {
     for (const auto& t : c.header.at("tensors")) {

@@ -6,7 +6,6 @@
 #include "learning/network.h"
 
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>

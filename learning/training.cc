@@ -15,7 +15,6 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/interrupt.h"
-#include "core/log.h"
 #include "core/stopwatch.h"
 #include "learning/model_file.h"
 
