@@ -1,7 +1,7 @@
 # The `dvr` executable: main.cc dispatches to the verbs, one apps/cmd_*.cc file each (found by
 # name, each registers itself with DVR_REGISTER_COMMAND).
 file(GLOB DVR_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
-add_executable(dvr main.cc ${DVR_COMMAND_SOURCES})
+add_executable(dvr main.cc worker_pool.cc ${DVR_COMMAND_SOURCES})
 target_link_libraries(dvr PRIVATE dvr_planning dvr_learning dvr_motion dvr_kinematics dvr_solvers dvr_geometry dvr_core
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 dvr_link_domains(dvr)

@@ -1,29 +1,23 @@
 // `dvr eval`: runs search strategies side by side on sampled scenes and writes a report
 // (planning/eval.h). Jobs (scene x strategy) run in --jobs worker processes (this binary started
 // again with --worker), each record written atomically as it finishes, so a killed eval resumes
-// where it stopped; --shard i/K splits the scenes over machines (copy the runs/ folders
+// where it stopped (apps/worker_pool.h); --shard i/K splits the scenes over machines (copy the runs/ folders
 // together and run again with --report-only to merge).
 #include <CLI/CLI.hpp>
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <thread>
 
 #include "apps/command.h"
+#include "apps/worker_pool.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/progress.h"
 #include "planning/eval.h"
-
-extern char** environ;
 
 namespace dvr::apps {
 namespace {
@@ -72,28 +66,6 @@ int run_worker(const EvalArgs& a) {
   return core::interrupt_requested() ? 130 : 0;
 }
 
-std::vector<std::string> worker_arguments(int argc_worker, int jobs) {
-  // The parent's own command line plus --worker W (the worker reads the same options).
-  std::vector<std::string> args;
-  std::FILE* f = std::fopen("/proc/self/cmdline", "rb");
-  if (!f) throw core::Error("cannot read /proc/self/cmdline to start eval workers");
-  std::string arg;
-  for (int c; (c = std::fgetc(f)) != EOF;) {
-    if (c == 0) {
-      args.push_back(arg);
-      arg.clear();
-    } else {
-      arg += static_cast<char>(c);
-    }
-  }
-  std::fclose(f);
-  args.push_back("--worker");
-  args.push_back(std::to_string(argc_worker));
-  args.push_back("--jobs");
-  args.push_back(std::to_string(jobs));
-  return args;
-}
-
 int run(EvalArgs& a) {
   planning::EvalOptions& o = a.options;
   o.strategies = split(a.strategies);
@@ -105,45 +77,15 @@ int run(EvalArgs& a) {
   core::require_writable((std::filesystem::path(o.out_dir) / "report.json").string());
   if (!a.report_only) {
     const auto jobs = planning::eval_jobs(o);
-    std::size_t done = 0;
-    for (const auto& j : jobs) done += planning::job_done(o, j) ? 1 : 0;
-    core::ProgressBar bar("eval", jobs.size());
-    bar.set(done);
-    std::vector<pid_t> children;
-    for (int w = 0; w < a.jobs; ++w) {
-      const std::vector<std::string> args = worker_arguments(w, a.jobs);
-      std::vector<char*> argv;
-      for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-      argv.push_back(nullptr);
-      pid_t pid = 0;
-      if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) {
-        throw core::Error("cannot start an eval worker process");
-      }
-      children.push_back(pid);
-    }
-    int failures = 0;
-    std::size_t running = children.size();
-    while (running > 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
-      for (pid_t& pid : children) {
-        if (pid <= 0) continue;
-        int status = 0;
-        if (waitpid(pid, &status, WNOHANG) == pid) {
-          if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failures;
-          pid = 0;
-          --running;
-        }
-      }
-      std::size_t now = 0;
-      for (const auto& j : jobs) now += planning::job_done(o, j) ? 1 : 0;
-      bar.set(now);
-    }
-    bar.finish();
-    if (core::interrupt_requested()) {
+    const int code = run_worker_pool("eval", a.jobs, jobs.size(), [&] {
+      std::size_t done = 0;
+      for (const auto& j : jobs) done += planning::job_done(o, j) ? 1 : 0;
+      return done;
+    });
+    if (code == 130) {
       std::cerr << "dvr eval: interrupted; run the same command again to continue\n";
       return 130;
     }
-    if (failures > 0) throw core::Error(std::to_string(failures) + " eval worker(s) failed (see their messages above)");
   }
   const auto records = planning::read_run_records(o.out_dir);
   core::write_file_atomically((std::filesystem::path(o.out_dir) / "report.json").string(), planning::report_json(records, o));

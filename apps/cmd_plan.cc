@@ -16,6 +16,8 @@
 #include "core/atomic_file.h"
 #include "core/progress.h"
 #include "motion/trajectory.h"
+#include "learning/model_file.h"
+#include "learning/predictor.h"
 #include "planning/planner.h"
 
 namespace dvr::apps {
@@ -28,6 +30,7 @@ struct PlanArgs {
   int max_length = 0;
   double time_budget = -1;
   std::string json, trajectory, render;
+  std::string model;
   bool quiet = false;
 };
 
@@ -70,9 +73,18 @@ int run(const PlanArgs& a) {
   for (const std::string& out : {a.json, a.trajectory, a.render}) {
     if (!out.empty()) core::require_writable(out);
   }
+  planning::PredictorFactory predictor;
+  if (!a.model.empty()) {
+    auto model = std::make_shared<learning::Model>(learning::load_model(a.model));
+    predictor = [model](const planning::PlanningScene& s, const logic::Task& task) -> std::unique_ptr<logic::Predictor> {
+      return std::make_unique<learning::NetworkPredictor>(*model, s.domain->scene_images(s, task, model->config.image));
+    };
+  } else if (config.search.strategy == "guided" || config.search.strategy == "classifier" || config.search.strategy == "cost") {
+    throw core::InputError({"", 0, 0, "--model"}, "the " + config.search.strategy + " strategy needs --model MODEL");
+  }
   StatusLine status(!a.quiet);
-  const planning::PlanResult r =
-      planning::plan_scene(scene, config, nullptr, [&](const planning::EvaluatorCounters& c, double s) { status.update(c, s); });
+  const planning::PlanResult r = planning::plan_scene(
+      scene, config, predictor, [&](const planning::EvaluatorCounters& c, double s) { status.update(c, s); });
   status.finish();
 
   std::cout << "scene: " << scene.name << " (" << scene.domain->name() << "), strategy " << r.strategy
@@ -89,7 +101,12 @@ int run(const PlanArgs& a) {
   std::cout << "NLPs: pose " << r.nlps.solves[0] << ", sequence " << r.nlps.solves[1] << ", path " << r.nlps.solves[2]
             << " (infeasible " << r.nlps.infeasible[0] << " / " << r.nlps.infeasible[1] << " / " << r.nlps.infeasible[2]
             << ")\n";
-  std::printf("time: %.3f s total, %.3f s in NLPs, %.3f s search\n", r.seconds, r.nlp_seconds, r.seconds - r.nlp_seconds);
+  std::printf("time: %.3f s total, %.3f s in NLPs, %.3f s search", r.seconds, r.nlp_seconds, r.seconds - r.nlp_seconds);
+  if (!a.model.empty()) {
+    std::printf(" (of which %.3f s rendering and encoding, %lld predictor steps)", r.predictor_seconds,
+                static_cast<long long>(r.search.counters.predictor_queries));
+  }
+  std::printf("\n");
   if (!a.json.empty()) {
     core::write_file_atomically(a.json, planning::plan_json(r));
     std::cout << "result: " << a.json << '\n';
@@ -122,6 +139,8 @@ void add_plan(CLI::App& root, CommandContext& context) {
   plan->add_option("--json", args->json, "write the result as JSON");
   plan->add_option("--trajectory", args->trajectory, "write the solution's trajectory as JSON");
   plan->add_option("--render", args->render, "write a contact sheet PNG of the solution");
+  plan->add_option("--model", args->model, "trained model (dvr train) for the learned strategies (guided, classifier, cost)")
+      ->check(CLI::ExistingFile);
   plan->add_flag("--quiet", args->quiet, "no progress line");
   plan->callback([args, &context] { context.exit_code = run(*args); });
 }

@@ -7,5 +7,6 @@ dvr_library(dvr_planning
     evaluator.cc
     planner.cc
     eval.cc
-  PUBLIC_DEPS dvr_logic dvr_motion dvr_core
+    datagen.cc
+  PUBLIC_DEPS dvr_learning dvr_logic dvr_motion dvr_core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -13,6 +13,7 @@
 
 #include "core/config.h"
 #include "core/registry.h"
+#include "learning/scene_images.h"
 #include "logic/task.h"
 #include "motion/bounds.h"
 #include "motion/motion_world.h"
@@ -66,6 +67,17 @@ class Domain {
   // no sampler.
   virtual SampledScene sample_scene(const SampleOptions& options, std::uint64_t seed, std::uint64_t index,
                                    const std::string& name) const;
+  // The parameter vector of sampled scene `index` of `seed` (what data sets store; its layout is
+  // the domain's) and the scene file text rebuilt from such a vector: sample_scene(...).yaml ==
+  // scene_from_parameters(sample_parameters(...), name). Default: throws core::Error.
+  virtual std::vector<double> sample_parameters(const SampleOptions& options, std::uint64_t seed,
+                                                std::uint64_t index) const;
+  virtual std::string scene_from_parameters(const std::vector<double>& parameters, const std::string& name) const;
+  // The learned planner's inputs, rendered top-down from the initial scene: per grounded action
+  // of `task` an action-object image and its operator key, and the goal image
+  // (learning/scene_images.h). Default: throws core::Error.
+  virtual learning::SceneImages scene_images(const PlanningScene& scene, const logic::Task& task,
+                                             const learning::ImageSettings& settings) const;
   // The planner configuration shipped with the domain (YAML text; domains/<name>/planner.yaml).
   virtual const std::string& default_planner_config() const = 0;
   virtual std::string default_planner_config_source() const = 0;  // "domains/<name>/planner.yaml"

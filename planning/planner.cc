@@ -58,7 +58,7 @@ PlannerConfig default_planner_config(const Domain& domain) {
       core::ConfigNode::load_string(domain.default_planner_config(), domain.default_planner_config_source()));
 }
 
-PlanResult plan_scene(const PlanningScene& scene, const PlannerConfig& config, logic::Predictor* predictor,
+PlanResult plan_scene(const PlanningScene& scene, const PlannerConfig& config, const PredictorFactory& make_predictor,
                       const PlanProgress& progress) {
   core::Stopwatch watch;
   PlanResult out;
@@ -69,10 +69,16 @@ PlanResult plan_scene(const PlanningScene& scene, const PlannerConfig& config, l
   SceneEvaluator evaluator(scene, *task, config.bounds);
   if (progress) evaluator.set_on_solve([&](const EvaluatorCounters& c) { progress(c, watch.seconds()); });
   auto strategy = logic::make_search_strategy(config.search, core::InputLocation{config.source, 0, 0, "search.strategy"});
+  std::unique_ptr<logic::Predictor> predictor;
+  if (make_predictor) {
+    core::Stopwatch predictor_watch;
+    predictor = make_predictor(scene, *task);
+    out.predictor_seconds = predictor_watch.seconds();
+  }
   logic::SearchInputs inputs;
   inputs.task = task.get();
   inputs.evaluator = &evaluator;
-  inputs.predictor = predictor;
+  inputs.predictor = predictor.get();
   out.search = strategy->search(inputs);
   out.solved = out.search.solved();
   switch (out.search.status) {
@@ -118,6 +124,8 @@ std::string plan_json(const PlanResult& r) {
   j["seconds"] = r.seconds;
   j["nlp_seconds"] = r.nlp_seconds;
   j["search_seconds"] = r.seconds - r.nlp_seconds;
+  j["predictor_seconds"] = r.predictor_seconds;
+  j["predictor_queries"] = r.search.counters.predictor_queries;
   const logic::SearchCounters& c = r.search.counters;
   j["search"] = {{"nodes_expanded", c.nodes_expanded}, {"nodes_created", c.nodes_created}, {"leaves", c.leaves},
                  {"pruned", c.pruned}, {"predictor_queries", c.predictor_queries}, {"relaxations", c.relaxations}};

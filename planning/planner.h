@@ -47,14 +47,18 @@ struct PlanResult {
   EvaluatorCounters nlps;
   double seconds = 0;      // wall clock of the whole plan (grounding, search, NLPs)
   double nlp_seconds = 0;  // of which solving NLPs
+  double predictor_seconds = 0;  // building the predictor (rendering, loading) before the search
   int length() const { return static_cast<int>(actions.size()); }
 };
 
 using PlanProgress = std::function<void(const EvaluatorCounters& nlps, double seconds)>;
+// Builds the learned strategies' predictor for the scene's grounded task (rendering the scene's
+// images, for example); its time counts in the plan's time.
+using PredictorFactory = std::function<std::unique_ptr<logic::Predictor>(const PlanningScene&, const logic::Task&)>;
 
-// Plans `scene` with `config` (predictor: for the learned strategies). Throws core::InputError
-// for configurations that do not fit (an unknown strategy, a strategy that needs a predictor).
-PlanResult plan_scene(const PlanningScene& scene, const PlannerConfig& config, logic::Predictor* predictor = nullptr,
+// Plans `scene` with `config`. Throws core::InputError for configurations that do not fit (an
+// unknown strategy, a learned strategy without a predictor).
+PlanResult plan_scene(const PlanningScene& scene, const PlannerConfig& config, const PredictorFactory& predictor = {},
                       const PlanProgress& progress = {});
 
 // The result as JSON: solved, status, length, sequence, nlps {pose, sequence, path}, seconds,

@@ -33,6 +33,18 @@ SampledScene Domain::sample_scene(const SampleOptions&, std::uint64_t, std::uint
   throw core::Error("domain '" + name() + "' has no scene sampler");
 }
 
+std::vector<double> Domain::sample_parameters(const SampleOptions&, std::uint64_t, std::uint64_t) const {
+  throw core::Error("domain '" + name() + "' has no scene parameters");
+}
+
+std::string Domain::scene_from_parameters(const std::vector<double>&, const std::string&) const {
+  throw core::Error("domain '" + name() + "' has no scene parameters");
+}
+
+learning::SceneImages Domain::scene_images(const PlanningScene&, const logic::Task&, const learning::ImageSettings&) const {
+  throw core::Error("domain '" + name() + "' has no image encoder");
+}
+
 motion::Region parse_region(const core::ConfigNode& r, const motion::MotionWorld& world) {
   r.require_only_keys({"surface", "center", "half"});
   motion::Region region;

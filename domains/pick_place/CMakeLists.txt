@@ -8,4 +8,5 @@ target_sources(dvr_domains PRIVATE
   skills.cc
   motion_scene.cc
   sampler.cc
+  images.cc
   domain.cc)

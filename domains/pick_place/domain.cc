@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "domains/pick_place/images.h"
 #include "domains/pick_place/problem.h"
 #include "domains/pick_place/sampler.h"
 #include "domains/pick_place/skills.h"
@@ -146,14 +147,38 @@ class PickPlaceDomain final : public planning::Domain {
     return why.str();
   }
 
-  planning::SampledScene sample_scene(const planning::SampleOptions& request, std::uint64_t seed, std::uint64_t index,
-                                      const std::string& name) const override {
+  static SamplerOptions sampler_options(const planning::SampleOptions& request) {
     SamplerOptions options;
     options.objects = request.objects;
     if (!request.shapes.empty()) options.shapes = request.shapes;
     if (request.occupied_fraction >= 0) options.occupied_fraction = request.occupied_fraction;
     options.validate();
-    const SceneParams params = pick_place::sample_scene(options, seed, index);
+    return options;
+  }
+
+  std::vector<double> sample_parameters(const planning::SampleOptions& request, std::uint64_t seed,
+                                        std::uint64_t index) const override {
+    return pick_place::sample_scene(sampler_options(request), seed, index).flatten();
+  }
+
+  std::string scene_from_parameters(const std::vector<double>& parameters, const std::string& name) const override {
+    // 7 N + 3 values for N objects (SceneParams::flatten).
+    const int objects = (static_cast<int>(parameters.size()) - 3) / 7;
+    if (objects < 1 || SceneParams::flat_size(objects) != static_cast<int>(parameters.size())) {
+      throw core::InputError(core::InputLocation{"", 0, 0, "params"},
+                             core::expected_got("7 N + 3 pick_place scene parameters", std::to_string(parameters.size())));
+    }
+    return scene_yaml(SceneParams::unflatten(parameters, objects), name);
+  }
+
+  learning::SceneImages scene_images(const planning::PlanningScene& scene, const logic::Task& task,
+                                     const learning::ImageSettings& settings) const override {
+    return render_scene_images(scene, task, settings);
+  }
+
+  planning::SampledScene sample_scene(const planning::SampleOptions& request, std::uint64_t seed, std::uint64_t index,
+                                      const std::string& name) const override {
+    const SceneParams params = pick_place::sample_scene(sampler_options(request), seed, index);
     auto reach = [](ArmReach r) -> std::string {
       return r.left && r.right ? "both" : r.left ? "left only" : r.right ? "right only" : "neither";
     };

@@ -1,0 +1,80 @@
+#include "apps/worker_pool.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/progress.h"
+
+extern char** environ;
+
+namespace dvr::apps {
+namespace {
+
+std::vector<std::string> own_command_line() {
+  std::vector<std::string> args;
+  std::FILE* f = std::fopen("/proc/self/cmdline", "rb");
+  if (!f) throw core::Error("cannot read /proc/self/cmdline to start worker processes");
+  std::string arg;
+  for (int c; (c = std::fgetc(f)) != EOF;) {
+    if (c == 0) {
+      args.push_back(arg);
+      arg.clear();
+    } else {
+      arg += static_cast<char>(c);
+    }
+  }
+  std::fclose(f);
+  return args;
+}
+
+}  // namespace
+
+int run_worker_pool(const std::string& label, int jobs, std::size_t total, const std::function<std::size_t()>& progress) {
+  core::ProgressBar bar(label, total);
+  bar.set(progress());
+  std::vector<pid_t> children;
+  const std::vector<std::string> base = own_command_line();
+  for (int w = 0; w < jobs; ++w) {
+    std::vector<std::string> args = base;
+    for (const std::string& extra : {std::string("--worker"), std::to_string(w), std::string("--jobs"), std::to_string(jobs)}) {
+      args.push_back(extra);
+    }
+    std::vector<char*> argv;
+    for (std::string& s : args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) {
+      throw core::Error("cannot start a worker process");
+    }
+    children.push_back(pid);
+  }
+  int failures = 0;
+  std::size_t running = children.size();
+  while (running > 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    for (pid_t& pid : children) {
+      if (pid <= 0) continue;
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        const bool interrupted = WIFEXITED(status) && WEXITSTATUS(status) == 130;
+        if (!interrupted && (!WIFEXITED(status) || WEXITSTATUS(status) != 0)) ++failures;
+        pid = 0;
+        --running;
+      }
+    }
+    bar.set(progress());
+  }
+  bar.finish();
+  if (core::interrupt_requested()) return 130;
+  if (failures > 0) throw core::Error(std::to_string(failures) + " worker process(es) failed (see their messages above)");
+  return 0;
+}
+
+}  // namespace dvr::apps

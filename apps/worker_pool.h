@@ -1,0 +1,18 @@
+// Worker processes for the long verbs (dvr eval, dvr datagen): the running binary is started
+// again with its own command line plus "--worker W --jobs J"; each worker takes every J-th job
+// starting at W and writes its results atomically, so the parent only waits and shows progress.
+// Separate processes (not threads) keep the NLP backends' global state apart.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+
+namespace dvr::apps {
+
+// Starts `jobs` workers and waits for them, calling `progress()` (the number of finished jobs)
+// every half second for the progress bar labelled `label` of `total` jobs. Returns 130 when
+// interrupted; throws core::Error when a worker fails.
+int run_worker_pool(const std::string& label, int jobs, std::size_t total, const std::function<std::size_t()>& progress);
+
+}  // namespace dvr::apps
