@@ -1,5 +1,6 @@
 // `dvr motion solve SCENE` solves a motion scene (motion/scenes/*.yaml) at a bound level and
-// prints the verdict; `dvr motion render SCENE -o sheet.png` solves the path and writes the
+// prints the verdict (bound options and solver attempts per level: motion/configs/bounds.yaml,
+// embedded, or --config FILE on top of it; --solver ID picks one backend for every level); `dvr motion render SCENE -o sheet.png` solves the path and writes the
 // contact sheet of top-down key frames with the gripper paths. Exit code 0 when feasible, 3 when
 // the scene is infeasible (a normal outcome, not an error), 2 for bad input.
 #include <CLI/CLI.hpp>
@@ -19,14 +20,15 @@ namespace {
 struct MotionArgs {
   std::string scene;
   std::string level = "path";
-  std::string solver = "ipopt";
-  int steps = 10;
+  std::string config;   // bound options file (default: the embedded motion/configs/bounds.yaml)
+  std::string solver;   // empty: the config's levels
+  int steps = 0;        // 0: the config's steps_per_phase
   std::string json;
   std::string png;
   int tile = 160;
   int verbosity = 0;
   int actions = 0;  // 0: all
-  int max_iterations = 0;  // 0: the backend's default below
+  int max_iterations = 0;  // 0: the attempt's or the backend's own default
   std::vector<std::string> backend;  // key=value
   bool solve_infeasible_path = false;
 };
@@ -40,16 +42,18 @@ motion::BoundLevel parse_level(const std::string& s) {
 
 int run(const MotionArgs& a, bool render) {
   const motion::Scene scene = motion::load_scene(a.scene);
-  motion::BoundOptions options;
-  options.solver = a.solver;
-  options.steps_per_phase = a.steps;
+  motion::BoundOptions options = a.config.empty() ? motion::default_bound_options() : motion::load_bound_options(a.config);
+  if (!a.solver.empty()) {
+    try {
+      options.use_backend(a.solver);
+    } catch (const core::InputError& e) {
+      throw core::InputError({"", 0, 0, "--solver"}, e.message());
+    }
+  }
+  if (a.steps > 0) options.steps_per_phase = a.steps;
   options.solver_options.verbosity = a.verbosity;
-  // Iterations mean different things per backend: Ipopt iterations, Ceres inner trust-region
-  // steps (the augmented Lagrangian needs several hundred per outer round on a 20-step handover),
-  // NLopt objective evaluations.
-  const int default_iterations = a.solver.rfind("ceres/", 0) == 0 ? 5000 : a.solver.rfind("nlopt/", 0) == 0 ? 3000 : 1000;
-  options.solver_options.max_iterations = a.max_iterations > 0 ? a.max_iterations : default_iterations;
-  options.solve_infeasible_paths = a.solve_infeasible_path;
+  if (a.max_iterations > 0) options.solver_options.max_iterations = a.max_iterations;
+  if (a.solve_infeasible_path) options.solve_infeasible_paths = true;
   for (const std::string& kv : a.backend) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -67,6 +71,10 @@ int run(const MotionArgs& a, bool render) {
   // Fail on an unwritable output before solving, not after.
   if (!a.json.empty()) core::require_writable(a.json);
   if (!a.png.empty()) core::require_writable(a.png);
+  if (a.verbosity >= 1) {
+    std::cout << "solver attempts (" << motion::to_string(level) << " level): " << options.levels.at(level).describe()
+              << '\n';
+  }
   const motion::BoundResult r = motion::solve_bound(level, scene.builder(), n, options);
   std::cout << scene.name << ":";
   for (int i = 0; i < n; ++i) std::cout << ' ' << scene.actions[static_cast<std::size_t>(i)].describe();
@@ -88,15 +96,23 @@ void add_motion(CLI::App& root, CommandContext& context) {
   auto args = std::make_shared<MotionArgs>();
   auto common = [args](CLI::App* c) {
     c->add_option("scene", args->scene, "scene file (motion/scenes/*.yaml)")->required()->check(CLI::ExistingFile);
-    c->add_option("--solver", args->solver, "NLP backend id (ipopt, nlopt/slsqp, ceres/auglag)");
-    c->add_option("--steps", args->steps, "slices per phase at the path level")->check(CLI::Range(1, 100));
+    c->add_option("--config", args->config,
+                  "bound options file (YAML, motion/configs/bounds.yaml format; default: that file, built in)")
+        ->check(CLI::ExistingFile);
+    c->add_option("--solver", args->solver,
+                  "one NLP backend for every level (ipopt, nlopt/slsqp, ceres/auglag, ...), with the attempts "
+                  "the config lists for it under `backends` (default: the config's `levels`)");
+    c->add_option("--steps", args->steps, "slices per phase at the path level (default: the config's, 10)")
+        ->check(CLI::Range(1, 100));
     c->add_option("--json", args->json, "write the trajectory as JSON");
     c->add_option("--actions", args->actions, "solve only the first N actions (default: all)")->check(CLI::Range(1, 1000));
     c->add_option("--verbosity", args->verbosity, "solver verbosity (0 silent, 1 summary, 2+ backend output)");
     c->add_option("--max-iterations", args->max_iterations,
-                  "solver iteration limit (default: ipopt 1000, ceres/* 5000 inner steps, nlopt/* 3000 evaluations)")
+                  "iteration limit of every solver attempt that sets none (default: the backend's own, "
+                  "ipopt 1000 iterations, ceres/auglag 5000 inner steps, nlopt/* 3000 evaluations)")
         ->check(CLI::Range(1, 1000000));
-    c->add_option("--backend-option", args->backend, "backend option key=value (repeatable)");
+    c->add_option("--backend-option", args->backend,
+                  "backend option key=value for every solver attempt, replacing the attempt's value (repeatable)");
   };
   CLI::App* solve = motion->add_subcommand("solve", "solve a scene at a bound level and print the verdict");
   common(solve);

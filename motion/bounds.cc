@@ -1,5 +1,6 @@
 #include "motion/bounds.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "core/error.h"
@@ -7,6 +8,10 @@
 #include "solvers/assembly.h"
 
 namespace dvr::motion {
+
+namespace embedded {
+const std::string& default_bounds_yaml();  // generated from motion/configs/bounds.yaml
+}
 
 const char* to_string(BoundLevel level) {
   switch (level) {
@@ -17,6 +22,119 @@ const char* to_string(BoundLevel level) {
   return "?";
 }
 
+const solvers::SolverPlan& LevelPlans::at(BoundLevel level) const {
+  switch (level) {
+    case BoundLevel::kPose: return pose;
+    case BoundLevel::kSequence: return sequence;
+    case BoundLevel::kPath: return path;
+  }
+  return path;
+}
+
+solvers::SolverPlan& LevelPlans::at(BoundLevel level) {
+  return const_cast<solvers::SolverPlan&>(static_cast<const LevelPlans&>(*this).at(level));
+}
+
+BoundOptions::BoundOptions() : BoundOptions(default_bound_options()) {}
+
+BoundOptions::BoundOptions(NoDefaults) {
+  solver_options.tolerance = 1e-6;
+  solver_options.max_iterations = 0;  // the backend's own default
+}
+
+void BoundOptions::use_backend(const std::string& id) {
+  if (!solvers::solver_registry().contains(id)) {
+    throw core::InputError({"", 0, 0, "solver"}, "unknown solver backend '" + id +
+                                                     "' (known: " + solvers::solver_registry().joined_names() + ")");
+  }
+  const auto it = backend_levels.find(id);
+  for (BoundLevel level : {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath}) {
+    const bool configured = it != backend_levels.end() && !it->second.at(level).empty();
+    levels.at(level) = configured ? it->second.at(level) : solvers::SolverPlan::single(id);
+  }
+}
+
+namespace {
+
+constexpr BoundLevel kLevels[] = {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath};
+
+LevelPlans parse_level_plans(const core::ConfigNode& node, LevelPlans plans) {
+  node.require_only_keys({"pose", "sequence", "path"});
+  for (BoundLevel level : kLevels) {
+    if (auto plan = node.find(to_string(level))) plans.at(level) = solvers::parse_plan(*plan);
+  }
+  return plans;
+}
+
+double positive(const core::ConfigNode& node, const std::string& what) {
+  const double v = node.as<double>();
+  if (!(v > 0.0) || !std::isfinite(v)) node.fail(core::expected_got(what, node.scalar_text()));
+  return v;
+}
+
+int int_in(const core::ConfigNode& node, int lo, int hi) {
+  const int v = node.as<int>();
+  if (v < lo || v > hi) {
+    node.fail(core::expected_got("an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+                                 node.scalar_text()));
+  }
+  return v;
+}
+
+}  // namespace
+
+BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOptions& base) {
+  BoundOptions o = base;
+  if (node.is_null()) return o;
+  if (!node.is_map()) node.fail(core::expected_got("a map of bound options", "'" + node.scalar_text() + "'"));
+  node.require_only_keys({"feasibility_tolerance", "tolerance", "max_iterations", "time_limit_seconds",
+                          "steps_per_phase", "phase_duration", "order", "collisions", "key_collisions",
+                          "solve_infeasible_paths", "levels", "backends"});
+  if (auto v = node.find("feasibility_tolerance")) o.feasibility_tolerance = positive(*v, "a positive number");
+  if (auto v = node.find("tolerance")) o.solver_options.tolerance = positive(*v, "a positive number");
+  if (auto v = node.find("max_iterations")) o.solver_options.max_iterations = int_in(*v, 1, 1000000000);
+  if (auto v = node.find("time_limit_seconds")) {
+    o.solver_options.time_limit_seconds = positive(*v, "a positive number of seconds");
+  }
+  if (auto v = node.find("steps_per_phase")) o.steps_per_phase = int_in(*v, 1, 1000);
+  if (auto v = node.find("phase_duration")) o.phase_duration = positive(*v, "a positive duration in seconds");
+  if (auto v = node.find("order")) o.order = int_in(*v, 1, 2);
+  if (auto v = node.find("collisions")) o.collisions = v->as<bool>();
+  if (auto v = node.find("key_collisions")) o.key_collisions = v->as<bool>();
+  if (auto v = node.find("solve_infeasible_paths")) o.solve_infeasible_paths = v->as<bool>();
+  if (auto levels = node.find("levels")) o.levels = parse_level_plans(*levels, o.levels);
+  if (auto backends = node.find("backends")) {
+    for (const std::string& id : backends->keys()) {
+      const core::ConfigNode section = (*backends)[id];
+      if (!solvers::solver_registry().contains(id)) {
+        // The key's own line: require_only_keys-style location of the offending key.
+        section.fail("unknown solver backend '" + id + "' (known: " + solvers::solver_registry().joined_names() + ")");
+      }
+      o.backend_levels[id] = parse_level_plans(section, o.backend_levels[id]);
+    }
+  }
+  for (BoundLevel level : kLevels) {
+    if (o.levels.at(level).empty()) {
+      core::InputLocation where = node.location();
+      where.column = 0;
+      where.key = std::string("levels.") + to_string(level);
+      throw core::InputError(where, "missing: no solver attempts for the " + std::string(to_string(level)) + " level");
+    }
+  }
+  return o;
+}
+
+BoundOptions load_bound_options(const std::string& path, const BoundOptions& base) {
+  return parse_bound_options(core::ConfigNode::load_file(path), base);
+}
+
+const BoundOptions& default_bound_options() {
+  static const BoundOptions defaults = parse_bound_options(
+      core::ConfigNode::load_string(embedded::default_bounds_yaml(), "motion/configs/bounds.yaml (embedded)"),
+      BoundOptions(BoundOptions::NoDefaults{}));
+  return defaults;
+}
+
 std::string BoundResult::summary() const {
   std::ostringstream out;
   out << to_string(level) << " bound (" << num_actions << " actions): " << (feasible ? "feasible" : "infeasible")
@@ -25,6 +143,15 @@ std::string BoundResult::summary() const {
       << solver.solver_id << ": " << solvers::to_string(solver.status)
       << (solver.message.empty() ? "" : ", " + solver.message) << "]"
       << (from_sequence_bound ? " (decided by the sequence bound, a relaxation of the path)" : "");
+  if (attempts.size() > 1) {
+    out << "\n  attempts:";
+    for (std::size_t i = 0; i < attempts.size(); ++i) {
+      const solvers::AttemptReport& a = attempts[i];
+      out << (i ? ";" : "") << " " << i + 1 << ". " << a.solver << ": " << solvers::to_string(a.status)
+          << (a.feasible ? ", feasible" : "") << ", " << a.iterations << " iterations, " << a.seconds * 1e3 << " ms"
+          << (static_cast<int>(i) == deciding_attempt ? " (decided)" : "");
+    }
+  }
   for (std::size_t i = 0; i < violations.size() && i < 5; ++i) {
     out << (i ? "; " : "\n  violated: ") << violations[i].label << " = " << violations[i].value;
   }
@@ -33,13 +160,11 @@ std::string BoundResult::summary() const {
 }
 
 namespace {
-// The tuned options pay at the path level only (pose and sequence bounds: 15-30 % fewer
-// iterations when they succeed, but up to 4x more before failing on an infeasible scene).
-bool uses_tuned_ipopt(const BoundOptions& options) { return options.solver == "ipopt" && options.tuned_ipopt; }
-}  // namespace
 
-BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0, BoundLevel level,
-                          int num_actions, const BoundOptions& options) {
+// One solve of `problem` from x0 with backend `solver_id` and fully resolved solver options.
+BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::vector<double>& x0, BoundLevel level,
+                       int num_actions, const std::string& solver_id, const solvers::Options& so,
+                       double feasibility_tolerance) {
   core::Stopwatch watch;
   BoundResult out;
   out.level = level;
@@ -49,35 +174,9 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
     solvers::ProgramAssembly a(problem->program());
     out.jacobian_nonzeros = static_cast<int>(a.constraint_jacobian_rows().size() + a.residual_jacobian_rows().size());
   }
-  solvers::Options so = options.solver_options;
-  so.feasibility_tolerance = options.feasibility_tolerance;
-  auto solver = solvers::make_solver(options.solver);
-  // NLopt's quasi-Newton backends start from an identity Hessian; at the path level the control
-  // costs' curvature (~1 / tau^4) needs the objective scaled (nlopt objective_scale auto: 5-10x
-  // fewer evaluations). Key-configuration bounds (tau = one phase) are better off unscaled.
-  if (level == BoundLevel::kPath && options.solver.rfind("nlopt/", 0) == 0) {
-    so.backend.emplace("objective_scale", "auto");
-  }
-  if (level == BoundLevel::kPath && uses_tuned_ipopt(options)) {
-    // Unscaled rows and the adaptive barrier update (see BoundOptions::tuned_ipopt).
-    so.backend.emplace("nlp_scaling_method", "none");
-    so.backend.emplace("mu_strategy", "adaptive");
-    so.backend.emplace("recalc_y", "yes");
-    // Stop as "acceptable" once the iterates have been feasible (violation <= 1e-4) with an
-    // objective that changes by less than 1e-4 relative for 10 iterations, whatever the dual
-    // infeasibility: collision rows switch closest features and can leave Ipopt cycling near a
-    // feasible optimum at mu = 1e-11 (the 6-action pick-place chain of motion_bench: 1000
-    // iterations and the fallback before, 120-155 with it). The verdict is about feasibility;
-    // the cost of such a point is reported as it is.
-    so.backend.emplace("acceptable_tol", "1e3");
-    so.backend.emplace("acceptable_iter", "10");
-    so.backend.emplace("acceptable_obj_change_tol", "1e-4");
-    so.backend.emplace("acceptable_constr_viol_tol", "1e-4");
-  }
+  auto solver = solvers::make_solver(solver_id);
   out.solver = solver->solve(problem->program(), x0, so);
-  out.ipopt_tuned = level == BoundLevel::kPath && uses_tuned_ipopt(options);
-  out.feasible = out.solver.status == solvers::Status::kSuccess &&
-                 out.solver.max_violation <= options.feasibility_tolerance;
+  out.feasible = out.solver.status == solvers::Status::kSuccess && out.solver.max_violation <= feasibility_tolerance;
   out.cost = out.solver.cost;
   out.max_violation = out.solver.max_violation;
   out.violations = out.solver.violations;
@@ -85,46 +184,71 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
   const Timing& timing = problem->timing();
   for (int p = 0; p < timing.phases; ++p) out.keys.push_back(problem->joints(x, timing.slice(p + 1.0)));
   for (int i = 0; i < problem->num_switches(); ++i) out.switch_values[i] = problem->switch_values(x, i);
-  out.problem = std::move(problem);
+  out.problem = problem;
   out.seconds = watch.seconds();
   return out;
+}
+
+// Runs the plan of `level`: `attempt(solver_id, options)` solves from scratch and returns its
+// BoundResult. The next attempt runs only when the previous one was not feasible; the deciding
+// attempt's result is returned with the iterations and seconds of all attempts summed and every
+// attempt reported.
+template <typename Attempt>
+BoundResult run_level_plan(BoundLevel level, const BoundOptions& options, Attempt attempt) {
+  solvers::Options base = options.solver_options;
+  base.feasibility_tolerance = options.feasibility_tolerance;
+  BoundResult last;
+  int iterations = 0;
+  double seconds = 0.0;
+  std::vector<solvers::AttemptReport> reports =
+      solvers::run_plan(options.levels.at(level), base, [&](const solvers::SolverAttempt& a, const solvers::Options& so) {
+        core::Stopwatch watch;  // the attempt's own set-up (a fresh problem) included
+        last = attempt(a.solver, so);
+        solvers::AttemptReport report;
+        report.status = last.solver.status;
+        report.feasible = last.feasible;
+        report.iterations = last.solver.iterations;
+        report.seconds = watch.seconds();
+        iterations += report.iterations;
+        seconds += report.seconds;
+        return report;
+      });
+  last.solver.iterations = iterations;
+  last.seconds = seconds;
+  last.attempts = std::move(reports);
+  last.deciding_attempt = static_cast<int>(last.attempts.size()) - 1;
+  return last;
+}
+
+}  // namespace
+
+BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0, BoundLevel level,
+                          int num_actions, const BoundOptions& options) {
+  return run_level_plan(level, options, [&](const std::string& id, const solvers::Options& so) {
+    return solve_once(problem, x0, level, num_actions, id, so, options.feasibility_tolerance);
+  });
 }
 
 namespace {
 
 constexpr int kMaxCollisionRounds = 3;
 
-// Runs `attempt` with the tuned Ipopt options and, when that is not feasible, again with the
-// backend's defaults from scratch (iterations and time of both attempts are counted), so that a
-// verdict is never worse than with the defaults alone.
-template <typename Attempt>
-BoundResult with_fallback(const BoundOptions& options, Attempt attempt) {
-  BoundResult r = attempt(options);
-  if (r.feasible || !uses_tuned_ipopt(options)) return r;
-  BoundOptions plain = options;
-  plain.tuned_ipopt = false;
-  const int first_iterations = r.solver.iterations;
-  const double first_seconds = r.seconds;
-  r = attempt(plain);
-  r.solver.iterations += first_iterations;
-  r.seconds += first_seconds;
-  r.ipopt_fallback = true;
-  return r;
-}
-
 // Solves `problem` from x0 with its collision rows (selected at the start configuration by the
 // constructor and here at x0), re-checks every allowed pair at the solution, adds rows for pairs
 // that the solution brought within the margin without one and re-solves warm-started, at most
-// kMaxCollisionRounds times. Pairs still violated without a row make the result infeasible.
-BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0,
-                                        BoundLevel level, int n, const BoundOptions& options) {
+// kMaxCollisionRounds times, all with the same backend and options (one attempt). Pairs still
+// violated without a row make the result infeasible.
+BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& problem, const std::vector<double>& x0,
+                                        BoundLevel level, int n, const std::string& solver_id,
+                                        const solvers::Options& so, double feasibility_tolerance) {
+  core::Stopwatch watch;
   const PathSpec& spec = problem->spec();
   problem->add_collision_rows(x0, spec.collisions.cutoff);
-  BoundResult r = solve_problem(problem, x0, level, n, options);
+  BoundResult r = solve_once(problem, x0, level, n, solver_id, so, feasibility_tolerance);
   int iterations = r.solver.iterations;
   for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
     std::vector<PathProblem::CollisionViolation> missing;
-    for (const auto& v : problem->collision_violations(r.solver.x, options.feasibility_tolerance)) {
+    for (const auto& v : problem->collision_violations(r.solver.x, feasibility_tolerance)) {
       if (!v.has_row) missing.push_back(v);
     }
     if (missing.empty()) break;
@@ -132,12 +256,12 @@ BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, co
     problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
     const std::vector<double> warm = r.solver.x;
     const int rounds = r.collision_rounds;
-    r = solve_problem(problem, warm, level, n, options);
+    r = solve_once(problem, warm, level, n, solver_id, so, feasibility_tolerance);
     iterations += r.solver.iterations;
     r.collision_rounds = rounds + 1;
   }
   if (spec.collisions.enabled) {
-    for (const auto& v : problem->collision_violations(r.solver.x, options.feasibility_tolerance)) {
+    for (const auto& v : problem->collision_violations(r.solver.x, feasibility_tolerance)) {
       if (v.has_row) continue;  // already among the solver's violations
       r.feasible = false;
       r.violations.push_back({"collision(" + v.pair + ")@" + std::to_string(v.slice), solvers::RowType::kInequality,
@@ -145,6 +269,7 @@ BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, co
     }
   }
   r.solver.iterations = iterations;
+  r.seconds = watch.seconds();
   return r;
 }
 
@@ -191,6 +316,7 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
   if (parent && !parent->keys.empty()) {
     for (int j = 0; j < problem->num_active(); ++j) x0[static_cast<std::size_t>(problem->slice_variable(n - 1, j))] = parent->keys.back()[j];
   }
+  // No collision rows: the problem does not change during a solve, so the attempts share it.
   BoundResult r = solve_problem(problem, x0, BoundLevel::kPose, n, options);
   if (parent && !parent->feasible) {
     r.feasible = false;
@@ -204,10 +330,14 @@ BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOpt
   check_actions(n);
   core::Stopwatch watch;
   // A relaxation, as the pose bound (also with key collisions: a subset of the path's rows).
-  PathSpec spec = level_spec(build, n, options.collisions && options.key_collisions);
-  Timing timing{n, 1, options.phase_duration, 1};
-  auto problem = std::make_shared<PathProblem>(spec, timing);
-  BoundResult r = solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, options);
+  const PathSpec spec = level_spec(build, n, options.collisions && options.key_collisions);
+  const Timing timing{n, 1, options.phase_duration, 1};
+  BoundResult r = run_level_plan(BoundLevel::kSequence, options, [&](const std::string& id, const solvers::Options& so) {
+    // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
+    auto problem = std::make_shared<PathProblem>(spec, timing);
+    return solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
+                                       options.feasibility_tolerance);
+  });
   r.seconds = watch.seconds();
   return r;
 }
@@ -227,17 +357,17 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
     // The sequence bound is a relaxation of the path: its infeasibility decides.
     BoundResult r = *sequence;
     r.level = BoundLevel::kPath;
-    r.from_sequence_bound = true;  // iterations, variables, non-zeros: the sequence bound's
+    r.from_sequence_bound = true;  // iterations, variables, non-zeros, attempts: the sequence bound's
     r.problem = std::make_shared<PathProblem>(spec, timing);
     r.solver.x = r.problem->interpolated_guess(sequence->keys, sequence->switch_values);
     r.seconds = watch.seconds();
     return r;
   }
-  BoundResult r = with_fallback(options, [&](const BoundOptions& o) {
+  BoundResult r = run_level_plan(BoundLevel::kPath, options, [&](const std::string& id, const solvers::Options& so) {
     // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
     auto problem = std::make_shared<PathProblem>(spec, timing);
     return solve_with_collision_rounds(problem, problem->interpolated_guess(sequence->keys, sequence->switch_values),
-                                       BoundLevel::kPath, n, o);
+                                       BoundLevel::kPath, n, id, so, options.feasibility_tolerance);
   });
   r.seconds = watch.seconds();
   return r;

@@ -11,6 +11,10 @@
 // "feature@slice". Solver errors come back as infeasible results, never as exceptions.
 // solve_path does not solve a path whose sequence bound is infeasible (the result says so, see
 // BoundOptions::solve_infeasible_paths).
+//
+// Which backends solve a level, with which options, and what to try when that fails, is data:
+// BoundOptions::levels holds one solvers::SolverPlan (ordered attempts) per level, by default
+// from motion/configs/bounds.yaml (embedded in the binary). This file never names a backend.
 #pragma once
 
 #include <functional>
@@ -21,7 +25,9 @@
 
 #include <Eigen/Core>
 
+#include "core/config.h"
 #include "motion/path_problem.h"
+#include "solvers/attempts.h"
 #include "solvers/solver.h"
 
 namespace dvr::motion {
@@ -29,10 +35,27 @@ namespace dvr::motion {
 enum class BoundLevel { kPose, kSequence, kPath };
 const char* to_string(BoundLevel level);
 
+// One solver plan per bound level.
+struct LevelPlans {
+  solvers::SolverPlan pose, sequence, path;
+  const solvers::SolverPlan& at(BoundLevel level) const;
+  solvers::SolverPlan& at(BoundLevel level);
+};
+
 struct BoundOptions {
-  BoundOptions() { solver_options.tolerance = 1e-6; }
-  std::string solver = "ipopt";
-  solvers::Options solver_options;     // tolerance 1e-6; feasibility_tolerance is overwritten below
+  // The shipped defaults: motion/configs/bounds.yaml (default_bound_options()).
+  BoundOptions();
+  // The in-class values below (solver tolerance 1e-6, max_iterations 0: the backend's default)
+  // and no solver attempts at all: the base that default_bound_options() parses the file onto.
+  struct NoDefaults {};
+  explicit BoundOptions(NoDefaults);
+
+  // The base of every solver attempt: tolerance (1e-6 in the default file), max_iterations (<= 0:
+  // the backend's own default, solvers::Solver::defaults()), time limit, verbosity. An attempt's
+  // own max_iterations / tolerance / time limit replace these. `backend` options are added to
+  // every attempt and replace the attempt's value of the same key (an experiment knob: dvr
+  // motion solve --backend-option). feasibility_tolerance is overwritten by the one below.
+  solvers::Options solver_options;
   double feasibility_tolerance = 1e-3;
   int steps_per_phase = 10;            // path level
   double phase_duration = 1.0;         // s
@@ -43,17 +66,38 @@ struct BoundOptions {
   // Still a relaxation of the path, and it keeps the keys that initialize the path clear of the
   // table and of the other arm.
   bool key_collisions = false;
-  // Ipopt, path level only: solve first with nlp_scaling_method none, mu_strategy adaptive and
-  // recalc_y yes, stopping as "acceptable" when feasible with a stalled objective (unless
-  // solver_options.backend sets these; 4-8x fewer iterations on the handover path, see
-  // docs/architecture.md), and when that attempt is not feasible, repeat the path from scratch with Ipopt's
-  // defaults, so that no verdict is worse than with the defaults alone. Iterations and time of
-  // both attempts are reported.
-  bool tuned_ipopt = true;
   // solve_path with an infeasible sequence bound returns that verdict (the sequence bound is a
   // relaxation of the path) without solving the path, unless this is set.
   bool solve_infeasible_paths = false;
+
+  // The solver attempts of each level (the default file: Ipopt at the pose and sequence levels;
+  // at the path level Ipopt with tuned options, then Ipopt's defaults).
+  LevelPlans levels;
+  // Per backend id: the plans use_backend() installs; an empty plan (or an id not listed) means
+  // one attempt with that backend's defaults.
+  std::map<std::string, LevelPlans> backend_levels;
+
+  // Every level solved by backend `id`: backend_levels[id] where given, else the backend's
+  // defaults. Throws core::InputError (key "solver") for an unregistered id.
+  void use_backend(const std::string& id);
 };
+
+// The shipped defaults (motion/configs/bounds.yaml, embedded at configure time), parsed once.
+const BoundOptions& default_bound_options();
+
+// Reads bound options from YAML on top of `base` (keys absent keep base's values):
+//   feasibility_tolerance, tolerance, max_iterations, time_limit_seconds (common solver options
+//   of every attempt), steps_per_phase, phase_duration, order, collisions, key_collisions,
+//   solve_infeasible_paths,
+//   levels: {pose: PLAN, sequence: PLAN, path: PLAN}           (each optional)
+//   backends: {ID: {pose: PLAN, sequence: PLAN, path: PLAN}}  (use_backend's plans)
+// where PLAN is one attempt or a list (solvers/attempts.h): a backend id or {solver: ID,
+// options: {k: v}, max_iterations: n, tolerance: t, time_limit_seconds: s}. A null node gives
+// `base`. Unknown keys, out-of-range values, unknown backend ids and backend options the backend
+// rejects throw core::InputError naming file, line and key path.
+BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOptions& base = default_bound_options());
+// parse_bound_options of a YAML file.
+BoundOptions load_bound_options(const std::string& path, const BoundOptions& base = default_bound_options());
 
 struct BoundResult {
   BoundLevel level = BoundLevel::kPath;
@@ -62,12 +106,15 @@ struct BoundResult {
   double cost = 0.0;
   double max_violation = 0.0;
   std::vector<solvers::Violation> violations;
-  solvers::Result solver;
-  double seconds = 0.0;          // set-up plus solve
+  solvers::Result solver;        // the deciding attempt's result; iterations: summed over all attempts
+  double seconds = 0.0;          // set-up plus solve (all attempts)
   int num_variables = 0;
   int jacobian_nonzeros = 0;     // constraint + residual Jacobian entries
-  bool ipopt_tuned = false;      // solved with the tuned Ipopt options (BoundOptions::tuned_ipopt)
-  bool ipopt_fallback = false;   // the tuned Ipopt attempt was not feasible, the defaults decided
+  // Every solver attempt run for this level, in order (BoundOptions::levels); the deciding one
+  // (the first feasible, or the last) is attempts[deciding_attempt]. Path results decided by the
+  // sequence bound carry the sequence bound's attempts.
+  std::vector<solvers::AttemptReport> attempts;
+  int deciding_attempt = -1;
   bool from_sequence_bound = false;  // path level: infeasible because the sequence bound is
                                      // (violations, keys and solver fields are the sequence's)
   int collision_rounds = 0;      // path level: re-solves after adding collision pairs that the
@@ -88,7 +135,9 @@ BoundResult solve_path(const SpecBuilder& build, int num_actions, const BoundOpt
                        const BoundResult* sequence = nullptr);
 BoundResult solve_bound(BoundLevel level, const SpecBuilder& build, int num_actions, const BoundOptions& options);
 
-// Solves one assembled problem (any timing) and fills the common result fields.
+// Solves one assembled problem (any timing) from x0 with the plan of `level`
+// (options.levels.at(level); every attempt from x0) and fills the common result fields. The
+// problem is reused across attempts, so it must not change during a solve (no collision rounds).
 BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0, BoundLevel level,
                           int num_actions, const BoundOptions& options);
 

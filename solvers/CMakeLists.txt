@@ -2,6 +2,7 @@
 # is absent the *_stub.cc registers a stand-in that reports "not available in this build".
 set(DVR_SOLVERS_SOURCES
   assembly.cc
+  attempts.cc
   expression.cc
   problem_file.cc
   program.cc

@@ -185,7 +185,21 @@ class CeresAuglagSolver : public Solver {
         "(refuses scalar cost rows)";
     return c;
   }
+  // One iteration here is one inner trust-region step; the augmented Lagrangian needs several
+  // hundred per outer round on a 20-step handover path.
+  BackendDefaults defaults() const override { return {5000, "inner trust-region steps"}; }
+  void validate_options(const std::map<std::string, std::string>& backend) const override;
   Result solve(const Program& program, const std::vector<double>& x0, const Options& options) override;
+};
+
+// The typed backend options (defaults from the common options). Linear-solver combinations that
+// Ceres itself rejects are found at solve time.
+struct CeresSettings {
+  double initial_penalty, penalty_growth, max_penalty, violation_decrease;
+  long max_outer;
+  double function_tolerance, gradient_tolerance, parameter_tolerance;
+  long num_threads;
+  std::string linear_solver, strategy;
 };
 
 const std::vector<std::string> kKnownOptions = {
@@ -193,30 +207,47 @@ const std::vector<std::string> kKnownOptions = {
     "max_outer_iterations", "max_penalty",      "num_threads",          "parameter_tolerance",
     "penalty_growth",     "trust_region_strategy", "violation_decrease"};
 
+CeresSettings read_settings(const Options& options) {
+  const BackendOptions bo(kId, options.backend, kKnownOptions);
+  CeresSettings st;
+  st.initial_penalty = bo.get_double("initial_penalty", 10.0, 1e-12, 1e12);
+  st.penalty_growth = bo.get_double("penalty_growth", 10.0, 1.0 + 1e-9, 1e6);
+  st.max_penalty = bo.get_double("max_penalty", 1e10, 1e-12, 1e16);
+  st.violation_decrease = bo.get_double("violation_decrease", 0.25, 0.0, 1.0);
+  st.max_outer = bo.get_int("max_outer_iterations", 50, 1);
+  // Inner solves must be tighter than the outer tolerance: the multiplier update reads the
+  // constraint values at the inner solution, and Ceres' relative cost-change test fires early on
+  // an augmented Lagrangian whose remaining decrease is of order mu * violation^2.
+  st.function_tolerance = bo.get_double("function_tolerance", options.tolerance * 1e-4, 0.0);
+  st.gradient_tolerance = bo.get_double("gradient_tolerance", options.tolerance * 1e-2, 0.0);
+  st.parameter_tolerance = bo.get_double("parameter_tolerance", options.tolerance * 1e-2, 0.0);
+  st.num_threads = bo.get_int("num_threads", 1, 1, 256);
+  st.linear_solver = bo.get_choice("linear_solver", "auto",
+                                   {"auto", "dense_qr", "dense_normal_cholesky", "sparse_normal_cholesky", "cgnr"});
+  st.strategy = bo.get_choice("trust_region_strategy", "levenberg_marquardt", {"levenberg_marquardt", "dogleg"});
+  return st;
+}
+
+void CeresAuglagSolver::validate_options(const std::map<std::string, std::string>& backend) const {
+  Options o;
+  o.backend = backend;
+  read_settings(o);
+}
+
 Result CeresAuglagSolver::solve(const Program& program, const std::vector<double>& x0, const Options& options) {
   core::Deadline deadline(options.time_limit_seconds > 0 ? options.time_limit_seconds : HUGE_VAL);
   Result result;
   result.solver_id = kId;
   result.solver_version = version();
 
+  const CeresSettings st = read_settings(options);
   const BackendOptions bo(kId, options.backend, kKnownOptions);
-  const double initial_penalty = bo.get_double("initial_penalty", 10.0, 1e-12, 1e12);
-  const double penalty_growth = bo.get_double("penalty_growth", 10.0, 1.0 + 1e-9, 1e6);
-  const double max_penalty = bo.get_double("max_penalty", 1e10, 1e-12, 1e16);
-  const double violation_decrease = bo.get_double("violation_decrease", 0.25, 0.0, 1.0);
-  const long max_outer = bo.get_int("max_outer_iterations", 50, 1);
-  // Inner solves must be tighter than the outer tolerance: the multiplier update reads the
-  // constraint values at the inner solution, and Ceres' relative cost-change test fires early on
-  // an augmented Lagrangian whose remaining decrease is of order mu * violation^2.
-  const double function_tolerance = bo.get_double("function_tolerance", options.tolerance * 1e-4, 0.0);
-  const double gradient_tolerance = bo.get_double("gradient_tolerance", options.tolerance * 1e-2, 0.0);
-  const double parameter_tolerance = bo.get_double("parameter_tolerance", options.tolerance * 1e-2, 0.0);
-  const long num_threads = bo.get_int("num_threads", 1, 1, 256);
-  const std::string linear_solver =
-      bo.get_choice("linear_solver", "auto",
-                    {"auto", "dense_qr", "dense_normal_cholesky", "sparse_normal_cholesky", "cgnr"});
-  const std::string strategy =
-      bo.get_choice("trust_region_strategy", "levenberg_marquardt", {"levenberg_marquardt", "dogleg"});
+  const double initial_penalty = st.initial_penalty, penalty_growth = st.penalty_growth, max_penalty = st.max_penalty;
+  const double violation_decrease = st.violation_decrease;
+  const long max_outer = st.max_outer, num_threads = st.num_threads;
+  const double function_tolerance = st.function_tolerance, gradient_tolerance = st.gradient_tolerance;
+  const double parameter_tolerance = st.parameter_tolerance;
+  const std::string linear_solver = st.linear_solver, strategy = st.strategy;
 
   const int n = program.num_variables();
   DVR_DEMAND(static_cast<int>(x0.size()) == n, kId << ": x0 has " << x0.size() << " values for " << n << " variables");
@@ -319,7 +350,7 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
     if (!so.IsValid(&why)) throw core::InputError(bo.location("linear_solver"), "rejected by Ceres: " + why);
   }
 
-  const int max_iterations = std::max(0, options.max_iterations);
+  const int max_iterations = resolved_max_iterations(options, defaults());
   double v_prev = HUGE_VAL;
   result.status = Status::kIterationLimit;
   result.message = "outer iteration cap (max_outer_iterations = " + std::to_string(max_outer) + ") reached";

@@ -11,7 +11,12 @@
 // Time limit: Ipopt 3.11 has only max_cpu_time (process CPU time, all threads), so the wall-clock
 // budget is also enforced here, checked once per iteration in intermediate_callback.
 //
-// Options: tolerance -> tol, max_iterations -> max_iter, time_limit_seconds -> max_cpu_time (plus
+// Fixed cost per solve: Ipopt 3.11 times every task with getrusage (always on; 3.11 has no
+// timing_statistics option) and MUMPS 5.5 walks its whole structure by field name on every call
+// (dmumps_compute_memory_save: about a third of a tiny solve); neither is configurable. What is
+// cheap here is not registering Ipopt's options again per solve (see make_application).
+//
+// Options: tolerance -> tol, max_iterations -> max_iter (<= 0: 1000), time_limit_seconds -> max_cpu_time (plus
 // the wall-clock check), verbosity -> print_level (0: no console output at all). Backend options
 // are the typed whitelist in known_options() below; an unknown key, a malformed value or a value
 // Ipopt rejects is a core::InputError. Status mapping: see the switch at the end of solve().
@@ -91,6 +96,7 @@ const std::map<std::string, OptionType>& known_options() {
       {"print_level", OptionType::kInt},
       {"print_timing_statistics", OptionType::kString},
       {"recalc_y", OptionType::kString},
+      {"reuse_application", OptionType::kString},  // dvr: yes (default) | no, see make_application
       {"start_with_resto", OptionType::kString},
       {"tiny_step_tol", OptionType::kDouble},
       {"watchdog_shortened_iter_trigger", OptionType::kInt},
@@ -343,6 +349,72 @@ std::mutex& ipopt_mutex() {
   return mutex;
 }
 
+// Constructing an IpoptApplication registers all of Ipopt's ~400 options (strings, maps,
+// allocations): about 0.3-0.5 ms of CPU per solve, 10-15 % of a tiny program's solve. The
+// registry is read-only after registration, so it is built once and every solve gets a fresh
+// application (fresh options list and algorithm objects, nothing carried over from the previous
+// solve) on top of it. Two journalists: one without any journal (verbosity 0: nothing printed, not
+// even the banner) and one with the console journal. Used under ipopt_mutex() only (journal print
+// levels are set per solve by Initialize), except registered_options(), which is immutable.
+struct SharedIpopt {
+  Ipopt::SmartPtr<Ipopt::RegisteredOptions> registered;
+  Ipopt::SmartPtr<Ipopt::Journalist> quiet, console;
+};
+
+const SharedIpopt& shared_ipopt() {
+  static const SharedIpopt shared = [] {
+    SharedIpopt s;
+    // The console journal is created the way IpoptApplication(true) creates it.
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> with_console = new Ipopt::IpoptApplication(true);
+    s.registered = with_console->RegOptions();
+    s.console = with_console->Jnlst();
+    s.quiet = new Ipopt::Journalist();
+    return s;
+  }();
+  return shared;
+}
+
+// A fresh application on the shared registry (reuse_application no: Ipopt's own constructor, which
+// registers everything again; kept to measure the difference side by side).
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_application(bool console, bool reuse_registry) {
+  if (!reuse_registry) return new Ipopt::IpoptApplication(console);
+  const SharedIpopt& shared = shared_ipopt();
+  const Ipopt::SmartPtr<Ipopt::Journalist>& journalist = console ? shared.console : shared.quiet;
+  return new Ipopt::IpoptApplication(shared.registered, new Ipopt::OptionsList(shared.registered, journalist),
+                                     journalist);
+}
+
+// Whether Ipopt's option registry accepts `value` for `key` (ranges, enumerations), without
+// solving. A scratch options list on the shared registry; nothing is printed.
+bool ipopt_accepts(const std::string& key, const ParsedOption& option) {
+  Ipopt::SmartPtr<Ipopt::OptionsList> list =
+      new Ipopt::OptionsList(shared_ipopt().registered, new Ipopt::Journalist());
+  switch (option.type) {
+    case OptionType::kInt: return list->SetIntegerValue(key, option.int_value);
+    case OptionType::kDouble: return list->SetNumericValue(key, option.double_value);
+    case OptionType::kString: return list->SetStringValue(key, option.string_value);
+  }
+  return false;
+}
+
+// hessian_approximation is interpreted here: whether the exact (assembled) Hessian is used.
+bool exact_hessian_choice(const std::string& v) {
+  if (v == "limited-memory") return false;
+  if (v != "exact" && v != "gauss-newton") {
+    option_error("backend option 'hessian_approximation': " +
+                 core::expected_got("exact, gauss-newton or limited-memory", "\"" + v + "\""));
+  }
+  return true;
+}
+
+// reuse_application (dvr's own): yes (default) builds applications on the shared registry.
+bool reuse_choice(const std::string& v) {
+  if (v != "yes" && v != "no") {
+    option_error("backend option 'reuse_application': " + core::expected_got("yes or no", "\"" + v + "\""));
+  }
+  return v == "yes";
+}
+
 int print_level_for(int verbosity) {
   if (verbosity <= 0) return 0;
   if (verbosity == 1) return 3;
@@ -366,6 +438,25 @@ class IpoptSolver : public Solver {
     return c;
   }
 
+  BackendDefaults defaults() const override { return {1000, "Ipopt iterations"}; }
+
+  void validate_options(const std::map<std::string, std::string>& backend) const override {
+    for (const auto& [key, value] : backend) {
+      try {
+        const ParsedOption parsed = parse_option(key, value);
+        if (key == "hessian_approximation") {
+          exact_hessian_choice(parsed.string_value);
+        } else if (key == "reuse_application") {
+          reuse_choice(parsed.string_value);
+        } else if (!ipopt_accepts(key, parsed)) {
+          option_error("backend option '" + key + "': Ipopt rejected the value \"" + value + "\"");
+        }
+      } catch (const core::InputError& e) {
+        throw core::InputError(core::InputLocation{"", 0, 0, key}, e.message());
+      }
+    }
+  }
+
   Result solve(const Program& program, const std::vector<double>& x0, const Options& options) override {
     core::Deadline deadline(options.time_limit_seconds > 0 ? options.time_limit_seconds
                                                            : std::numeric_limits<double>::infinity());
@@ -379,13 +470,12 @@ class IpoptSolver : public Solver {
     for (const auto& [key, value] : options.backend) parsed.emplace(key, parse_option(key, value));
     bool exact_hessian = true;
     if (auto it = parsed.find("hessian_approximation"); it != parsed.end()) {
-      const std::string& v = it->second.string_value;
-      if (v == "limited-memory") {
-        exact_hessian = false;
-      } else if (v != "exact" && v != "gauss-newton") {
-        option_error("backend option 'hessian_approximation': " +
-                     core::expected_got("exact, gauss-newton or limited-memory", "\"" + v + "\""));
-      }
+      exact_hessian = exact_hessian_choice(it->second.string_value);
+      parsed.erase(it);
+    }
+    bool reuse_registry = true;
+    if (auto it = parsed.find("reuse_application"); it != parsed.end()) {
+      reuse_registry = reuse_choice(it->second.string_value);
       parsed.erase(it);
     }
 
@@ -416,7 +506,7 @@ class IpoptSolver : public Solver {
     if (auto it = parsed.find("print_level"); it != parsed.end()) print_level = it->second.int_value;
     // Without a console journalist nothing is printed at all, not even Ipopt's banner (which is
     // insuppressible on the console in 3.11).
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(print_level > 0);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = make_application(print_level > 0, reuse_registry);
     Ipopt::SmartPtr<Ipopt::OptionsList> ipopt_options = app->Options();
     auto set_or_fail = [&](const std::string& key, const ParsedOption& option, const std::string& text) {
       bool ok = false;
@@ -429,7 +519,7 @@ class IpoptSolver : public Solver {
     };
 
     ipopt_options->SetNumericValue("tol", options.tolerance);
-    ipopt_options->SetIntegerValue("max_iter", std::max(0, options.max_iterations));
+    ipopt_options->SetIntegerValue("max_iter", resolved_max_iterations(options, defaults()));
     if (options.time_limit_seconds > 0) ipopt_options->SetNumericValue("max_cpu_time", options.time_limit_seconds);
     ipopt_options->SetIntegerValue("print_level", std::max(0, std::min(12, print_level_for(options.verbosity))));
     // Aim Ipopt's own feasibility tests at the shared re-check, so that a converged run is not

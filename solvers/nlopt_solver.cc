@@ -8,8 +8,8 @@
 // memory.
 //
 // Iterations: NLopt exposes no iteration count, only objective evaluations. Here one iteration is
-// one objective evaluation: Options::max_iterations becomes NLopt's maxeval (backend option
-// `max_evaluations` overrides it) and Result::iterations == Result::evaluations == NLopt's count.
+// one objective evaluation: Options::max_iterations becomes NLopt's maxeval (default 3000; backend
+// option `max_evaluations` overrides it) and Result::iterations == Result::evaluations == NLopt's count.
 // AUGLAG evaluates the objective once more per outer iteration outside its inner solver, so it
 // can end up to two evaluations above the cap. Options::tolerance becomes ftol_rel and xtol_rel
 // (overridable; COBYLA's xtol_rel is at least 1e-6, see below). Options::time_limit_seconds is
@@ -209,9 +209,57 @@ class NloptSolver : public Solver {
     return c;
   }
 
+  // One NLopt iteration here is one objective evaluation; the motion layer's bounds need up to
+  // a few thousand (the CLI's default before backends had their own).
+  BackendDefaults defaults() const override { return {3000, "objective evaluations"}; }
+  void validate_options(const std::map<std::string, std::string>& backend) const override {
+    Options o;
+    o.backend = backend;
+    settings(o);
+  }
+
   Result solve(const Program& program, const std::vector<double>& x0, const Options& options) override;
 
  private:
+  // The typed backend options with their defaults from the common options; throws InputError.
+  struct Settings {
+    double ftol_rel, ftol_abs, xtol_rel, xtol_abs, stopval;
+    long max_evaluations;
+    double constraint_tol, max_dense, local_ftol_rel, local_xtol_rel;
+    long vector_storage;
+    double initial_step;
+    bool auto_scale;
+    double fixed_scale;
+    long stall_evaluations;  // -1: the default, which depends on the number of variables
+  };
+  Settings settings(const Options& options) const {
+    const BackendOptions bo(id(), options.backend, known_options());
+    Settings st{};
+    st.ftol_rel = bo.get_double("ftol_rel", options.tolerance, 0.0);
+    st.ftol_abs = bo.get_double("ftol_abs", 0.0, 0.0);
+    // COBYLA in NLopt 2.7 cycles at roundoff instead of stopping when its trust radius must
+    // shrink below about 1e-7 relative, so its default step tolerance is not finer than 1e-6.
+    const double default_xtol = spec_.needs_gradients ? options.tolerance : std::max(options.tolerance, 1e-6);
+    st.xtol_rel = bo.get_double("xtol_rel", default_xtol, 0.0);
+    st.xtol_abs = bo.get_double("xtol_abs", 0.0, 0.0);
+    st.stopval = bo.get_double("stopval", -HUGE_VAL);
+    st.max_evaluations = bo.get_int("max_evaluations", resolved_max_iterations(options, defaults()), 1);
+    st.constraint_tol = bo.get_double("constraint_tolerance", options.feasibility_tolerance, 0.0);
+    st.max_dense = bo.get_double("max_dense_entries", 2e7, 1.0);
+    st.local_ftol_rel = bo.get_double("local_ftol_rel", options.tolerance, 0.0);
+    st.local_xtol_rel = bo.get_double("local_xtol_rel", options.tolerance, 0.0);
+    st.vector_storage = bo.get_int("vector_storage", 0, 0, 100000);
+    st.initial_step = bo.get_double("initial_step", 0.0, 0.0);
+    // objective_scale: NLopt minimizes scale * f. "auto" divides by the mean Gauss-Newton
+    // curvature 2 sum_i J_ij^2 of the sum-of-squares rows at the start (when above 1): SLSQP's
+    // quasi-Newton matrix starts as the identity, and a badly scaled objective costs it hundreds
+    // of iterations (the motion layer's control costs have curvature ~1e5).
+    st.auto_scale = bo.has("objective_scale") && options.backend.at("objective_scale") == "auto";
+    st.fixed_scale = st.auto_scale ? 1.0 : bo.get_double("objective_scale", 1.0, 1e-12);
+    st.stall_evaluations = bo.has("stall_evaluations") ? bo.get_int("stall_evaluations", 0, 0) : -1;
+    return st;
+  }
+
   std::vector<std::string> known_options() const {
     std::vector<std::string> keys = {"ftol_rel",           "ftol_abs", "xtol_rel",          "xtol_abs",
                                      "stopval",            "max_evaluations", "constraint_tolerance",
@@ -234,30 +282,15 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
   result.solver_version = version();
 
   // Options first: a bad option is an error whatever the program.
-  const BackendOptions bo(id(), options.backend, known_options());
-  const double ftol_rel = bo.get_double("ftol_rel", options.tolerance, 0.0);
-  const double ftol_abs = bo.get_double("ftol_abs", 0.0, 0.0);
-  // COBYLA in NLopt 2.7 cycles at roundoff instead of stopping when its trust radius must
-  // shrink below about 1e-7 relative, so its default step tolerance is not finer than 1e-6.
-  const double default_xtol = spec_.needs_gradients ? options.tolerance : std::max(options.tolerance, 1e-6);
-  const double xtol_rel = bo.get_double("xtol_rel", default_xtol, 0.0);
-  const double xtol_abs = bo.get_double("xtol_abs", 0.0, 0.0);
-  const double stopval = bo.get_double("stopval", -HUGE_VAL);
-  const long max_evaluations = bo.get_int("max_evaluations", std::max(1, options.max_iterations), 1);
-  const double constraint_tol = bo.get_double("constraint_tolerance", options.feasibility_tolerance, 0.0);
-  const double max_dense = bo.get_double("max_dense_entries", 2e7, 1.0);
-  const double local_ftol_rel = bo.get_double("local_ftol_rel", options.tolerance, 0.0);
-  const double local_xtol_rel = bo.get_double("local_xtol_rel", options.tolerance, 0.0);
-  const long vector_storage = bo.get_int("vector_storage", 0, 0, 100000);
-  const double initial_step = bo.get_double("initial_step", 0.0, 0.0);
-  // objective_scale: NLopt minimizes scale * f. "auto" divides by the mean Gauss-Newton
-  // curvature 2 sum_i J_ij^2 of the sum-of-squares rows at the start (when above 1): SLSQP's
-  // quasi-Newton matrix starts as the identity, and a badly scaled objective costs it hundreds of
-  // iterations (the motion layer's control costs have curvature ~1e5).
-  const bool auto_scale = bo.has("objective_scale") && options.backend.at("objective_scale") == "auto";
-  const double fixed_scale = auto_scale ? 1.0 : bo.get_double("objective_scale", 1.0, 1e-12);
+  const Settings st = settings(options);
+  const double ftol_rel = st.ftol_rel, ftol_abs = st.ftol_abs, xtol_rel = st.xtol_rel, xtol_abs = st.xtol_abs;
+  const double stopval = st.stopval, constraint_tol = st.constraint_tol, max_dense = st.max_dense;
+  const double local_ftol_rel = st.local_ftol_rel, local_xtol_rel = st.local_xtol_rel, initial_step = st.initial_step;
+  const long max_evaluations = st.max_evaluations, vector_storage = st.vector_storage;
+  const bool auto_scale = st.auto_scale;
+  const double fixed_scale = st.fixed_scale;
   const int n = program.num_variables();
-  const long stall_evaluations = bo.get_int("stall_evaluations", std::max(500L, 20L * (n + 1)), 0);
+  const long stall_evaluations = st.stall_evaluations >= 0 ? st.stall_evaluations : std::max(500L, 20L * (n + 1));
 
   DVR_DEMAND(static_cast<int>(x0.size()) == n, id() << ": x0 has " << x0.size() << " values for " << n << " variables");
 

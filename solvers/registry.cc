@@ -28,6 +28,8 @@ class UnavailableSolver : public Solver {
     c.notes = library_ + " not available in this build";
     return c;
   }
+  BackendDefaults defaults() const override { return {}; }
+  void validate_options(const std::map<std::string, std::string>&) const override {}
   Result solve(const Program&, const std::vector<double>& x0, const Options&) override {
     Result r;
     r.status = Status::kUnsupported;

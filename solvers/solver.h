@@ -35,6 +35,8 @@ struct Capabilities {
 struct Options {
   double tolerance = 1e-8;              // optimality / step tolerance handed to the backend
   double feasibility_tolerance = 1e-6;  // max violation accepted as feasible (shared re-check)
+  // In the backend's unit (BackendDefaults::iteration_unit); <= 0: the backend's own default
+  // (Solver::defaults().max_iterations).
   int max_iterations = 1000;
   double time_limit_seconds = 0.0;      // <= 0: no limit
   int verbosity = 0;                    // 0 silent, 1 summary, 2+ backend output
@@ -65,12 +67,26 @@ struct Result {
   bool success() const { return status == Status::kSuccess; }
 };
 
+// What a backend decides for itself when the caller leaves it open.
+struct BackendDefaults {
+  int max_iterations = 1000;                 // used when Options::max_iterations <= 0
+  std::string iteration_unit = "iterations";  // what Result::iterations and max_iterations count
+};
+
 class Solver {
  public:
   virtual ~Solver() = default;
   virtual std::string id() const = 0;
   virtual std::string version() const = 0;
   virtual Capabilities capabilities() const = 0;
+  // The backend's own defaults (e.g. Ipopt 1000 iterations, ceres/auglag 5000 inner trust-region
+  // steps, nlopt/* 3000 objective evaluations). Stubs return BackendDefaults{}.
+  virtual BackendDefaults defaults() const = 0;
+  // Checks backend options without solving, as solve() would before any work: throws
+  // core::InputError for an unknown key or a malformed / out-of-range value, with the option's
+  // key as InputLocation::key. Lets configuration files be checked at load time. Stubs (library
+  // not in this build) accept anything: they cannot know the options.
+  virtual void validate_options(const std::map<std::string, std::string>& backend) const = 0;
   // x0 must have program.num_variables() entries. Throws core::InputError for an unknown or
   // malformed backend option; returns Status::kUnsupported (with a reason) for programs the
   // backend cannot handle. Never throws for numerical failure (kSolverError instead). An
@@ -86,5 +102,9 @@ SolverRegistry& solver_registry();
 std::unique_ptr<Solver> make_solver(const std::string& id);
 // Whether a backend's library is compiled in (false for stubs).
 bool solver_available(const std::string& id);
+// options.max_iterations when positive, else the backend's default.
+inline int resolved_max_iterations(const Options& options, const BackendDefaults& defaults) {
+  return options.max_iterations > 0 ? options.max_iterations : defaults.max_iterations;
+}
 
 }  // namespace dvr::solvers

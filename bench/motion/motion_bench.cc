@@ -4,7 +4,9 @@
 // number of phases (the handover's first 1..4 actions and a chain of 2..8 pick-place actions at
 // 10 steps per phase). `motion_bench --help` lists the options, e.g.
 //   motion_bench [--repeat N] [--steps 5,10,20] [--solvers ipopt,nlopt/slsqp,ceres/auglag]
-//   Experiments: --tuned 0 (Ipopt defaults at the path level), --backend k=v,... (backend
+//   Experiments: --config F (bound options file, motion/configs/bounds.yaml format; --solvers
+//   then picks each backend's attempts from it), --tuned 0 (one attempt per level with the
+//   backend's defaults, none of the configured options), --backend k=v,... (backend
 //   options), --only scene/level[/actions], --collision-curvature 0|1, --cutoff M,
 //   --max-iter N (path), --show-violations 1, --verbosity N, --growth 0, --collisions 0,
 //   --key-collisions 1.
@@ -17,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "motion/bounds.h"
+#include "core/stopwatch.h"
 #include "motion/scene.h"
 #include "solvers/solver.h"
 
@@ -36,7 +39,21 @@ int g_collision_curvature = -1;                // --collision-curvature 0|1: ove
 double g_cutoff = -1.0;
 int g_max_iter = -1;                           // --max-iter N (with --show-violations 1: the x0 report)
 bool g_show = false;
-bool g_tuned = true;                           // --tuned 0: Ipopt with its defaults only
+bool g_tuned = true;                           // --tuned 0: each backend's defaults only
+motion::BoundOptions g_base;                   // --config F, else the shipped defaults
+
+// The bound options of one row: the base with every level solved by `solver` (its configured
+// attempts, or with --tuned 0 one attempt with its defaults).
+motion::BoundOptions options_for(const std::string& solver) {
+  motion::BoundOptions o = g_base;
+  o.use_backend(solver);
+  if (!g_tuned) {
+    for (motion::BoundLevel l : {motion::BoundLevel::kPose, motion::BoundLevel::kSequence, motion::BoundLevel::kPath}) {
+      o.levels.at(l) = solvers::SolverPlan::single(solver);
+    }
+  }
+  return o;
+}
 bool g_collisions = true;                      // --collisions 0: no collision rows at any level
 bool g_key_collisions = false;                 // --key-collisions 1: BoundOptions::key_collisions
 
@@ -53,16 +70,13 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
          int repeat) {
   const std::string id = std::string(scene) + "/" + level;
   if (!g_only.empty() && g_only != id && g_only != id + "/" + std::to_string(n)) return;
-  motion::BoundOptions o;
-  o.solver = solver;
+  motion::BoundOptions o = options_for(solver);
   o.solver_options.verbosity = g_verbosity;
-  o.tuned_ipopt = g_tuned;
   o.collisions = g_collisions;
   o.key_collisions = g_key_collisions;
   o.solve_infeasible_paths = true;  // the path rows measure path solves
   o.solver_options.backend = g_backend;
   o.steps_per_phase = steps;
-  if (solver == "ceres/auglag") o.solver_options.max_iterations = 5000;  // inner trust-region iterations
   std::vector<double> times;
   motion::BoundResult r;
   for (int i = 0; i < repeat; ++i) {
@@ -86,7 +100,77 @@ void row(const char* scene, const char* level, int steps, const std::string& sol
   const double ms = median(times) * 1e3;
   std::printf("%-11s %-8s %2d %5d %-13s %9.1f %6d %8.2f %6d %8d  %s%s\n", scene, level, n, steps, solver.c_str(), ms,
               r.solver.iterations, ms / std::max(1, r.solver.iterations), r.num_variables, r.jacobian_nonzeros,
-              r.feasible ? "feasible" : "INFEASIBLE", r.ipopt_fallback ? " (fallback)" : "");
+              r.feasible ? "feasible" : "INFEASIBLE",
+              r.deciding_attempt > 0 ? (" (attempt " + std::to_string(r.deciding_attempt + 1) + " decided)").c_str() : "");
+  std::fflush(stdout);
+}
+
+// min (x0 - 1)^2 + (x1 - 2)^2  s.t.  x0 + x1 <= 2: two variables, one active inequality. Solved
+// many times it shows a backend's fixed cost per solve (set-up, option handling, allocation).
+class TinyResiduals : public solvers::Evaluator {
+ public:
+  TinyResiduals() : Evaluator("tiny_residuals", solvers::RowType::kSumOfSquares, 2, {0, 1}) {}
+  std::vector<solvers::SparsityEntry> jacobian_sparsity() const override { return {{0, 0}, {1, 1}}; }
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = x[0] - 1.0;
+    rows[1] = x[1] - 2.0;
+    if (jac) jac[0] = jac[1] = 1.0;
+  }
+};
+class TinySum : public solvers::Evaluator {
+ public:
+  TinySum() : Evaluator("x0+x1<=2", solvers::RowType::kInequality, 1, {0, 1}) {}
+  void evaluate(const double* x, double* rows, double* jac) const override {
+    rows[0] = x[0] + x[1] - 2.0;
+    if (jac) jac[0] = jac[1] = 1.0;
+  }
+};
+
+// `count` solves of the tiny program in a row: mean and median milliseconds per solve.
+void fixed_cost_row(const std::string& solver, const std::string& label, const std::map<std::string, std::string>& backend,
+                    int count) {
+  solvers::Program p("tiny");
+  p.add_variables("x", 2, -10.0, 10.0);
+  p.emplace<TinyResiduals>();
+  p.emplace<TinySum>();
+  solvers::Options o;
+  o.tolerance = 1e-6;
+  o.feasibility_tolerance = 1e-3;
+  o.backend = backend;
+  auto s = solvers::make_solver(solver);
+  std::vector<double> times;
+  solvers::Result r;
+  core::Stopwatch total;
+  for (int i = 0; i < count; ++i) {
+    core::Stopwatch w;
+    r = s->solve(p, {0.0, 0.0}, o);
+    times.push_back(w.seconds());
+  }
+  const double all = total.seconds();
+  std::printf("%-34s %-34s %6d %9.3f %9.3f %6d  %s\n", "tiny (2 vars, 1 ineq)", label.c_str(), count,
+              all * 1e3 / count, median(times) * 1e3, r.iterations, solvers::to_string(r.status));
+  std::fflush(stdout);
+}
+
+// The pose bound as a search solves it: the parent's pose bound given (computed once), only the
+// newest key solved, `count` times; mean and median milliseconds (set-up included).
+void pose_row(const char* scene, const std::string& solver, const motion::Scene& s, int n, int count,
+              const std::string& label = "") {
+  motion::BoundOptions o = options_for(solver);
+  o.collisions = g_collisions;
+  o.solver_options.backend = g_backend;
+  const motion::BoundResult parent = n > 1 ? motion::solve_pose_bound(builder(s), n - 1, o) : motion::BoundResult{};
+  std::vector<double> times;
+  motion::BoundResult r;
+  core::Stopwatch total;
+  for (int i = 0; i < count; ++i) {
+    r = motion::solve_pose_bound(builder(s), n, o, n > 1 ? &parent : nullptr);
+    times.push_back(r.seconds);
+  }
+  const double all = total.seconds();
+  std::printf("%-34s %-34s %6d %9.3f %9.3f %6d  %s\n", (std::string(scene) + " pose bound, " + std::to_string(n) + " actions").c_str(),
+              (label.empty() ? solver : solver + " " + label).c_str(), count, all * 1e3 / count, median(times) * 1e3,
+              r.solver.iterations, r.feasible ? "feasible" : "INFEASIBLE");
   std::fflush(stdout);
 }
 
@@ -97,8 +181,10 @@ int main(int argc, char** argv) {
   int max_dense_path = 300;
   std::vector<int> steps = {5, 10, 20};
   std::vector<std::string> solvers = {"ipopt", "nlopt/slsqp", "ceres/auglag"};
-  int growth = 1, tuned = 1, show = 0, collisions = 1, key_collisions = 0;
+  int growth = 1, tuned = 1, show = 0, collisions = 1, key_collisions = 0, pose_repeat = 200, tables = 1;
   std::vector<std::string> backend;
+  std::string config;
+  std::vector<std::string> variants = {"ipopt:reuse_application=no"};
   CLI::App app{"path-optimization benchmark: bound levels and paths per backend, growth with the phases"};
   app.add_option("--repeat", repeat, "runs per row (the median is printed)")->check(CLI::PositiveNumber);
   app.add_option("--steps", steps, "steps per phase of the path rows")->delimiter(',')->check(CLI::Range(1, 100));
@@ -113,12 +199,26 @@ int main(int argc, char** argv) {
   app.add_option("--collisions", collisions, "0: no collision rows (to isolate their cost)")->check(CLI::Range(0, 1));
   app.add_option("--key-collisions", key_collisions, "1: collision rows at the sequence bound's keys")
       ->check(CLI::Range(0, 1));
-  app.add_option("--tuned", tuned, "0: Ipopt defaults at the path level")->check(CLI::Range(0, 1));
+  app.add_option("--config", config, "bound options file (motion/configs/bounds.yaml format)")->check(CLI::ExistingFile);
+  app.add_option("--tuned", tuned, "0: one attempt per level with the backend's defaults")->check(CLI::Range(0, 1));
   app.add_option("--show-violations", show, "1: print each row's summary and largest violations")->check(CLI::Range(0, 1));
   app.add_option("--verbosity", g_verbosity, "solver verbosity")->check(CLI::Range(0, 12));
+  app.add_option("--pose-repeat", pose_repeat, "solves per row of the fixed-cost and pose-bound speed table (0: no table)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--variant", variants, "extra rows ID:key=value in the speed table (default ipopt:reuse_application=no)")
+      ->delimiter(',');
+  app.add_option("--tables", tables, "0: only the fixed-cost and pose-bound speed table")->check(CLI::Range(0, 1));
   app.add_option("--backend", backend, "backend options key=value")->delimiter(',');
   CLI11_PARSE(app, argc, argv);
   g_tuned = tuned != 0;
+  if (!config.empty()) {
+    try {
+      g_base = motion::load_bound_options(config);
+    } catch (const core::InputError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 2;
+    }
+  }
   g_collisions = collisions != 0;
   g_key_collisions = key_collisions != 0;
   g_show = show != 0;
@@ -134,6 +234,49 @@ int main(int argc, char** argv) {
   const motion::Scene pick = motion::load_scene(root + "/motion/scenes/pick_place.yaml");
   const motion::Scene hand = motion::load_scene(root + "/motion/scenes/handover.yaml");
   const motion::Scene infeasible = motion::load_scene(root + "/motion/scenes/infeasible.yaml");
+  if (pose_repeat > 0) {
+    struct PoseVariant {
+      std::string id;
+      std::map<std::string, std::string> backend;
+      std::string label;
+    };
+    std::vector<PoseVariant> pose_variants;
+    const std::map<std::string, std::string> saved_backend = g_backend;
+    // Fixed cost per solve and the pose bound as a search solves it, per backend.
+    std::printf("%-34s %-34s %6s %9s %9s %6s\n", "problem", "solver", "solves", "ms(mean)", "ms(med)", "iters");
+    for (const std::string& solver : solvers) {
+      if (!solvers::solver_available(solver)) continue;
+      fixed_cost_row(solver, solver, g_backend, pose_repeat);
+    }
+    // Variants ID:key=value side by side (default: Ipopt registering its options per solve, as
+    // before the shared registry).
+    for (const std::string& v : variants) {
+      const auto colon = v.find(':'), eq = v.find('=');
+      if (colon == std::string::npos || eq == std::string::npos || eq < colon) {
+        std::fprintf(stderr, "--variant: expected ID:key=value, got '%s'\n", v.c_str());
+        return 2;
+      }
+      const std::string id = v.substr(0, colon);
+      if (!solvers::solver_available(id)) continue;
+      std::map<std::string, std::string> b = g_backend;
+      b[v.substr(colon + 1, eq - colon - 1)] = v.substr(eq + 1);
+      fixed_cost_row(id, id + " " + v.substr(colon + 1), b, pose_repeat);
+      pose_variants.push_back({id, b, v.substr(colon + 1)});
+    }
+    for (const std::string& solver : solvers) {
+      if (!solvers::solver_available(solver)) continue;
+      pose_row("pick_place", solver, pick, 2, pose_repeat);
+      pose_row("handover", solver, hand, 4, pose_repeat);
+    }
+    for (const auto& pv : pose_variants) {
+      g_backend = pv.backend;
+      pose_row("pick_place", pv.id, pick, 2, pose_repeat, pv.label);
+      pose_row("handover", pv.id, hand, 4, pose_repeat, pv.label);
+    }
+    g_backend = saved_backend;
+    std::printf("\n");
+  }
+  if (tables == 0) return 0;
   std::printf("%-11s %-8s %2s %5s %-13s %9s %6s %8s %6s %8s\n", "scene", "level", "n", "steps", "solver", "ms(med)",
               "iters", "ms/iter", "vars", "nnz");
   for (const std::string& solver : solvers) {

@@ -104,5 +104,53 @@ TEST(MotionCli, MalformedSceneNamesFileAndKey) {
   EXPECT_NE(r.err.find("skill"), std::string::npos) << r.err;
 }
 
+// --config FILE: bound options and solver attempts per level from a file (on top of the built-in
+// defaults). The first pose attempt is made to fail, the second decides; both are reported.
+TEST(MotionCli, ConfigFileSetsTheSolverAttemptsPerLevel) {
+  const std::string dir = scratch_dir();
+  {
+    std::ofstream out(dir + "/bounds.yaml");
+    out << "levels:\n  pose:\n    - {solver: ipopt, max_iterations: 1}\n    - nlopt/slsqp\n";
+  }
+  const DvrRun r = run_dvr("motion solve " + scene("pick_place") + " --level pose --config " + quoted(dir + "/bounds.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("pose bound (2 actions): feasible"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[nlopt/slsqp: success"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1. ipopt: iteration_limit, 1 iterations"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2. nlopt/slsqp: success, feasible"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(decided)"), std::string::npos) << r.out;
+  // The levels the file does not name keep the built-in defaults (Ipopt).
+  const DvrRun seq = run_dvr("motion solve " + scene("pick_place") + " --level sequence --config " + quoted(dir + "/bounds.yaml"));
+  ASSERT_EQ(seq.exit_code, 0) << seq.out << seq.err;
+  EXPECT_NE(seq.out.find("[ipopt: success"), std::string::npos) << seq.out;
+}
+
+// --solver ID: every level with that backend's attempts from the (built-in) config.
+TEST(MotionCli, SolverFlagPicksOneBackendForEveryLevel) {
+  const DvrRun r = run_dvr("motion solve " + scene("pick_place") + " --level pose --solver nlopt/slsqp");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("[nlopt/slsqp: success"), std::string::npos) << r.out;
+  expect_one_line_error(run_dvr("motion solve " + scene("pick_place") + " --solver snopt"), "--solver");
+}
+
+TEST(MotionCli, BadConfigFileIsAOneLineErrorNamingFileLineAndKey) {
+  const std::string dir = scratch_dir();
+  {
+    std::ofstream out(dir + "/bounds.yaml");
+    out << "steps_per_phase: 10\nlevels:\n  pose: [ipopt, fast_solver]\n";
+  }
+  const DvrRun r = run_dvr("motion solve " + scene("pick_place") + " --config " + quoted(dir + "/bounds.yaml"));
+  expect_one_line_error(r, "bounds.yaml:3");
+  EXPECT_NE(r.err.find("levels.pose[1]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown solver backend 'fast_solver'"), std::string::npos) << r.err;
+  {
+    std::ofstream out(dir + "/steps.yaml");
+    out << "steps_per_phase: -2\n";
+  }
+  const DvrRun steps = run_dvr("motion solve " + scene("pick_place") + " --config " + quoted(dir + "/steps.yaml"));
+  expect_one_line_error(steps, "steps.yaml:1");
+  EXPECT_NE(steps.err.find("steps_per_phase"), std::string::npos) << steps.err;
+}
+
 }  // namespace
 }  // namespace dvr::testing

@@ -2,6 +2,7 @@ dvr_test(motion_test
   SOURCES
     path_problem_test.cc
     bounds_test.cc
+    bound_options_test.cc
     features_test.cc
     trajectory_test.cc
   DEPS dvr_motion nlohmann_json::nlohmann_json)

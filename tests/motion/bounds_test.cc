@@ -14,9 +14,10 @@ namespace {
 
 Scene scene(const std::string& name) { return load_scene(dvr::testing::source_dir() + "/motion/scenes/" + name + ".yaml"); }
 
+// The shipped defaults (motion/configs/bounds.yaml) with every level solved by `solver`.
 BoundOptions options(const std::string& solver = "ipopt") {
   BoundOptions o;
-  o.solver = solver;
+  o.use_backend(solver);
   o.steps_per_phase = 5;
   o.solver_options.max_iterations = 500;
   return o;
@@ -61,8 +62,8 @@ TEST(BoundsTest, BoxOutOfReachIsInfeasibleAtEveryLevel) {
 }
 
 // Solved anyway, the path itself is infeasible. An infeasible path verdict of Ipopt always
-// comes from its default options: the tuned attempt fails and the fallback confirms
-// (BoundOptions::tuned_ipopt).
+// comes from its default options: the tuned attempt (the default file's first path attempt)
+// fails and the fallback, Ipopt's defaults, confirms.
 TEST(BoundsTest, OutOfReachPathSolvedAnywayIsInfeasible) {
   REQUIRE_SOLVER("ipopt");
   const Scene s = scene("infeasible");
@@ -71,7 +72,13 @@ TEST(BoundsTest, OutOfReachPathSolvedAnywayIsInfeasible) {
   const BoundResult r = solve_path(s.builder(), 2, o);
   EXPECT_FALSE(r.feasible) << r.summary();
   EXPECT_FALSE(r.from_sequence_bound);
-  EXPECT_TRUE(r.ipopt_tuned == false && r.ipopt_fallback) << r.summary();
+  ASSERT_EQ(r.attempts.size(), 2u) << r.summary();
+  EXPECT_EQ(r.deciding_attempt, 1);
+  for (const auto& a : r.attempts) {
+    EXPECT_EQ(a.solver, "ipopt");
+    EXPECT_FALSE(a.feasible);
+  }
+  EXPECT_EQ(r.solver.iterations, r.attempts[0].iterations + r.attempts[1].iterations);
   ASSERT_FALSE(r.violations.empty());
   EXPECT_NE(r.violations.front().label.find("@"), std::string::npos);
 }
@@ -249,7 +256,7 @@ TEST(BoundsTest, BackendsAgreeOnFeasibility) {
       continue;
     }
     BoundOptions o = options(id);
-    o.solver_options.max_iterations = id == "ceres/auglag" ? 5000 : 1000;
+    o.solver_options.max_iterations = 0;  // each backend's own limit
     for (const std::string name : {"pick_place", "handover", "infeasible"}) {
       const Scene s = scene(name);
       const int n = static_cast<int>(s.actions.size());

@@ -34,3 +34,8 @@ dvr_test(dvr_solvers_ceres_tests
 dvr_test(dvr_solvers_backend_policy_tests
   SOURCES backend_policy_test.cc
   DEPS dvr_solvers)
+
+# Solver attempts as data (solvers/attempts.h) and each backend's own defaults.
+dvr_test(dvr_solvers_attempts_tests
+  SOURCES attempts_test.cc
+  DEPS dvr_solvers)
