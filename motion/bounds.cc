@@ -5,7 +5,6 @@
 
 #include "core/error.h"
 #include "core/stopwatch.h"
-#include "solvers/assembly.h"
 
 namespace dvr::motion {
 
@@ -170,10 +169,7 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
   out.level = level;
   out.num_actions = num_actions;
   out.num_variables = problem->program().num_variables();
-  {
-    solvers::ProgramAssembly a(problem->program());
-    out.jacobian_nonzeros = static_cast<int>(a.constraint_jacobian_rows().size() + a.residual_jacobian_rows().size());
-  }
+  out.jacobian_nonzeros = problem->program().jacobian_nonzeros();
   auto solver = solvers::make_solver(solver_id);
   out.solver = solver->solve(problem->program(), x0, so);
   out.feasible = out.solver.status == solvers::Status::kSuccess && out.solver.max_violation <= feasibility_tolerance;

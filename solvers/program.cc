@@ -80,4 +80,12 @@ bool Program::has_bounds() const {
   return false;
 }
 
+int Program::jacobian_nonzeros() const {
+  std::size_t n = 0;
+  for (const auto& e : evaluators_) {
+    if (e->row_type() != RowType::kCost) n += e->jacobian_sparsity().size();
+  }
+  return static_cast<int>(n);
+}
+
 }  // namespace dvr::solvers

@@ -98,6 +98,9 @@ class Program {
   int num_rows(RowType type) const;
   bool has_rows(RowType type) const { return num_rows(type) > 0; }
   bool has_bounds() const;  // any finite variable bound
+  // Structural Jacobian non-zeros of the constraint and sum-of-squares rows (the entries a
+  // ProgramAssembly stacks), without building an assembly.
+  int jacobian_nonzeros() const;
 
  private:
   std::string name_;

@@ -12,6 +12,7 @@
 //   --key-collisions 1.
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,6 +31,12 @@ namespace {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
+}
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 std::map<std::string, std::string> g_backend;  // --backend k=v,...: backend options for experiments
@@ -55,6 +62,7 @@ motion::BoundOptions options_for(const std::string& solver) {
   return o;
 }
 bool g_collisions = true;                      // --collisions 0: no collision rows at any level
+bool g_pose_detail = false;                    // --pose-detail 1: a row per pose bound of the shipped scenes
 bool g_key_collisions = false;                 // --key-collisions 1: BoundOptions::key_collisions
 
 motion::SpecBuilder builder(const motion::Scene& s) {
@@ -126,7 +134,8 @@ class TinySum : public solvers::Evaluator {
   }
 };
 
-// `count` solves of the tiny program in a row: mean and median milliseconds per solve.
+// `count` solves of the tiny program in a row: median wall and median process CPU milliseconds
+// per solve (CPU time is robust on a shared machine).
 void fixed_cost_row(const std::string& solver, const std::string& label, const std::map<std::string, std::string>& backend,
                     int count) {
   solvers::Program p("tiny");
@@ -140,37 +149,75 @@ void fixed_cost_row(const std::string& solver, const std::string& label, const s
   auto s = solvers::make_solver(solver);
   std::vector<double> times;
   solvers::Result r;
-  core::Stopwatch total;
+  std::vector<double> cpu;
   for (int i = 0; i < count; ++i) {
+    const double c0 = process_cpu_seconds();
     core::Stopwatch w;
     r = s->solve(p, {0.0, 0.0}, o);
     times.push_back(w.seconds());
+    cpu.push_back(process_cpu_seconds() - c0);
   }
-  const double all = total.seconds();
   std::printf("%-34s %-34s %6d %9.3f %9.3f %6d  %s\n", "tiny (2 vars, 1 ineq)", label.c_str(), count,
-              all * 1e3 / count, median(times) * 1e3, r.iterations, solvers::to_string(r.status));
+              median(times) * 1e3, median(cpu) * 1e3, r.iterations, solvers::to_string(r.status));
   std::fflush(stdout);
 }
 
 // The pose bound as a search solves it: the parent's pose bound given (computed once), only the
-// newest key solved, `count` times; mean and median milliseconds (set-up included).
-void pose_row(const char* scene, const std::string& solver, const motion::Scene& s, int n, int count,
-              const std::string& label = "") {
+// newest key solved, `count` times. Returns the times; prints median wall and CPU milliseconds
+// (set-up included) unless `print` is false.
+struct PoseTimes {
+  std::vector<double> wall, cpu;  // per solve, seconds
+  int feasible = 0, bounds = 0;
+};
+
+
+PoseTimes pose_row(const char* scene, const std::string& solver, const motion::Scene& s, int n, int count,
+                   const std::string& label = "", bool print = true) {
   motion::BoundOptions o = options_for(solver);
   o.collisions = g_collisions;
   o.solver_options.backend = g_backend;
   const motion::BoundResult parent = n > 1 ? motion::solve_pose_bound(builder(s), n - 1, o) : motion::BoundResult{};
-  std::vector<double> times;
+  PoseTimes t;
   motion::BoundResult r;
-  core::Stopwatch total;
   for (int i = 0; i < count; ++i) {
+    const double c0 = process_cpu_seconds();
     r = motion::solve_pose_bound(builder(s), n, o, n > 1 ? &parent : nullptr);
-    times.push_back(r.seconds);
+    t.cpu.push_back(process_cpu_seconds() - c0);
+    t.wall.push_back(r.seconds);
   }
-  const double all = total.seconds();
-  std::printf("%-34s %-34s %6d %9.3f %9.3f %6d  %s\n", (std::string(scene) + " pose bound, " + std::to_string(n) + " actions").c_str(),
-              (label.empty() ? solver : solver + " " + label).c_str(), count, all * 1e3 / count, median(times) * 1e3,
-              r.solver.iterations, r.feasible ? "feasible" : "INFEASIBLE");
+  t.bounds = 1;
+  t.feasible = r.feasible ? 1 : 0;
+  if (print) {
+    std::printf("%-34s %-34s %6d %9.3f %9.3f %6d  %s\n",
+                (std::string(scene) + " pose bound, " + std::to_string(n) + " actions").c_str(),
+                (label.empty() ? solver : solver + " " + label).c_str(), count, median(t.wall) * 1e3,
+                median(t.cpu) * 1e3, r.solver.iterations, r.feasible ? "feasible" : "INFEASIBLE");
+    std::fflush(stdout);
+  }
+  return t;
+}
+
+// Every prefix of every given scene, `count` solves each: median, 90th percentile and mean CPU
+// time over all those pose bounds, and how many were feasible.
+void all_pose_bounds(const std::vector<motion::Scene>& scenes, const std::string& solver, int count,
+                     const std::string& label = "") {
+  PoseTimes all;
+  for (const motion::Scene& s : scenes) {
+    for (int n = 1; n <= static_cast<int>(s.actions.size()); ++n) {
+      const PoseTimes t = pose_row(s.name.c_str(), solver, s, n, count, label, g_pose_detail);
+      all.wall.insert(all.wall.end(), t.wall.begin(), t.wall.end());
+      all.cpu.insert(all.cpu.end(), t.cpu.begin(), t.cpu.end());
+      all.feasible += t.feasible;
+      all.bounds += t.bounds;
+    }
+  }
+  std::vector<double> sorted = all.wall;
+  std::sort(sorted.begin(), sorted.end());
+  const double p90 = sorted[sorted.size() * 9 / 10];
+  std::printf("%-34s %-34s %6d %9.3f %9.3f %6s  %d of %d feasible, 90th percentile %.3f ms\n",
+              ("all " + std::to_string(all.bounds) + " pose bounds").c_str(),
+              (label.empty() ? solver : solver + " " + label).c_str(), static_cast<int>(all.wall.size()),
+              median(all.wall) * 1e3, median(all.cpu) * 1e3, "", all.feasible, all.bounds, p90 * 1e3);
   std::fflush(stdout);
 }
 
@@ -205,8 +252,9 @@ int main(int argc, char** argv) {
   app.add_option("--verbosity", g_verbosity, "solver verbosity")->check(CLI::Range(0, 12));
   app.add_option("--pose-repeat", pose_repeat, "solves per row of the fixed-cost and pose-bound speed table (0: no table)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--variant", variants, "extra rows ID:key=value in the speed table (default ipopt:reuse_application=no)")
+  app.add_option("--variant", variants, "extra rows ID:key=value in the speed table for backends in --solvers (default ipopt:reuse_application=no)")
       ->delimiter(',');
+  app.add_option("--pose-detail", g_pose_detail, "1: one row per pose bound of the shipped scenes' prefixes");
   app.add_option("--tables", tables, "0: only the fixed-cost and pose-bound speed table")->check(CLI::Range(0, 1));
   app.add_option("--backend", backend, "backend options key=value")->delimiter(',');
   CLI11_PARSE(app, argc, argv);
@@ -243,7 +291,7 @@ int main(int argc, char** argv) {
     std::vector<PoseVariant> pose_variants;
     const std::map<std::string, std::string> saved_backend = g_backend;
     // Fixed cost per solve and the pose bound as a search solves it, per backend.
-    std::printf("%-34s %-34s %6s %9s %9s %6s\n", "problem", "solver", "solves", "ms(mean)", "ms(med)", "iters");
+    std::printf("%-34s %-34s %6s %9s %9s %6s\n", "problem", "solver", "solves", "ms(med)", "cpu(med)", "iters");
     for (const std::string& solver : solvers) {
       if (!solvers::solver_available(solver)) continue;
       fixed_cost_row(solver, solver, g_backend, pose_repeat);
@@ -257,21 +305,28 @@ int main(int argc, char** argv) {
         return 2;
       }
       const std::string id = v.substr(0, colon);
-      if (!solvers::solver_available(id)) continue;
+      if (!solvers::solver_available(id) || std::find(solvers.begin(), solvers.end(), id) == solvers.end()) continue;
       std::map<std::string, std::string> b = g_backend;
       b[v.substr(colon + 1, eq - colon - 1)] = v.substr(eq + 1);
       fixed_cost_row(id, id + " " + v.substr(colon + 1), b, pose_repeat);
       pose_variants.push_back({id, b, v.substr(colon + 1)});
     }
+    std::vector<motion::Scene> shipped;
+    for (const char* name : {"pick_place", "handover", "infeasible", "cylinder", "obstacle", "shelf"}) {
+      shipped.push_back(motion::load_scene(root + "/motion/scenes/" + name + ".yaml"));
+    }
+    const int per_bound = std::max(1, pose_repeat / 4);
     for (const std::string& solver : solvers) {
       if (!solvers::solver_available(solver)) continue;
       pose_row("pick_place", solver, pick, 2, pose_repeat);
       pose_row("handover", solver, hand, 4, pose_repeat);
+      all_pose_bounds(shipped, solver, per_bound);
     }
     for (const auto& pv : pose_variants) {
       g_backend = pv.backend;
       pose_row("pick_place", pv.id, pick, 2, pose_repeat, pv.label);
       pose_row("handover", pv.id, hand, 4, pose_repeat, pv.label);
+      all_pose_bounds(shipped, pv.id, per_bound, pv.label);
     }
     g_backend = saved_backend;
     std::printf("\n");

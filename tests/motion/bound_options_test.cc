@@ -272,9 +272,12 @@ TEST(BoundOptionsTest, SlsqpPoseBoundVerdictsMatchIpoptOnTheShippedScenes) {
   left_places.actions = {hand.actions[0], hand.actions[2]};
   cases.push_back({"handover/left places", left_places, {true, false}});
 
-  BoundOptions ipopt, slsqp;
+  // The shipped planner-style file: pose bounds with nlopt/slsqp, everything else the defaults.
+  const BoundOptions slsqp = load_bound_options(dvr::testing::source_dir() + "/motion/configs/slsqp_pose.yaml");
+  expect_single(slsqp.levels.pose, "nlopt/slsqp");
+  EXPECT_EQ(slsqp.levels.path.describe(), default_bound_options().levels.path.describe());
+  BoundOptions ipopt;
   ipopt.use_backend("ipopt");
-  slsqp.use_backend("nlopt/slsqp");
   int compared = 0;
   for (const Case& c : cases) {
     BoundResult parent_i, parent_s;

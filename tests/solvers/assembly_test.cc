@@ -78,6 +78,16 @@ TEST(ProgramAssembly, StacksRowsEqualitiesFirst) {
   EXPECT_DOUBLE_EQ(grad[2], 3.0);
 }
 
+// Three ProductRows blocks of 3 entries each that are not cost rows; the cost row's entry is a
+// gradient, not a Jacobian entry.
+TEST(ProgramAssembly, ProgramCountsTheJacobianEntriesTheAssemblyStacks) {
+  Program p = make_program();
+  ProgramAssembly a(p);
+  EXPECT_EQ(p.jacobian_nonzeros(), 9);
+  EXPECT_EQ(p.jacobian_nonzeros(),
+            static_cast<int>(a.constraint_jacobian_rows().size() + a.residual_jacobian_rows().size()));
+}
+
 TEST(ProgramAssembly, ConstraintJacobianTripletsMatchHandValues) {
   Program p = make_program();
   ProgramAssembly a(p);
