@@ -16,10 +16,11 @@
 // (dmumps_compute_memory_save: about a third of a tiny solve); neither is configurable. What is
 // cheap here is not registering Ipopt's options again per solve (see make_application).
 //
-// Options: tolerance -> tol, max_iterations -> max_iter (<= 0: 1000), time_limit_seconds -> max_cpu_time (plus
-// the wall-clock check), verbosity -> print_level (0: no console output at all). Backend options
-// are the typed whitelist in known_options() below; an unknown key, a malformed value or a value
-// Ipopt rejects is a core::InputError. Status mapping: see the switch at the end of solve().
+// Options: tolerance -> tol, max_iterations -> max_iter (<= 0: 1000), time_limit_seconds ->
+// max_cpu_time (plus the wall-clock check), verbosity -> print_level (0: no console output at
+// all). Backend options are the typed whitelist in known_options() below; an unknown key, a
+// malformed value or a value Ipopt rejects is a core::InputError (also from validate_options(),
+// which checks values against Ipopt's option registry without solving). Status mapping: see the switch at the end of solve().
 // Evaluator exceptions are captured and handled after Ipopt returns (apply_evaluator_exception:
 // InternalError propagates, others give kSolverError); Ipopt's own failures never throw.
 #include <algorithm>
@@ -354,8 +355,9 @@ std::mutex& ipopt_mutex() {
 // registry is read-only after registration, so it is built once and every solve gets a fresh
 // application (fresh options list and algorithm objects, nothing carried over from the previous
 // solve) on top of it. Two journalists: one without any journal (verbosity 0: nothing printed, not
-// even the banner) and one with the console journal. Used under ipopt_mutex() only (journal print
-// levels are set per solve by Initialize), except registered_options(), which is immutable.
+// even the banner) and one with the console journal; Initialize() sets the console journal's
+// print level per solve and adds no journal (output_file is not among the options passed
+// through). Used under ipopt_mutex() only: Ipopt's SmartPtr reference counts are not atomic.
 struct SharedIpopt {
   Ipopt::SmartPtr<Ipopt::RegisteredOptions> registered;
   Ipopt::SmartPtr<Ipopt::Journalist> quiet, console;
@@ -441,6 +443,7 @@ class IpoptSolver : public Solver {
   BackendDefaults defaults() const override { return {1000, "Ipopt iterations"}; }
 
   void validate_options(const std::map<std::string, std::string>& backend) const override {
+    std::lock_guard<std::mutex> lock(ipopt_mutex());  // the shared registry (see SharedIpopt)
     for (const auto& [key, value] : backend) {
       try {
         const ParsedOption parsed = parse_option(key, value);

@@ -1,6 +1,9 @@
-// Path-optimization benchmark: solve time (median of --repeat runs), iterations, variables and
-// Jacobian non-zeros of the pick-place (2 actions) and handover (4 actions) scenes at several
-// steps per phase, per backend side by side; pose and sequence bound times; growth with the
+// Path-optimization benchmark. First a speed table of small solves: the fixed cost of one solve
+// of a 2-variable program and the pose bound as a search calls it (parent given), per backend,
+// for pick-place, handover and every prefix of the shipped scenes (--pose-repeat N, 0: none;
+// --pose-detail 1; --variant ID:key=value rows; --tables 0: only this table). Then: solve time
+// (median of --repeat runs), iterations, variables and Jacobian non-zeros of the pick-place (2
+// actions) and handover (4 actions) scenes at several steps per phase, per backend side by side; pose and sequence bound times; growth with the
 // number of phases (the handover's first 1..4 actions and a chain of 2..8 pick-place actions at
 // 10 steps per phase). `motion_bench --help` lists the options, e.g.
 //   motion_bench [--repeat N] [--steps 5,10,20] [--solvers ipopt,nlopt/slsqp,ceres/auglag]
