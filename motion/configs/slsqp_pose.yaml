@@ -1,5 +1,5 @@
-# Bound options for a search: pose bounds with nlopt/slsqp (solved for every expanded node: about
-# 0.3-1 ms each instead of 6-15 ms with Ipopt, docs/benchmarks.md), sequence and path bounds as in
+# Bound options for a search: pose bounds with nlopt/slsqp (solved for every expanded node: a
+# median of 0.6-1.2 ms instead of 8-15 ms with Ipopt, docs/benchmarks.md), sequence and path bounds as in
 # the defaults (motion/configs/bounds.yaml, which this file is read on top of). SLSQP reaches
 # Ipopt's verdict on every pose bound of the shipped scenes' prefixes (tests/motion/
 # bound_options_test.cc); its keys can be another local optimum. No Ipopt fallback: it would
