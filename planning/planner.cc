@@ -7,40 +7,12 @@
 
 namespace dvr::planning {
 
-namespace {
-
-// The `bounds:` section (motion::BoundOptions).
-motion::BoundOptions parse_bounds(const core::ConfigNode& b) {
-  b.require_only_keys({"solver", "max_iterations", "steps_per_phase", "phase_duration", "feasibility_tolerance",
-                       "collisions", "key_collisions", "solve_infeasible_paths", "tuned_ipopt"});
-  motion::BoundOptions o;
-  o.solver = b.get<std::string>("solver", o.solver);
-  o.solver_options.max_iterations = b.get<int>("max_iterations", o.solver_options.max_iterations);
-  o.steps_per_phase = b.get<int>("steps_per_phase", o.steps_per_phase);
-  o.phase_duration = b.get<double>("phase_duration", o.phase_duration);
-  o.feasibility_tolerance = b.get<double>("feasibility_tolerance", o.feasibility_tolerance);
-  o.collisions = b.get<bool>("collisions", o.collisions);
-  o.key_collisions = b.get<bool>("key_collisions", o.key_collisions);
-  o.solve_infeasible_paths = b.get<bool>("solve_infeasible_paths", o.solve_infeasible_paths);
-  o.tuned_ipopt = b.get<bool>("tuned_ipopt", o.tuned_ipopt);
-  if (o.steps_per_phase < 1 || o.steps_per_phase > 100) b["steps_per_phase"].fail(core::expected_got("an integer in 1..100", std::to_string(o.steps_per_phase)));
-  if (!(o.phase_duration > 0)) b["phase_duration"].fail("expected a positive duration in seconds");
-  if (!(o.feasibility_tolerance > 0)) b["feasibility_tolerance"].fail("expected a positive tolerance");
-  if (o.solver_options.max_iterations < 1) b["max_iterations"].fail("expected a positive integer");
-  if (!solvers::solver_registry().contains(o.solver)) {
-    b["solver"].fail("unknown solver backend '" + o.solver + "' (known: " + solvers::solver_registry().joined_names() + ")");
-  }
-  return o;
-}
-
-}  // namespace
-
 PlannerConfig parse_planner_config(const core::ConfigNode& root) {
   root.require_only_keys({"search", "bounds"});
   PlannerConfig c;
   c.source = root.file();
   c.search = logic::parse_search_options(root["search"]);
-  if (auto b = root.find("bounds")) c.bounds = parse_bounds(*b);
+  if (auto b = root.find("bounds")) c.bounds = motion::parse_bound_options(*b);
   // The strategy must exist (checked here so that the error points at the file).
   const core::ConfigNode search = root["search"];
   if (auto s = search.find("strategy")) {

@@ -19,7 +19,8 @@ namespace dvr::planning {
 
 // A planner configuration file (domains/<name>/planner.yaml):
 //   search: {strategy: multibound, max_length: 6, time_budget: 600, ...}   (logic/search.h)
-//   bounds: {steps_per_phase: 10, ...}                                     (see planner.cc)
+//   bounds: {steps_per_phase: 10, levels: {pose: [nlopt/slsqp]}, ...}      (motion::parse_bound_options,
+//                                                                           on top of motion/configs/bounds.yaml)
 struct PlannerConfig {
   std::string source;
   logic::SearchOptions search;

@@ -128,7 +128,7 @@ TEST(PlannerConfig, BadFilesNameTheKey) {
   e = error("search: {strategy: bfs, max_length: 4}\nbounds: {steps_per_phase: 0}\n");
   EXPECT_NE(e.find("planner.yaml:2"), std::string::npos) << e;
   EXPECT_NE(e.find("steps_per_phase"), std::string::npos) << e;
-  e = error("search: {strategy: bfs, max_length: 4}\nbounds: {solver: magic}\n");
+  e = error("search: {strategy: bfs, max_length: 4}\nbounds: {levels: {pose: [magic]}}\n");
   EXPECT_NE(e.find("magic"), std::string::npos) << e;
   e = error("search: {strategy: bfs, max_length: 4}\nplanner: 1\n");
   EXPECT_NE(e.find("planner"), std::string::npos) << e;
