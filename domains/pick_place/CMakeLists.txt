@@ -5,6 +5,7 @@ dvr_embed_files(${CMAKE_CURRENT_BINARY_DIR}/pick_place_files.cc NAMESPACE dvr::d
 target_sources(dvr_domains PRIVATE
   ${CMAKE_CURRENT_BINARY_DIR}/pick_place_files.cc
   problem.cc
+  sampler.cc
   skills.cc
   motion_scene.cc
   domain.cc)
