@@ -578,4 +578,37 @@ FeaturePtr select_rows(FeaturePtr base, std::vector<int> rows) {
   return std::make_shared<SelectFeature>(std::move(base), std::move(rows));
 }
 
+namespace {
+
+// Element-wise squares of a feature's rows: y_i^2, Jacobian 2 y_i J_i.
+class SquaredFeature final : public Feature {
+ public:
+  explicit SquaredFeature(FeaturePtr base) : base_(std::move(base)) { y_.resize(base_->dim()); }
+  std::string name() const override { return base_->name(); }
+  int dim() const override { return base_->dim(); }
+  int num_states() const override { return base_->num_states(); }
+  std::string row_name(int row) const override { return base_->row_name(row); }
+  void dependencies(const SliceState& state, int s, int row, std::vector<int>& coords) const override {
+    base_->dependencies(state, s, row, coords);
+  }
+  void reserve(int n) override { base_->reserve(n); }
+  void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    base_->evaluate(states, y_.data(), J);
+    for (int r = 0; r < dim(); ++r) {
+      y[r] = y_[r] * y_[r];
+      if (J) {
+        for (int i = 0; i < base_->num_states(); ++i) J[i]->row(r) *= 2.0 * y_[r];
+      }
+    }
+  }
+
+ private:
+  FeaturePtr base_;
+  Eigen::VectorXd y_;
+};
+
+}  // namespace
+
+FeaturePtr squared(FeaturePtr base) { return std::make_shared<SquaredFeature>(std::move(base)); }
+
 }  // namespace dvr::motion

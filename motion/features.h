@@ -60,6 +60,9 @@ FeaturePtr negative_distance(std::string name, int frame_a, geometry::DistanceSh
 FeaturePtr constant(std::string name, double value);
 // Rows `rows` (indices into base's rows) of a feature, e.g. the z row of a 3-vector.
 FeaturePtr select_rows(FeaturePtr base, std::vector<int> rows);
+// Element-wise squares of base's rows (e.g. a separation |d| >= s as the smooth inequality
+// s^2 - d^2 <= 0, whichever side d takes).
+FeaturePtr squared(FeaturePtr base);
 // k-order backward difference of `base` over states t-k .. t, divided by tau^k (k = 1: velocity,
 // k = 2: acceleration). num_states() = base->num_states() + k; base must read one state.
 FeaturePtr difference(FeaturePtr base, int order, double tau);

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "core/log.h"
 #include "core/stopwatch.h"
 
 namespace dvr::planning {
@@ -35,8 +36,16 @@ motion::SpecBuilder SceneEvaluator::builder(const std::vector<logic::ActionId>& 
 
 SceneEvaluator::Entry& SceneEvaluator::entry(const std::vector<logic::ActionId>& sequence) { return cache_[sequence]; }
 
-void SceneEvaluator::count(BoundLevel level, const motion::BoundResult& r) {
+void SceneEvaluator::count(BoundLevel level, const std::vector<logic::ActionId>& sequence,
+                           const motion::BoundResult& r) {
   const auto l = static_cast<std::size_t>(level);
+  if (core::logger().should_log(spdlog::level::debug)) {
+    std::string name;
+    for (logic::ActionId a : sequence) name += (name.empty() ? "" : " ") + task_.action_name(a);
+    core::logger().debug("{} {}: {}, {} iterations, {:.3f} s{}", core::bound_level_name(level), name,
+                         r.feasible ? "feasible" : "infeasible", r.solver.iterations, r.seconds,
+                         r.feasible ? "" : " (" + infeasibility_reason(r) + ")");
+  }
   ++counters_.solves[l];
   if (!r.feasible) ++counters_.infeasible[l];
   counters_.seconds[l] += r.seconds;
@@ -78,7 +87,7 @@ const motion::BoundResult& SceneEvaluator::key_bound(const std::vector<logic::Ac
   } else {
     r = motion::solve_sequence_bound(builder(sequence), n, options_);
   }
-  if (solved) count(level, r);
+  if (solved) count(level, sequence, r);
   // Keep what a child or the path needs: keys, switch values, verdict, violations.
   r.problem.reset();
   r.solver.x.clear();
@@ -122,7 +131,7 @@ logic::Evaluation SceneEvaluator::evaluate(const logic::Task& task, const std::v
   } else {
     auto r = std::make_shared<motion::BoundResult>(
         motion::solve_path(builder(skeleton), static_cast<int>(skeleton.size()), options_, &sequence));
-    count(BoundLevel::kPath, *r);
+    count(BoundLevel::kPath, skeleton, *r);
     out.feasible = r->feasible;
     out.cost = r->cost;
     if (!r->feasible) {

@@ -66,7 +66,7 @@ class SceneEvaluator final : public logic::SkeletonEvaluator {
   };
   Entry& entry(const std::vector<logic::ActionId>& sequence);
   const motion::BoundResult& key_bound(const std::vector<logic::ActionId>& sequence, core::BoundLevel level);
-  void count(core::BoundLevel level, const motion::BoundResult& r);
+  void count(core::BoundLevel level, const std::vector<logic::ActionId>& sequence, const motion::BoundResult& r);
 
   const PlanningScene& scene_;
   const logic::Task& task_;

@@ -69,10 +69,10 @@
       <origin xyz="0 0 0.04" rpy="1.5707963267948966 0 0"/>
       <geometry><capsule radius="0.04" length="0.1"/></geometry>
     </collision>
-    <collision name="hand/c1">
-      <origin xyz="0 0 0.1" rpy="1.5707963267948966 0 0"/>
-      <geometry><capsule radius="0.02" length="0.1"/></geometry>
-    </collision>
+    <!-- The published second hand capsule (0, -0.05, 0.10)-(0, 0.05, 0.10), r 0.02, is an
+         envelope of both open fingers that reaches 1.7 cm beyond the fingertips and fills the gap
+         between them; the finger boxes below model the fingers instead, so that a low object can
+         be grasped with the fingertips 1 cm above the table (domains/pick_place/skills.h). -->
   </link>
   <link name="tcp"/>
   <link name="finger_left">

@@ -90,7 +90,7 @@ class PickPlaceDomain final : public planning::Domain {
     DVR_DEMAND(n >= 0 && n <= static_cast<int>(sequence.size()), "spec of " << n << " of " << sequence.size() << " actions");
     const Goal& goal = scene.domain_data<Goal>();
     motion::PathSpec spec = motion::base_spec(scene.world, scene.collisions);
-    std::map<std::string, std::string> holder;  // object -> arm holding it
+    Holds holds;  // object -> the gripper holding it and how
     for (int i = 0; i < n; ++i) {
       const logic::ActionId a = sequence[static_cast<std::size_t>(i)];
       const std::string& op = task.schema(a).name;
@@ -99,19 +99,13 @@ class PickPlaceDomain final : public planning::Domain {
       const std::string object = task.object_name(args.at(1));
       const double time = i + 1.0;
       if (op == "grasp") {
-        const int mode = mode_number(task.object_name(args.at(2)));
-        auto it = holder.find(object);
-        if (it != holder.end() && it->second != arm) {
-          handover(spec, scene.world, arm, object, mode, time);
-        } else {
-          top_grasp(spec, scene.world, arm, object, mode, time);
-        }
-        holder[object] = arm;
+        // A handover when the other arm holds the object (skills.h: side or top-top variant).
+        grasp(spec, scene.world, holds, arm, object, mode_number(task.object_name(args.at(2))), time);
       } else if (op == "place") {
         const std::string surface = task.object_name(args.at(2));
         const motion::Region region = surface == "goal" ? scene.regions.at(goal.region) : table_region(scene.world);
         place_on(spec, scene.world, object, region, time);
-        holder.erase(object);
+        holds.erase(object);
       } else {
         DVR_DEMAND(false, "pick_place has no operator '" << op << "'");
       }

@@ -16,15 +16,21 @@ std::string Action::describe() const {
   return s + ")";
 }
 
-void apply_action(PathSpec& spec, const MotionScene& scene, const Action& a, double time) {
+void apply_action(PathSpec& spec, const MotionScene& scene, Holds& holds, const Action& a, double time) {
   if (a.skill == "grasp") {
-    top_grasp(spec, scene.world, a.robot, a.object, a.mode, time);
+    holds[a.object] = top_grasp(spec, scene.world, a.robot, a.object, a.mode, time);
   } else if (a.skill == "place") {
     auto it = scene.regions.find(a.region);
     if (it == scene.regions.end()) throw core::InputError({scene.source, 0, 0, "actions.region"}, "unknown region '" + a.region + "'");
     place_on(spec, scene.world, a.object, it->second, time);
+    holds.erase(a.object);
   } else if (a.skill == "handover") {
-    handover(spec, scene.world, a.robot, a.object, a.mode, time);
+    auto it = holds.find(a.object);
+    if (it == holds.end() || it->second.robot == a.robot) {
+      throw core::InputError({scene.source, 0, 0, "actions.object"},
+                             "handover of '" + a.object + "' to '" + a.robot + "': no other gripper holds it");
+    }
+    it->second = handover(spec, scene.world, a.robot, a.object, a.mode, time, it->second);
   } else if (a.skill == "reach") {
     reach(spec, scene.world, a.robot, a.position, time);
   } else {
@@ -36,7 +42,8 @@ void apply_action(PathSpec& spec, const MotionScene& scene, const Action& a, dou
 PathSpec MotionScene::spec(int n) const {
   DVR_DEMAND(n >= 0 && n <= static_cast<int>(actions.size()), "scene has " << actions.size() << " actions, asked " << n);
   PathSpec s = motion::base_spec(world, collisions);
-  for (int i = 0; i < n; ++i) apply_action(s, *this, actions[static_cast<std::size_t>(i)], i + 1.0);
+  Holds holds;
+  for (int i = 0; i < n; ++i) apply_action(s, *this, holds, actions[static_cast<std::size_t>(i)], i + 1.0);
   return s;
 }
 

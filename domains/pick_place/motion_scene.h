@@ -47,7 +47,8 @@ struct MotionScene {
 };
 
 MotionScene load_motion_scene(const std::string& path);
-// Applies one action at phase time `time`.
-void apply_action(PathSpec& spec, const MotionScene& scene, const Action& action, double time);
+// Applies one action at phase time `time` (`holds`: who holds what after the earlier actions,
+// updated; a handover needs the giver's hold).
+void apply_action(PathSpec& spec, const MotionScene& scene, Holds& holds, const Action& action, double time);
 
 }  // namespace dvr::domains::pick_place

@@ -39,20 +39,50 @@ void add_gripper_switch(PathSpec& spec, const std::string& name, double time, co
 
 }  // namespace
 
-void top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object,
-               int mode, double time) {
+namespace {
+
+struct TopGraspAxes {
+  int a = 0;          // closing axis of the object
+  int b = 1;          // free axis
+  double sign = 1.0;  // closing direction
+};
+
+TopGraspAxes top_axes(int mode) {
+  TopGraspAxes t;
+  t.a = mode <= 2 ? 0 : 1;
+  t.b = 1 - t.a;
+  t.sign = (mode % 2 == 1) ? 1.0 : -1.0;
+  return t;
+}
+
+void check_mode(int mode) {
   if (mode < 1 || mode > 4) throw core::InputError(key("mode"), core::expected_got("a grasp mode 1..4", std::to_string(mode)));
+}
+
+// Heights of the TCP above the object's origin that a top grasp allows: kMinGraspDepth ..
+// kMaxGraspDepth below the top, the fingertips `clearance` above the bottom. lo > hi when the
+// object is too low (the rows then report the missing height).
+std::pair<double, double> top_grasp_heights(const MotionWorld& world, const std::string& object, double clearance) {
+  const double bottom = world.object_bottom(object), top = bottom + world.object_size(object).z();
+  const double lo = std::max(top - kMaxGraspDepth, bottom + kFingertipBeyondTcp + clearance);
+  return {lo, top - kMinGraspDepth};
+}
+
+// The rows of a top grasp by `robot` of `object` in `mode` at `time`, named `tag`, and its switch
+// (initialized with the TCP `offset_b` along the free axis from the top face's centre line).
+void add_top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object,
+                   int mode, double time, const std::string& switch_name, const std::string& tag, double offset_b) {
   const RobotInfo& r = world.robot(robot);
   const int tcp = spec.frame(r.tcp), obj = spec.frame(object);
   const Eigen::Vector3d size = world.object_size(object);
-  const int a = mode <= 2 ? 0 : 1;  // closing axis of the object
-  const int b = 1 - a;
-  const double sign = (mode % 2 == 1) ? 1.0 : -1.0;
-  const std::string tag = "grasp(" + robot + "," + object + "," + std::to_string(mode) + ")";
+  const TopGraspAxes ax = top_axes(mode);
+  const auto [lo, hi] = top_grasp_heights(world, object, spec.collisions.margin);
 
   // Initial guess: the object below the TCP as the grasp asks (TCP axes in object coordinates).
-  add_gripper_switch(spec, "grasp_" + robot + "_" + object, time, object, r.tcp, -Eigen::Vector3d::UnitZ(),
-                     unit(a, sign), Eigen::Vector3d(0.0, 0.0, 0.5 * size.z() - kGraspDepth));
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();
+  at[ax.b] = offset_b;
+  at.z() = 0.5 * (lo + hi);
+  add_gripper_switch(spec, switch_name, time, object, r.tcp, -Eigen::Vector3d::UnitZ(), unit(ax.a, ax.sign), at);
 
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   spec.add(tag + ".down_x", axis_alignment(tag + ".down_x", tcp, Eigen::Vector3d::UnitX(), obj, z), time, time,
@@ -61,23 +91,37 @@ void top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& robo
            RowType::kEquality);
   spec.add(tag + ".down", axis_alignment(tag + ".down", tcp, z, obj, z), time, time, RowType::kInequality, 1.0,
            Eigen::VectorXd::Constant(1, -0.5));
-  spec.add(tag + ".axis", axis_alignment(tag + ".axis", tcp, Eigen::Vector3d::UnitY(), obj, Eigen::Vector3d::Unit(b)),
-           time, time, RowType::kEquality);
+  spec.add(tag + ".axis",
+           axis_alignment(tag + ".axis", tcp, Eigen::Vector3d::UnitY(), obj, Eigen::Vector3d::Unit(ax.b)), time, time,
+           RowType::kEquality);
   // sign * dot >= 0.5  <=>  -(sign * dot - 0.5) <= 0.
-  spec.add(tag + ".side", axis_alignment(tag + ".side", tcp, Eigen::Vector3d::UnitY(), obj, Eigen::Vector3d::Unit(a)),
-           time, time, RowType::kInequality, -sign, Eigen::VectorXd::Constant(1, 0.5 * sign));
+  spec.add(tag + ".side",
+           axis_alignment(tag + ".side", tcp, Eigen::Vector3d::UnitY(), obj, Eigen::Vector3d::Unit(ax.a)), time, time,
+           RowType::kInequality, -ax.sign, Eigen::VectorXd::Constant(1, 0.5 * ax.sign));
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
-  half[a] = 0.005;
-  half[b] = std::max(0.0, 0.5 * size[b] - kGraspFaceMargin);
-  spec.add(tag + ".on_top", inside_box(tag + ".on_top", tcp, Eigen::Vector3d::Zero(), obj, Eigen::Vector3d::Zero(), half,
-                                      0.0, {0, 1}),
+  half[ax.a] = 0.005;
+  half[ax.b] = std::max(0.0, 0.5 * size[ax.b] - kGraspFaceMargin);
+  spec.add(tag + ".on_top",
+           inside_box(tag + ".on_top", tcp, Eigen::Vector3d::Zero(), obj, Eigen::Vector3d::Zero(), half, 0.0, {0, 1}),
            time, time, RowType::kInequality);
+  // The depth range (a negative half width when the object is too low: both rows violated).
   spec.add(tag + ".depth",
-           select_rows(relative_position(tag + ".depth", tcp, obj), {2}), time,
-           time, RowType::kEquality, 1.0, Eigen::VectorXd::Constant(1, 0.5 * size.z() - kGraspDepth));
-  if (size[a] > kMaxGraspWidth) {
-    spec.add(tag + ".width", constant(tag + ".width", size[a] - kMaxGraspWidth), time, time, RowType::kInequality);
+           inside_box(tag + ".depth", tcp, Eigen::Vector3d::Zero(), obj, Eigen::Vector3d(0.0, 0.0, 0.5 * (lo + hi)),
+                      Eigen::Vector3d(0.0, 0.0, 0.5 * (hi - lo)), 0.0, {2}),
+           time, time, RowType::kInequality);
+  if (size[ax.a] > kMaxGraspWidth) {
+    spec.add(tag + ".width", constant(tag + ".width", size[ax.a] - kMaxGraspWidth), time, time, RowType::kInequality);
   }
+}
+
+}  // namespace
+
+Hold top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object,
+               int mode, double time) {
+  check_mode(mode);
+  const std::string tag = "grasp(" + robot + "," + object + "," + std::to_string(mode) + ")";
+  add_top_grasp(spec, world, robot, object, mode, time, "grasp_" + robot + "_" + object, tag, 0.0);
+  return Hold{robot, Hold::Kind::kTop, mode};
 }
 
 void place_on(PathSpec& spec, const MotionWorld& world, const std::string& object, const Region& region, double time,
@@ -95,19 +139,34 @@ void place_on(PathSpec& spec, const MotionWorld& world, const std::string& objec
   spec.add(tag, above_region(tag, obj, surface, region.center, region.half, margin), time, time, RowType::kInequality);
 }
 
-void handover(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object, int mode,
-              double time) {
-  if (mode < 1 || mode > 4) throw core::InputError(key("mode"), core::expected_got("a grasp mode 1..4", std::to_string(mode)));
+bool side_handover_possible(const MotionWorld& world, const std::string& object, double margin) {
+  return world.object_size(object).z() >= kPalmRadius + margin + kSideGraspBelowTop;
+}
+
+namespace {
+
+// The side-grasp handover (see handover() in skills.h).
+void add_side_handover(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object,
+                       int mode, double time, const std::string& tag) {
   const RobotInfo& r = world.robot(robot);
   const int tcp = spec.frame(r.tcp), obj = spec.frame(object);
   const Eigen::Vector3d size = world.object_size(object);
   const int a = mode <= 2 ? 0 : 1;  // approach axis
   const int b = 1 - a;              // closing axis
   const double sign = (mode % 2 == 1) ? 1.0 : -1.0;
-  const std::string tag = "handover(" + robot + "," + object + "," + std::to_string(mode) + ")";
+  const double bottom = world.object_bottom(object), top = bottom + size.z();
 
+  // The TCP kMinGraspDepth .. kMaxGraspDepth behind the approached face (at -sign * size[a] / 2),
+  // centred along the closing axis, in the height window below the giver's fingers.
+  Eigen::Vector3d center = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
+  center[a] = sign * (-0.5 * size[a] + 0.5 * (kMinGraspDepth + kMaxGraspDepth));
+  half[a] = 0.5 * (kMaxGraspDepth - kMinGraspDepth);
+  half[b] = 0.005;
+  const double lo = bottom + kPalmRadius + spec.collisions.margin, hi = top - kSideGraspBelowTop;
+  center.z() = 0.5 * (lo + hi);
+  half.z() = 0.5 * (hi - lo);  // negative when the object is too low: the rows report it
   add_gripper_switch(spec, "handover_" + robot + "_" + object, time, object, r.tcp, unit(a, sign),
-                     Eigen::Vector3d::Unit(b), Eigen::Vector3d(0.0, 0.0, -0.25 * size.z()));
+                     Eigen::Vector3d::Unit(b), center);
 
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
   spec.add(tag + ".level", axis_alignment(tag + ".level", tcp, z, obj, z), time, time, RowType::kEquality);
@@ -117,16 +176,67 @@ void handover(PathSpec& spec, const MotionWorld& world, const std::string& robot
            RowType::kInequality, -sign, Eigen::VectorXd::Constant(1, 0.5 * sign));
   spec.add(tag + ".closing", axis_alignment(tag + ".closing", tcp, Eigen::Vector3d::UnitY(), obj, z), time, time,
            RowType::kEquality);
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  Eigen::Vector3d half(0.005, 0.005, 0.0);
-  // Lower part of the object: from kGraspFaceMargin above the bottom to 0.07 m below the top.
-  const double lo = -0.5 * size.z() + kGraspFaceMargin, hi = 0.5 * size.z() - 0.07;
-  center.z() = 0.5 * (lo + hi);
-  half.z() = std::max(0.0, 0.5 * (hi - lo));
   spec.add(tag + ".where", inside_box(tag + ".where", tcp, Eigen::Vector3d::Zero(), obj, center, half, 0.0), time, time,
            RowType::kInequality);
   if (size[b] > kMaxGraspWidth) {
     spec.add(tag + ".width", constant(tag + ".width", size[b] - kMaxGraspWidth), time, time, RowType::kInequality);
+  }
+}
+
+// Which side of the giver's grasp the taker's starts on: towards the taker's own base along the
+// object's free axis b (in the start configuration).
+double taker_side(const MotionWorld& world, const std::string& taker, const std::string& giver,
+                  const std::string& object, int b) {
+  geometry::KinematicTree tree = world.world.tree;
+  tree.forward(world.world.home);
+  const Eigen::Isometry3d obj = tree.pose(tree.frame_index(object));
+  const Eigen::Vector3d d = tree.pose(tree.frame_index(world.robot(taker).base)).translation() -
+                            tree.pose(tree.frame_index(world.robot(giver).base)).translation();
+  return (obj.linear().transpose() * d)[b] >= 0.0 ? 1.0 : -1.0;
+}
+
+}  // namespace
+
+Hold handover(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object, int mode,
+              double time, const Hold& giver) {
+  check_mode(mode);
+  if (giver.robot == robot) {
+    throw core::InputError(key("robot"), "a handover to '" + robot + "' of '" + object + "', which it holds already");
+  }
+  world.robot(giver.robot);  // throws for an unknown giver
+  const std::string tag = "handover(" + robot + "," + object + "," + std::to_string(mode) + ")";
+  const double margin = spec.collisions.margin;
+  if (side_handover_possible(world, object, margin)) {
+    add_side_handover(spec, world, robot, object, mode, time, tag);
+    return Hold{robot, Hold::Kind::kSide, mode};
+  }
+  // Top-top: the taker's top grasp beside the giver's, along the common free axis b.
+  const TopGraspAxes ax = top_axes(mode);
+  const Eigen::Vector3d size = world.object_size(object);
+  const double free_half = std::max(0.0, 0.5 * size[ax.b] - kGraspFaceMargin);
+  const double side = taker_side(world, robot, giver.robot, object, ax.b);
+  add_top_grasp(spec, world, robot, object, mode, time, "handover_" + robot + "_" + object, tag,
+                side * std::min(kTopHandoverSeparation, free_half));
+  const int tcp = spec.frame(world.robot(robot).tcp), giver_tcp = spec.frame(world.robot(giver.robot).tcp);
+  if (giver.kind == Hold::Kind::kTop && top_axes(giver.mode).a != ax.a) {
+    // Crossed closing axes: the palms (0.18 m long along the closing axis) cannot both fit on
+    // an object narrow enough to be grasped across either axis (see skills.h).
+    spec.add(tag + ".crossed_hands", constant(tag + ".crossed_hands", 1.0), time, time, RowType::kInequality);
+  }
+  // sep^2 - x^2 <= 0, x = the giver's TCP along the taker's TCP x axis (the free axis b).
+  spec.add(tag + ".separation",
+           squared(select_rows(relative_position(tag + ".separation", giver_tcp, tcp), {0})), time, time,
+           RowType::kInequality, -1.0, Eigen::VectorXd::Constant(1, kTopHandoverSeparation * kTopHandoverSeparation));
+  return Hold{robot, Hold::Kind::kTop, mode};
+}
+
+void grasp(PathSpec& spec, const MotionWorld& world, Holds& holds, const std::string& robot, const std::string& object,
+           int mode, double time) {
+  auto it = holds.find(object);
+  if (it != holds.end() && it->second.robot != robot) {
+    it->second = handover(spec, world, robot, object, mode, time, it->second);
+  } else {
+    holds[object] = top_grasp(spec, world, robot, object, mode, time);
   }
 }
 

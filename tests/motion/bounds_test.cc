@@ -142,7 +142,7 @@ TEST(BoundsTest, PlacesOnARaisedSurfaceAtItsHeight) {
 }
 
 // A cylinder (top grasp, fingers closing along its y): feasible at every level, carried with the
-// TCP over its top face (2 cm below the top, within the radius), placed upright on the goal.
+// TCP over its top face (1-2 cm below the top, within the radius), placed upright on the goal.
 TEST(BoundsTest, CylinderIsPickedFromTheTopAndPlacedUpright) {
   REQUIRE_SOLVER("ipopt");
   const domains::pick_place::MotionScene s = scene("cylinder");
@@ -158,7 +158,9 @@ TEST(BoundsTest, CylinderIsPickedFromTheTopAndPlacedUpright) {
   const Eigen::Isometry3d can = tree.pose(tree.frame_index("can"));
   const Eigen::Isometry3d tcp = tree.pose(tree.frame_index("right_tcp"));
   const Eigen::Vector3d in_can = can.inverse(Eigen::Isometry) * tcp.translation();
-  EXPECT_NEAR(in_can.z(), 0.05 - domains::pick_place::kGraspDepth, 1e-3);
+  // kMinGraspDepth .. kMaxGraspDepth below the top (the 10 cm can leaves the fingers far from the table).
+  EXPECT_GE(in_can.z(), 0.05 - domains::pick_place::kMaxGraspDepth - 1e-3);
+  EXPECT_LE(in_can.z(), 0.05 - domains::pick_place::kMinGraspDepth + 1e-3);
   EXPECT_LE(in_can.head<2>().norm(), 0.03);
   EXPECT_LT(tcp.linear().col(2).dot(can.linear().col(2)), -0.999);  // pointing down onto the top
   EXPECT_NEAR(std::abs(tcp.linear().col(1).dot(can.linear().col(1))), 1.0, 1e-3);  // mode 3: closing along y
@@ -215,8 +217,7 @@ TEST(BoundsTest, HandoverSceneNeedsBothArms) {
 }
 
 // BoundOptions::key_collisions: the sequence bound's keys then keep every allowed pair apart by
-// the margin (checked at the solution against all pairs); without it the handover's place key
-// puts the right arm into the table (the relaxation ignores collisions).
+// the margin (checked at the solution against all pairs, by a key problem that has them).
 TEST(BoundsTest, KeyCollisionsKeepSequenceKeysClear) {
   REQUIRE_SOLVER("ipopt");
   const domains::pick_place::MotionScene s = scene("handover");
@@ -230,18 +231,51 @@ TEST(BoundsTest, KeyCollisionsKeepSequenceKeysClear) {
   const BoundResult without = solve_sequence_bound(s.builder(), 4, o);
   ASSERT_TRUE(without.feasible) << without.summary();
   EXPECT_FALSE(without.problem->spec().collisions.enabled);
-  // The same keys checked under a key problem that has the collision pairs.
-  PathSpec spec = s.builder()(4);
+}
+
+// A key that needs the hand in the table: the TCP 5 mm above the table top, pointing down, puts
+// the fingertips 4.2 mm above it, closer than the 1 cm margin. Without key collisions the
+// sequence bound accepts it (and its keys collide, checked by a key problem with the pairs);
+// with them it is rejected, as is the path.
+TEST(BoundsTest, KeyCollisionsRejectAHandInTheTable) {
+  REQUIRE_SOLVER("ipopt");
+  const domains::pick_place::MotionScene s = scene("pick_place");
+  SpecBuilder build = [&](int) {
+    PathSpec spec = base_spec(s.world, true);
+    domains::pick_place::reach(spec, s.world, "right", Eigen::Vector3d(0.5, 0.1, 0.6 + 0.005), 1.0);
+    return spec;
+  };
+  BoundOptions o = options();
+  o.key_collisions = false;
+  const BoundResult without = solve_sequence_bound(build, 1, o);
+  ASSERT_TRUE(without.feasible) << without.summary();
+  PathSpec spec = build(1);
   spec.stop_at_end = false;
   spec.collisions.curvature = false;
-  const PathProblem checker(spec, Timing{4, 1, o.phase_duration, 1});
+  const PathProblem checker(spec, Timing{1, 1, o.phase_duration, 1});
   ASSERT_EQ(checker.program().num_variables(), without.problem->program().num_variables());
-  EXPECT_FALSE(checker.collision_violations(without.solver.x, o.feasibility_tolerance).empty());
+  bool finger_in_table = false;
+  for (const auto& v : checker.collision_violations(without.solver.x, o.feasibility_tolerance)) {
+    finger_in_table = finger_in_table || (v.pair.find("right_finger") != std::string::npos &&
+                                          v.pair.find("table") != std::string::npos && v.distance < 0.005);
+  }
+  EXPECT_TRUE(finger_in_table);
+  o.key_collisions = true;
+  const BoundResult with = solve_sequence_bound(build, 1, o);
+  EXPECT_FALSE(with.feasible) << with.summary();
+  const BoundResult path = solve_path(build, 1, o, &with);
+  EXPECT_FALSE(path.feasible);
+  o.solve_infeasible_paths = true;
+  const BoundResult solved = solve_path(build, 1, o, &with);
+  EXPECT_FALSE(solved.feasible) << solved.summary();
 }
 
 // The same verdicts with every backend (speed may differ), at every level, on 5-step paths.
 // nlopt/slsqp is dense (about 10 s for the handover path); ceres/auglag counts inner
-// trust-region iterations, hence its larger limit.
+// trust-region iterations, hence its larger limit. The handover's pose bound is compared on its
+// first two actions (grasp and handover): the pose bound is not a relaxation, each backend fixes
+// the earlier keys at its own greedy solutions, and with the goal at the edge of the right arm's
+// reach the later placement then succeeds or misses by a millimetre depending on the backend.
 TEST(BoundsTest, BackendsAgreeOnFeasibility) {
   for (const std::string id : {"ipopt", "nlopt/slsqp", "ceres/auglag"}) {
     if (!solvers::solver_available(id)) {
@@ -256,7 +290,8 @@ TEST(BoundsTest, BackendsAgreeOnFeasibility) {
       const bool expected = name != "infeasible";
       for (BoundLevel level : {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath}) {
         if (id == "ipopt" && name == "handover" && level == BoundLevel::kPath) continue;  // HandoverMoves...
-        const BoundResult r = solve_bound(level, s.builder(), n, o);
+        const int actions = name == "handover" && level == BoundLevel::kPose ? 2 : n;
+        const BoundResult r = solve_bound(level, s.builder(), actions, o);
         EXPECT_EQ(r.feasible, expected) << id << " " << name << " " << r.summary();
       }
     }

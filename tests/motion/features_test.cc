@@ -72,6 +72,10 @@ TEST_F(FeaturesTest, InsideBox) {
 TEST_F(FeaturesTest, AboveRegion) {
   expect_fd(w, above_region("above", box, table, Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(0.1, 0.1), 0.01));
 }
+TEST_F(FeaturesTest, SquaredRows) {
+  expect_fd(w, squared(relative_position("r", ltcp, tcp)));
+  expect_fd(w, squared(select_rows(relative_position("r", ltcp, box), {0})), 1.0, -1.0);
+}
 TEST_F(FeaturesTest, PoseEquality) { expect_fd(w, pose_equality("pose", tcp, ltcp)); }
 TEST_F(FeaturesTest, RotationTrace) { expect_fd(w, rotation_trace("turn", tcp, box)); }
 TEST_F(FeaturesTest, VelocityAndAcceleration) {

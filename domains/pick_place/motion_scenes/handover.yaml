@@ -1,6 +1,7 @@
 # Handover (4 actions): the box is reachable only by the left arm, the goal only by the right arm.
-# The left arm picks the box from the top, hands it to the right arm (side grasp on the lower
-# part), the right arm places it on the goal square, and the left arm withdraws (a reach above its
+# The left arm picks the box from the top, hands it to the right arm (side grasp below the left
+# fingers, approaching from the right arm's side, mode 2: TCP z along -x of the box; the box is
+# 20 cm high, so the side variant applies), the right arm places it on the goal square, and the left arm withdraws (a reach above its
 # own side of the table). The withdrawal makes the handover a 4-action skeleton with a real
 # hand-to-hand transfer; it also checks that the left gripper clears the box after the release.
 name: handover
@@ -35,6 +36,6 @@ regions:
   goal: {surface: table, center: [0.95, 0.1], half: [0.05, 0.05]}
 actions:
   - {skill: grasp, robot: left, object: box, mode: 3}
-  - {skill: handover, robot: right, object: box, mode: 1}
+  - {skill: handover, robot: right, object: box, mode: 2}
   - {skill: place, object: box, region: goal}
   - {skill: reach, robot: left, position: [-0.5, 0.0, 1.0]}
