@@ -1,5 +1,7 @@
 #include "motion/bounds.h"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "core/error.h"
@@ -24,6 +26,22 @@ std::string BoundResult::summary() const {
 }
 
 namespace {
+// BoundOptions' fast-verdict settings of `level` (stall detection, iteration limit) applied to
+// the solver options of one attempt; keys the caller set in solver_options.backend win.
+void apply_verdict_settings(const BoundOptions& options, BoundLevel level, solvers::Options& so) {
+  const int stall = level == BoundLevel::kPath       ? options.path_stall_iterations
+                    : level == BoundLevel::kSequence ? options.sequence_stall_iterations
+                                                     : 0;
+  if (stall > 0 && options.solver == "ipopt") {
+    so.backend.emplace("stall_iterations", std::to_string(stall));
+    so.backend.emplace("stall_reduction", std::to_string(options.stall_reduction));
+  }
+  const int limit = level == BoundLevel::kPath       ? options.path_max_iterations
+                    : level == BoundLevel::kSequence ? options.sequence_max_iterations
+                                                     : 0;
+  if (limit > 0) so.max_iterations = limit;
+}
+
 // The tuned options pay at the path level only (pose and sequence bounds: 15-30 % fewer
 // iterations when they succeed, but up to 4x more before failing on an infeasible scene).
 bool uses_tuned_ipopt(const BoundOptions& options) { return options.solver == "ipopt" && options.tuned_ipopt; }
@@ -43,6 +61,7 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
   solvers::Options so = options.solver_options;
   so.feasibility_tolerance = options.feasibility_tolerance;
   auto solver = solvers::make_solver(options.solver);
+  apply_verdict_settings(options, level, so);
   // NLopt's quasi-Newton backends start from an identity Hessian; at the path level the control
   // costs' curvature (~1 / tau^4) needs the objective scaled (nlopt objective_scale auto: 5-10x
   // fewer evaluations). Key-configuration bounds (tau = one phase) are better off unscaled.
@@ -65,7 +84,21 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
     so.backend.emplace("acceptable_obj_change_tol", "1e-4");
     so.backend.emplace("acceptable_constr_viol_tol", "1e-4");
   }
-  out.solver = solver->solve(problem->program(), x0, so);
+  // Violated constant rows (a grasp wider than the gripper opens, an object too low to grasp,
+  // crossed hands, a region out of reach) decide without a solve: every point violates them, at
+  // this level and at the path, whose rows include them.
+  std::vector<solvers::Violation> fixed = problem->constant_violations(options.feasibility_tolerance);
+  if (fixed.empty()) {
+    out.solver = solver->solve(problem->program(), x0, so);
+  } else {
+    out.solver.status = solvers::Status::kInfeasible;
+    out.solver.message = "constant rows violated, not solved";
+    out.solver.solver_id = options.solver;
+    out.solver.x = x0;
+    out.solver.max_violation = 0.0;
+    for (const solvers::Violation& v : fixed) out.solver.max_violation = std::max(out.solver.max_violation, std::abs(v.value));
+    out.solver.violations = std::move(fixed);
+  }
   out.ipopt_tuned = level == BoundLevel::kPath && uses_tuned_ipopt(options);
   out.feasible = out.solver.status == solvers::Status::kSuccess &&
                  out.solver.max_violation <= options.feasibility_tolerance;
@@ -142,14 +175,20 @@ BoundResult solve_with_collision_rounds(std::shared_ptr<PathProblem> problem, co
 void check_actions(int n) { DVR_DEMAND(n >= 1, "a bound needs at least one action, got " << n); }
 
 // The spec of a key-configuration bound (one slice per action): no end stop; collision rows at
-// every key slice, without curvature, when `key_collisions`.
+// every key slice when `key_collisions` (arm vs arm pairs excepted).
 PathSpec level_spec(const SpecBuilder& build, int n, bool key_collisions) {
   PathSpec spec = build(n);
   spec.stop_at_end = false;
   spec.collisions.enabled = spec.collisions.enabled && key_collisions;
   spec.collisions.from = 0.0;
   spec.collisions.to = -1.0;
-  spec.collisions.curvature = false;
+  // Arm vs arm rows at the keys: a subset of the path's rows, left out because at a handover
+  // key the two hands are necessarily close and Ipopt, started from the keys of the start
+  // configuration, failed on feasible top-top handovers with them (Restoration_Failed).
+  spec.collisions.robot_robot = false;
+  // The collision rows keep their curvature (CollisionSpec::curvature): without it Ipopt wrongly
+  // declared a reachable top grasp next to another box infeasible (occupied.yaml, grasp right
+  // b1 m4: Infeasible_Problem_Detected after 44 iterations; with it feasible after 21).
   return spec;
 }
 
@@ -163,6 +202,16 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
     parent = &computed_parent;
   }
   core::Stopwatch watch;
+  if (parent && !parent->feasible) {
+    // The chain of pose bounds cannot continue from an infeasible parent: its verdict decides
+    // (keys: the parent's, the last one repeated for the newest action).
+    BoundResult r = *parent;
+    r.num_actions = n;
+    if (!r.keys.empty()) r.keys.push_back(r.keys.back());
+    r.solver.iterations = 0;
+    r.seconds = watch.seconds();
+    return r;
+  }
   // The newest key configuration only, without collision rows: fast and optimistic. (Collision
   // rows at the newest key would make the greedy chain of pose bounds reject sequences whose
   // earlier keys, fixed at their own pose bounds, leave no collision-free completion: a grasp
@@ -183,10 +232,6 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
     for (int j = 0; j < problem->num_active(); ++j) x0[static_cast<std::size_t>(problem->slice_variable(n - 1, j))] = parent->keys.back()[j];
   }
   BoundResult r = solve_problem(problem, x0, BoundLevel::kPose, n, options);
-  if (parent && !parent->feasible) {
-    r.feasible = false;
-    r.violations.insert(r.violations.begin(), parent->violations.begin(), parent->violations.end());
-  }
   r.seconds = watch.seconds();
   return r;
 }

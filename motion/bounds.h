@@ -40,10 +40,10 @@ struct BoundOptions {
   double phase_duration = 1.0;         // s
   int order = 2;                       // path level control costs
   bool collisions = true;              // collision rows (scene permitting)
-  // Pose and sequence bounds: collision rows at their key slices too (the same pairs the path
-  // checks at the key's slice, contact windows of one slice around each switch; no curvature).
-  // Still a relaxation of the path, and it keeps the keys that initialize the path clear of the
-  // table and of the other arm.
+  // Sequence bound: collision rows at its key slices too (the pairs the path checks at the key's
+  // slice, contact windows of zero slices around each switch, arm vs arm pairs left out; with
+  // curvature). A subset of the path's rows, so still a relaxation; it rejects placements into
+  // other objects and hands in the table. The pose bound never has them.
   bool key_collisions = false;
   // Ipopt, path level only: solve first with nlp_scaling_method none, mu_strategy adaptive and
   // recalc_y yes, stopping as "acceptable" when feasible with a stalled objective (unless
@@ -55,6 +55,16 @@ struct BoundOptions {
   // solve_path with an infeasible sequence bound returns that verdict (the sequence bound is a
   // relaxation of the path) without solving the path, unless this is set.
   bool solve_infeasible_paths = false;
+
+  // Fast verdicts (docs/benchmarks.md, "Path verdicts"). Ipopt only: stop a solve as infeasible
+  // once its best constraint violation has fallen by less than `stall_reduction` (relative) in
+  // `stall_iterations` iterations (the Ipopt backend options of the same names; 0: off), per
+  // level; and an iteration limit per level (0: solver_options.max_iterations).
+  int sequence_stall_iterations = 0;
+  int path_stall_iterations = 0;
+  double stall_reduction = 0.01;
+  int sequence_max_iterations = 0;
+  int path_max_iterations = 0;
 };
 
 struct BoundResult {

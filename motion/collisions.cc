@@ -72,7 +72,7 @@ CollisionCandidates collision_candidates(const geometry::KinematicTree& tree, co
         keep = b.moving_joints >= 3;
         p.kind = PairKind::kRobotStatic;
       } else if (a.owner == Owner::kRobot && b.owner == Owner::kRobot) {
-        keep = a.index != b.index && a.moving_joints >= 3 && b.moving_joints >= 3;
+        keep = spec.robot_robot && a.index != b.index && a.moving_joints >= 3 && b.moving_joints >= 3;
         p.kind = PairKind::kRobotRobot;
       } else if (a.owner == Owner::kRobot && b.owner == Owner::kObject) {
         keep = a.moving_joints >= 3;

@@ -496,12 +496,30 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
       }
     }
   }
-  program_.add(std::make_unique<FeatureEvaluator>(name + "@" + std::to_string(label_slice), type, feature,
-                                                   std::move(states), std::move(sources), std::move(variables),
-                                                   std::move(sparsity), std::move(contributions), scale, target,
-                                                   label_slice,
-                                                   curvature && spec_.constraint_curvature &&
-                                                       (type == RowType::kEquality || type == RowType::kInequality)));
+  const bool constraint = type == RowType::kEquality || type == RowType::kInequality;
+  const bool constant_rows = constraint && sparsity.empty();
+  solvers::Evaluator& e = program_.add(std::make_unique<FeatureEvaluator>(
+      name + "@" + std::to_string(label_slice), type, feature, std::move(states), std::move(sources),
+      std::move(variables), std::move(sparsity), std::move(contributions), scale, target, label_slice,
+      curvature && spec_.constraint_curvature && constraint));
+  if (constant_rows) constant_evaluators_.push_back(&e);
+}
+
+std::vector<solvers::Violation> PathProblem::constant_violations(double tolerance) const {
+  std::vector<solvers::Violation> out;
+  std::vector<double> rows, x;
+  for (const solvers::Evaluator* e : constant_evaluators_) {
+    rows.assign(static_cast<std::size_t>(e->num_rows()), 0.0);
+    x.assign(static_cast<std::size_t>(std::max(1, e->num_local_variables())), 0.0);  // read by no row
+    e->evaluate(x.data(), rows.data(), nullptr);
+    for (int r = 0; r < e->num_rows(); ++r) {
+      const double v = rows[static_cast<std::size_t>(r)];
+      if (e->row_type() == RowType::kEquality ? std::abs(v) > tolerance : v > tolerance) {
+        out.push_back({e->row_label(r), e->row_type(), v});
+      }
+    }
+  }
+  return out;
 }
 
 struct PathProblem::CollisionState {

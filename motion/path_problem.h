@@ -36,6 +36,7 @@
 #include "motion/feature.h"
 #include "motion/features.h"
 #include "motion/timing.h"
+#include "solvers/solver.h"
 #include "solvers/program.h"
 
 namespace dvr::motion {
@@ -76,6 +77,9 @@ struct CollisionSpec {
   std::vector<std::string> grippers;     // one frame per robot (the hand); its subtree is the gripper
   std::vector<std::string> objects;      // movable objects (frames with shapes)
   double from = 0.0, to = -1.0;          // phase interval
+  // Robot vs other robot pairs (off: those pairs have no rows; the key-configuration bounds
+  // leave them out, see motion/bounds.h).
+  bool robot_robot = true;
   // Finite-difference second derivatives of the collision rows too (see
   // PathSpec::constraint_curvature); costs one row evaluation per variable of a slice.
   bool curvature = true;
@@ -171,6 +175,10 @@ class PathProblem {
   // Adds rows for the listed pairs (by slice and name) that have none. Returns the number added.
   int add_collision_rows(const std::vector<CollisionViolation>& pairs);
   int num_collision_rows() const { return num_collision_rows_; }
+  // Equality and inequality rows that no variable moves (constant features, e.g. a grasp wider
+  // than the gripper opens) violated by more than `tolerance`: every point of the problem
+  // violates them.
+  std::vector<solvers::Violation> constant_violations(double tolerance) const;
   // Total FK sweeps over all cached slice states (for tests and benchmarks).
   long forward_count() const;
   int num_slice_states() const;
@@ -215,6 +223,7 @@ class PathProblem {
   int max_coordinates_ = 0;
   std::unique_ptr<CollisionState> collisions_;
   int num_collision_rows_ = 0;
+  std::vector<const solvers::Evaluator*> constant_evaluators_;
 };
 
 }  // namespace dvr::motion

@@ -12,7 +12,9 @@ namespace {
 // The `bounds:` section (motion::BoundOptions).
 motion::BoundOptions parse_bounds(const core::ConfigNode& b) {
   b.require_only_keys({"solver", "max_iterations", "steps_per_phase", "phase_duration", "feasibility_tolerance",
-                       "collisions", "key_collisions", "solve_infeasible_paths", "tuned_ipopt"});
+                       "collisions", "key_collisions", "solve_infeasible_paths", "tuned_ipopt",
+                       "sequence_stall_iterations", "path_stall_iterations", "stall_reduction",
+                       "sequence_max_iterations", "path_max_iterations"});
   motion::BoundOptions o;
   o.solver = b.get<std::string>("solver", o.solver);
   o.solver_options.max_iterations = b.get<int>("max_iterations", o.solver_options.max_iterations);
@@ -23,6 +25,16 @@ motion::BoundOptions parse_bounds(const core::ConfigNode& b) {
   o.key_collisions = b.get<bool>("key_collisions", o.key_collisions);
   o.solve_infeasible_paths = b.get<bool>("solve_infeasible_paths", o.solve_infeasible_paths);
   o.tuned_ipopt = b.get<bool>("tuned_ipopt", o.tuned_ipopt);
+  // Fast verdicts (motion::BoundOptions, docs/benchmarks.md "Path verdicts").
+  o.sequence_stall_iterations = b.get<int>("sequence_stall_iterations", o.sequence_stall_iterations);
+  o.path_stall_iterations = b.get<int>("path_stall_iterations", o.path_stall_iterations);
+  o.stall_reduction = b.get<double>("stall_reduction", o.stall_reduction);
+  o.sequence_max_iterations = b.get<int>("sequence_max_iterations", o.sequence_max_iterations);
+  o.path_max_iterations = b.get<int>("path_max_iterations", o.path_max_iterations);
+  for (const char* k : {"sequence_stall_iterations", "path_stall_iterations", "sequence_max_iterations", "path_max_iterations"}) {
+    if (b.get<int>(k, 0) < 0) b[k].fail("expected an integer >= 0 (0: off)");
+  }
+  if (!(o.stall_reduction > 0.0 && o.stall_reduction < 1.0)) b["stall_reduction"].fail("expected a number in (0, 1)");
   if (o.steps_per_phase < 1 || o.steps_per_phase > 100) b["steps_per_phase"].fail(core::expected_got("an integer in 1..100", std::to_string(o.steps_per_phase)));
   if (!(o.phase_duration > 0)) b["phase_duration"].fail("expected a positive duration in seconds");
   if (!(o.feasibility_tolerance > 0)) b["feasibility_tolerance"].fail("expected a positive tolerance");

@@ -15,6 +15,12 @@
 // the wall-clock check), verbosity -> print_level (0: no console output at all). Backend options
 // are the typed whitelist in known_options() below; an unknown key, a malformed value or a value
 // Ipopt rejects is a core::InputError. Status mapping: see the switch at the end of solve().
+// dvr's own backend options (not Ipopt's): stall_iterations N (0: off) and stall_reduction r
+// (default 0.01) stop a solve as kInfeasible once the best constraint violation seen so far
+// (Ipopt's inf_pr, also during restoration) is above the feasibility tolerance and has not
+// fallen below (1 - r) times the best of N iterations earlier: a run that no longer gets closer
+// to feasibility (for example stuck in the restoration phase) ends instead of running to
+// max_iter. Checked in intermediate_callback.
 // Evaluator exceptions are captured and handled after Ipopt returns (apply_evaluator_exception:
 // InternalError propagates, others give kSolverError); Ipopt's own failures never throw.
 #include <algorithm>
@@ -91,6 +97,8 @@ const std::map<std::string, OptionType>& known_options() {
       {"print_level", OptionType::kInt},
       {"print_timing_statistics", OptionType::kString},
       {"recalc_y", OptionType::kString},
+      {"stall_iterations", OptionType::kInt},      // dvr: see the header comment
+      {"stall_reduction", OptionType::kDouble},    // dvr
       {"start_with_resto", OptionType::kString},
       {"tiny_step_tol", OptionType::kDouble},
       {"watchdog_shortened_iter_trigger", OptionType::kInt},
@@ -195,6 +203,13 @@ class ProgramTnlp : public Ipopt::TNLP {
               const core::Deadline& deadline)
       : a_(assembly), x0_(x0), exact_hessian_(exact_hessian), deadline_(deadline), x_final_(x0) {}
 
+  // Stall detection (stall_iterations > 0): see the header comment.
+  void set_stall(int iterations, double reduction, double tolerance) {
+    stall_iterations_ = iterations;
+    stall_reduction_ = reduction;
+    stall_tolerance_ = tolerance;
+  }
+
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = a_.num_variables();
@@ -291,10 +306,20 @@ class ProgramTnlp : public Ipopt::TNLP {
     have_final_ = true;
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number inf_pr, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     last_iteration_ = std::max(last_iteration_, static_cast<int>(iter));
+    if (stall_iterations_ > 0 && iter >= 0) {
+      const double best = best_violation_.empty() ? inf_pr : std::min(best_violation_.back(), inf_pr);
+      best_violation_.resize(static_cast<std::size_t>(iter) + 1, best);
+      best_violation_[static_cast<std::size_t>(iter)] = best;
+      if (iter >= stall_iterations_ && best > stall_tolerance_ &&
+          best > (1.0 - stall_reduction_) * best_violation_[static_cast<std::size_t>(iter - stall_iterations_)]) {
+        stalled_ = true;
+        return false;
+      }
+    }
     if (deadline_.expired()) {
       stopped_at_deadline_ = true;
       return false;
@@ -310,6 +335,7 @@ class ProgramTnlp : public Ipopt::TNLP {
   bool have_final() const { return have_final_; }
   int last_iteration() const { return last_iteration_; }
   bool stopped_at_deadline() const { return stopped_at_deadline_; }
+  bool stalled() const { return stalled_; }
   bool interrupted() const { return interrupted_; }
   std::exception_ptr evaluator_error() const { return evaluator_error_; }
 
@@ -334,6 +360,10 @@ class ProgramTnlp : public Ipopt::TNLP {
   bool have_final_ = false;
   int last_iteration_ = 0;
   bool stopped_at_deadline_ = false;
+  int stall_iterations_ = 0;
+  double stall_reduction_ = 0.01, stall_tolerance_ = 0.0;
+  std::vector<double> best_violation_;  // per iteration: the smallest inf_pr so far
+  bool stalled_ = false;
   bool interrupted_ = false;
   std::exception_ptr evaluator_error_;
 };
@@ -386,6 +416,18 @@ class IpoptSolver : public Solver {
         option_error("backend option 'hessian_approximation': " +
                      core::expected_got("exact, gauss-newton or limited-memory", "\"" + v + "\""));
       }
+      parsed.erase(it);
+    }
+    int stall_iterations = 0;
+    double stall_reduction = 0.01;
+    if (auto it = parsed.find("stall_iterations"); it != parsed.end()) {
+      stall_iterations = it->second.int_value;
+      if (stall_iterations < 0) option_error("backend option 'stall_iterations': " + core::expected_got("an integer >= 0", options.backend.at("stall_iterations")));
+      parsed.erase(it);
+    }
+    if (auto it = parsed.find("stall_reduction"); it != parsed.end()) {
+      stall_reduction = it->second.double_value;
+      if (!(stall_reduction > 0.0 && stall_reduction < 1.0)) option_error("backend option 'stall_reduction': " + core::expected_got("a number in (0, 1)", options.backend.at("stall_reduction")));
       parsed.erase(it);
     }
 
@@ -450,6 +492,7 @@ class IpoptSolver : public Solver {
     }
 
     Ipopt::SmartPtr<ProgramTnlp> tnlp = new ProgramTnlp(assembly, x0, exact_hessian, deadline);
+    tnlp->set_stall(stall_iterations, stall_reduction, options.feasibility_tolerance);
     try {
       status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
     } catch (const std::exception& e) {
@@ -509,7 +552,11 @@ class IpoptSolver : public Solver {
         result.status = Status::kTimeLimit;
         break;
       case Ipopt::User_Requested_Stop:
-        if (tnlp->stopped_at_deadline()) {
+        if (tnlp->stalled()) {
+          result.status = Status::kInfeasible;
+          result.message += " (stalled: the constraint violation fell by less than " + std::to_string(stall_reduction) +
+                            " relative in " + std::to_string(stall_iterations) + " iterations)";
+        } else if (tnlp->stopped_at_deadline()) {
           result.status = Status::kTimeLimit;
           result.message += " (wall-clock time limit)";
         } else {

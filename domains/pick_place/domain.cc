@@ -91,6 +91,23 @@ class PickPlaceDomain final : public planning::Domain {
     const Goal& goal = scene.domain_data<Goal>();
     motion::PathSpec spec = motion::base_spec(scene.world, scene.collisions);
     Holds holds;  // object -> the gripper holding it and how
+    // Where each object rests (for the reach test): its start position, then the region it was
+    // placed on (the goal; the table is anywhere).
+    std::map<std::string, std::pair<motion::Region, double>> rests;  // region, bottom height above it
+    {
+      geometry::KinematicTree tree = scene.world.world.tree;
+      tree.forward(scene.world.world.home);
+      const Eigen::Isometry3d table = tree.pose(tree.frame_index(scene.world.table));
+      for (const std::string& o : scene.world.objects) {
+        const Eigen::Vector3d p = table.inverse(Eigen::Isometry) * tree.pose(tree.frame_index(o)).translation();
+        motion::Region at;
+        at.surface = scene.world.table;
+        at.center = p.head<2>();
+        at.half.setZero();
+        rests[o] = {at, p.z() + scene.world.object_bottom(o)};
+      }
+    }
+    const double margin = spec.collisions.margin;
     for (int i = 0; i < n; ++i) {
       const logic::ActionId a = sequence[static_cast<std::size_t>(i)];
       const std::string& op = task.schema(a).name;
@@ -98,14 +115,34 @@ class PickPlaceDomain final : public planning::Domain {
       const std::string arm = task.object_name(args.at(0));
       const std::string object = task.object_name(args.at(1));
       const double time = i + 1.0;
+      const std::string third = op == "grasp" ? std::to_string(mode_number(task.object_name(args.at(2))))
+                                : args.size() > 2 ? task.object_name(args.at(2)) : "";
+      const std::string tag = op + "(" + arm + "," + object + (third.empty() ? "" : "," + third) + ")";
       if (op == "grasp") {
         // A handover when the other arm holds the object (skills.h: side or top-top variant).
+        const bool from_rest = !holds.count(object);
         grasp(spec, scene.world, holds, arm, object, mode_number(task.object_name(args.at(2))), time);
+        auto r = rests.find(object);
+        if (from_rest && r != rests.end()) {
+          require_reach(spec, scene.world, arm,
+                        grasp_tcp_region(scene.world, object, r->second.first, Hold::Kind::kTop, margin, r->second.second),
+                        tag, time);
+        }
       } else if (op == "place") {
         const std::string surface = task.object_name(args.at(2));
         const motion::Region region = surface == "goal" ? scene.regions.at(goal.region) : table_region(scene.world);
         place_on(spec, scene.world, object, region, time);
+        auto h = holds.find(object);
+        if (surface == "goal" && h != holds.end()) {
+          require_reach(spec, scene.world, arm, grasp_tcp_region(scene.world, object, region, h->second.kind, margin), tag,
+                        time);
+        }
         holds.erase(object);
+        if (surface == "goal") {
+          rests[object] = {region, 0.0};
+        } else {
+          rests.erase(object);  // anywhere on the table
+        }
       } else {
         DVR_DEMAND(false, "pick_place has no operator '" << op << "'");
       }

@@ -112,6 +112,9 @@ void add_top_grasp(PathSpec& spec, const MotionWorld& world, const std::string& 
   if (size[ax.a] > kMaxGraspWidth) {
     spec.add(tag + ".width", constant(tag + ".width", size[ax.a] - kMaxGraspWidth), time, time, RowType::kInequality);
   }
+  if (hi < lo) {  // too low for the fingers' minimal overlap above the fingertip clearance
+    spec.add(tag + ".height", constant(tag + ".height", lo - hi), time, time, RowType::kInequality);
+  }
 }
 
 }  // namespace
@@ -181,6 +184,9 @@ void add_side_handover(PathSpec& spec, const MotionWorld& world, const std::stri
   if (size[b] > kMaxGraspWidth) {
     spec.add(tag + ".width", constant(tag + ".width", size[b] - kMaxGraspWidth), time, time, RowType::kInequality);
   }
+  if (hi < lo) {
+    spec.add(tag + ".height", constant(tag + ".height", lo - hi), time, time, RowType::kInequality);
+  }
 }
 
 // Which side of the giver's grasp the taker's starts on: towards the taker's own base along the
@@ -223,6 +229,11 @@ Hold handover(PathSpec& spec, const MotionWorld& world, const std::string& robot
     // an object narrow enough to be grasped across either axis (see skills.h).
     spec.add(tag + ".crossed_hands", constant(tag + ".crossed_hands", 1.0), time, time, RowType::kInequality);
   }
+  if (2.0 * free_half < kTopHandoverSeparation) {
+    // Both TCPs at opposite ends of the free range are still too close: the object is too short.
+    spec.add(tag + ".length", constant(tag + ".length", kTopHandoverSeparation - 2.0 * free_half), time, time,
+             RowType::kInequality);
+  }
   // sep^2 - x^2 <= 0, x = the giver's TCP along the taker's TCP x axis (the free axis b).
   spec.add(tag + ".separation",
            squared(select_rows(relative_position(tag + ".separation", giver_tcp, tcp), {0})), time, time,
@@ -237,6 +248,82 @@ void grasp(PathSpec& spec, const MotionWorld& world, Holds& holds, const std::st
     it->second = handover(spec, world, robot, object, mode, time, it->second);
   } else {
     holds[object] = top_grasp(spec, world, robot, object, mode, time);
+  }
+}
+
+namespace {
+
+struct ReachBound {
+  Eigen::Vector3d shoulder;  // world
+  double link7 = 0.0;        // max |shoulder -> link7 origin|
+  double behind_tcp = 0.0;   // |link7 origin -> TCP|
+};
+
+ReachBound reach_bound(const MotionWorld& world, const std::string& robot) {
+  const RobotInfo& r = world.robot(robot);
+  const std::string prefix = r.base.substr(0, r.base.size() - std::string("link0").size());
+  geometry::KinematicTree tree = world.world.tree;
+  tree.forward(world.world.home);
+  auto p = [&](const std::string& link) { return tree.pose(tree.frame_index(prefix + link)).translation(); };
+  ReachBound b;
+  b.shoulder = p("link2");
+  b.link7 = (p("link4") - p("link2")).norm() + (p("link5") - p("link4")).norm() + (p("link7") - p("link5")).norm();
+  b.behind_tcp = (tree.pose(tree.frame_index(r.tcp)).translation() - p("link7")).norm();
+  return b;
+}
+
+}  // namespace
+
+double reach_shortfall(const MotionWorld& world, const std::string& robot, const TcpRegion& region) {
+  const ReachBound b = reach_bound(world, robot);
+  geometry::KinematicTree tree = world.world.tree;
+  tree.forward(world.world.home);
+  const Eigen::Vector3d s = tree.pose(tree.frame_index(region.frame)).inverse(Eigen::Isometry) * b.shoulder;
+  // Horizontal distance from the shoulder axis to the TCP region, then to link7's positions.
+  const Eigen::Vector2d outside =
+      ((s.head<2>() - region.center).cwiseAbs() - region.half).cwiseMax(0.0);
+  double horizontal = std::max(0.0, outside.norm() - region.radius);
+  double lo = region.z_lo, hi = region.z_hi;
+  if (region.hand_down) {
+    lo += b.behind_tcp;
+    hi += b.behind_tcp;
+  } else {
+    horizontal = std::max(0.0, horizontal - b.behind_tcp);
+  }
+  const double vertical = s.z() < lo ? lo - s.z() : s.z() > hi ? s.z() - hi : 0.0;
+  return std::hypot(horizontal, vertical) - b.link7;
+}
+
+TcpRegion grasp_tcp_region(const MotionWorld& world, const std::string& object, const Region& place, Hold::Kind kind,
+                           double margin, double bottom_height) {
+  const Eigen::Vector3d size = world.object_size(object);
+  const double bottom = world.object_bottom(object), top = bottom + size.z();
+  TcpRegion r;
+  r.frame = place.surface;
+  r.center = place.center;
+  r.half = place.half;
+  r.radius = 0.5 * size.head<2>().norm();  // the TCP lies over (or inside) the object's footprint
+  // Heights above the surface of the TCP (the object's bottom on the surface): its grasp window,
+  // widened to the whole object (and the palm's reach past it) for simplicity.
+  r.z_lo = 0.0;
+  r.z_hi = top - bottom;
+  r.hand_down = kind == Hold::Kind::kTop;
+  if (kind == Hold::Kind::kTop) {
+    r.z_lo = std::max(0.0, top - bottom - kMaxGraspDepth);
+  } else {
+    r.z_lo = kPalmRadius + margin;
+  }
+  r.z_lo += bottom_height;
+  r.z_hi += bottom_height;
+  return r;
+}
+
+void require_reach(PathSpec& spec, const MotionWorld& world, const std::string& robot, const TcpRegion& region,
+                   const std::string& tag, double time) {
+  constexpr double kSlack = 1e-3;  // m: rounding of the link distances
+  const double shortfall = reach_shortfall(world, robot, region);
+  if (shortfall > kSlack) {
+    spec.add(tag + ".reach", constant(tag + ".reach", shortfall), time, time, solvers::RowType::kInequality);
   }
 }
 

@@ -77,7 +77,8 @@ void place_on(PathSpec& spec, const MotionWorld& world, const std::string& objec
 //   top grasp (flat objects): the taker's grasp as top_grasp in mode 1..4, its TCP at least
 //     kTopHandoverSeparation from the giver's along the common free axis (either side). A giver
 //     holding from the top with the other closing axis leaves no room (the palms cross): the
-//     skill then adds a constant violated row `.crossed_hands`.
+//     skill then adds a constant violated row `.crossed_hands`; an object whose free range is
+//     shorter than the separation gets the constant row `.length`.
 Hold handover(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object,
               int mode, double time, const Hold& giver);
 // Whether a handover of `object` uses the side grasp (its height leaves a side-grasp window).
@@ -86,6 +87,33 @@ bool side_handover_possible(const MotionWorld& world, const std::string& object,
 // `holds`), a top grasp otherwise; records the new hold.
 void grasp(PathSpec& spec, const MotionWorld& world, Holds& holds, const std::string& robot,
            const std::string& object, int mode, double time);
+// Reachability (a necessary condition, no NLP): the Panda's link7 origin lies at most
+// |link2 -> link4| + |link4 -> link5| + |link5 -> link7| = 0.3266 + 0.3928 + 0.088 = 0.8074 m
+// from the shoulder (link2's origin, on joint 1's axis; each distance is invariant under the
+// joints between the links), and 0.2104 m behind the TCP along the TCP's z (flange 0.107 + TCP
+// 0.1034); both measured on the world's tree, so they follow its URDF.
+// Where the TCP can be at an action, in `frame` coordinates (z up): within `radius` of the
+// rectangle center +- half (x-y), at a height in [z_lo, z_hi], the hand pointing down (top
+// grasp: link7 straight above the TCP) or horizontal (side grasp: link7 at the TCP's height).
+struct TcpRegion {
+  std::string frame;
+  Eigen::Vector2d center = Eigen::Vector2d::Zero(), half = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+  double z_lo = 0.0, z_hi = 0.0;
+  bool hand_down = true;
+};
+// How much farther than its reach bound `robot`'s shoulder is from link7 for every TCP position
+// of the region (m; <= 0 when the region is not excluded).
+double reach_shortfall(const MotionWorld& world, const std::string& robot, const TcpRegion& region);
+// The TCP region of a top grasp (hold kTop) or a side grasp (kSide) of `object` whose origin lies
+// in `place` (a surface region; half zero for a known position) with its bottom `bottom_height`
+// above the surface.
+TcpRegion grasp_tcp_region(const MotionWorld& world, const std::string& object, const Region& place,
+                           Hold::Kind kind, double margin, double bottom_height = 0.0);
+// Adds the constant row `tag`.reach = the shortfall at `time` when the region is out of reach
+// (constant rows decide every bound level without a solve, motion/bounds.h).
+void require_reach(PathSpec& spec, const MotionWorld& world, const std::string& robot, const TcpRegion& region,
+                   const std::string& tag, double time);
 // TCP at a world position, pointing down, at `time` (equalities).
 void reach(PathSpec& spec, const MotionWorld& world, const std::string& robot, const Eigen::Vector3d& position,
            double time);

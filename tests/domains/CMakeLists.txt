@@ -3,3 +3,9 @@
 dvr_test(dvr_domains_tests
   SOURCES pick_place/sampler_test.cc
   DEPS dvr_domains dvr_kinematics)
+
+# The pick_place grasp model and handover variants on real geometry (solves bounds and paths).
+dvr_test(pick_place_skills_test
+  SOURCES pick_place/skills_test.cc
+  DEPS dvr_planning)
+dvr_link_domains(pick_place_skills_test)
