@@ -1,5 +1,6 @@
 #include "motion/bounds.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -263,14 +264,20 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
 void check_actions(int n) { DVR_DEMAND(n >= 1, "a bound needs at least one action, got " << n); }
 
 // The spec of a key-configuration bound (one slice per action): no end stop; collision rows at
-// every key slice, without curvature, when `key_collisions`.
+// every key slice when `key_collisions` (arm vs arm pairs excepted).
 PathSpec level_spec(const SpecBuilder& build, int n, bool key_collisions) {
   PathSpec spec = build(n);
   spec.stop_at_end = false;
   spec.collisions.enabled = spec.collisions.enabled && key_collisions;
   spec.collisions.from = 0.0;
   spec.collisions.to = -1.0;
-  spec.collisions.curvature = false;
+  // Arm vs arm rows at the keys: a subset of the path's rows, left out because at a handover
+  // key the two hands are necessarily close and Ipopt, started from the keys of the start
+  // configuration, failed on feasible top-top handovers with them (Restoration_Failed).
+  spec.collisions.robot_robot = false;
+  // The collision rows keep their curvature (CollisionSpec::curvature): without it Ipopt wrongly
+  // declared a reachable top grasp next to another box infeasible (occupied.yaml, grasp right
+  // b1 m4: Infeasible_Problem_Detected after 44 iterations; with it feasible after 21).
   return spec;
 }
 
@@ -284,6 +291,16 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
     parent = &computed_parent;
   }
   core::Stopwatch watch;
+  if (parent && !parent->feasible) {
+    // The chain of pose bounds cannot continue from an infeasible parent: its verdict decides
+    // (keys: the parent's, the last one repeated for the newest action).
+    BoundResult r = *parent;
+    r.num_actions = n;
+    if (!r.keys.empty()) r.keys.push_back(r.keys.back());
+    r.solver.iterations = 0;
+    r.seconds = watch.seconds();
+    return r;
+  }
   // The newest key configuration only, without collision rows: fast and optimistic. (Collision
   // rows at the newest key would make the greedy chain of pose bounds reject sequences whose
   // earlier keys, fixed at their own pose bounds, leave no collision-free completion: a grasp
@@ -305,10 +322,6 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
   }
   // No collision rows: the problem does not change during a solve, so the attempts share it.
   BoundResult r = solve_problem(problem, x0, BoundLevel::kPose, n, options);
-  if (parent && !parent->feasible) {
-    r.feasible = false;
-    r.violations.insert(r.violations.begin(), parent->violations.begin(), parent->violations.end());
-  }
   r.seconds = watch.seconds();
   return r;
 }

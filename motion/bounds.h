@@ -63,10 +63,10 @@ struct BoundOptions {
   double phase_duration = 1.0;         // s
   int order = 2;                       // path level control costs
   bool collisions = true;              // collision rows (scene permitting)
-  // Pose and sequence bounds: collision rows at their key slices too (the same pairs the path
-  // checks at the key's slice, contact windows of one slice around each switch; no curvature).
-  // Still a relaxation of the path, and it keeps the keys that initialize the path clear of the
-  // table and of the other arm.
+  // Sequence bound: collision rows at its key slices too (the pairs the path checks at the key's
+  // slice, contact windows of zero slices around each switch, arm vs arm pairs left out; with
+  // curvature). A subset of the path's rows, so still a relaxation; it rejects placements into
+  // other objects and hands in the table. The pose bound never has them.
   bool key_collisions = false;
   // solve_path with an infeasible sequence bound returns that verdict (the sequence bound is a
   // relaxation of the path) without solving the path, unless this is set.

@@ -4,3 +4,9 @@ dvr_test(dvr_domains_tests
   SOURCES pick_place/sampler_test.cc
   DEPS dvr_kinematics)
 dvr_link_domains(dvr_domains_tests)
+
+# The pick_place grasp model and handover variants on real geometry (solves bounds and paths).
+dvr_test(pick_place_skills_test
+  SOURCES pick_place/skills_test.cc
+  DEPS dvr_planning)
+dvr_link_domains(pick_place_skills_test)
