@@ -162,8 +162,22 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
   out.num_actions = num_actions;
   out.num_variables = problem->program().num_variables();
   out.jacobian_nonzeros = problem->program().jacobian_nonzeros();
-  auto solver = solvers::make_solver(solver_id);
-  out.solver = solver->solve(problem->program(), x0, so);
+  // Violated constant rows (a grasp wider than the gripper opens, an object too low to grasp,
+  // crossed hands, a region out of reach) decide without a solve: every point violates them, at
+  // this level and at the path, whose rows include them.
+  std::vector<solvers::Violation> fixed = problem->constant_violations(feasibility_tolerance);
+  if (fixed.empty()) {
+    auto solver = solvers::make_solver(solver_id);
+    out.solver = solver->solve(problem->program(), x0, so);
+  } else {
+    out.solver.status = solvers::Status::kInfeasible;
+    out.solver.message = "constant rows violated, not solved";
+    out.solver.solver_id = solver_id;
+    out.solver.x = x0;
+    out.solver.max_violation = 0.0;
+    for (const solvers::Violation& v : fixed) out.solver.max_violation = std::max(out.solver.max_violation, std::abs(v.value));
+    out.solver.violations = std::move(fixed);
+  }
   out.feasible = out.solver.status == solvers::Status::kSuccess && out.solver.max_violation <= feasibility_tolerance;
   out.cost = out.solver.cost;
   out.max_violation = out.solver.max_violation;

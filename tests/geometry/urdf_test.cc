@@ -75,8 +75,11 @@ TEST(UrdfTest, PandaCapsulesMatchTheReferenceSegments) {
       {"link7", 0, {0, 0, -0.06}, {0, 0, 0.08}, 0.04},
       {"link7", 1, {0.038891, 0.038891, 0.082}, {0.045962, 0.045962, 0.082}, 0.03},
       {"hand", 0, {0, -0.05, 0.04}, {0, 0.05, 0.04}, 0.04},
-      {"hand", 1, {0, -0.05, 0.10}, {0, 0.05, 0.10}, 0.02},
   };
+  // The published second hand capsule ((0, -0.05, 0.10)-(0, 0.05, 0.10), r 0.02) envelopes both
+  // open fingers and reaches 1.7 cm past the fingertips; dvr's URDF leaves it out on purpose and
+  // models the fingers as boxes (domains/assets/panda.urdf), so the hand has one capsule.
+  EXPECT_EQ(tree.frame(tree.frame_index("hand")).shapes.size(), 1u);
   for (const Expected& e : table) {
     const Frame& f = tree.frame(tree.frame_index(e.link));
     ASSERT_GT(static_cast<int>(f.shapes.size()), e.index) << e.link;
