@@ -14,7 +14,7 @@
 namespace dvr::testing {
 namespace {
 
-const std::string kArgs = " --scenes 3 --seed 11 --max-length 2 --scene-budget 0";
+const std::string kArgs = " --scenes 3 --seed 11 --start 10 --max-length 2 --scene-budget 0";
 
 // Everything a dataset says about its scenes (ids, parameters, sequences, verdicts, levels),
 // without the solve times, which vary from run to run.
