@@ -1,8 +1,13 @@
 // multibound: multi-bound LGP tree search. Breadth-first expansion; every new node gets its pose
-// bound, and an infeasible pose bound prunes its subtree. Among pose-feasible leaves, the one with
-// the lowest pose cost gets its sequence bound; among sequence-feasible leaves, the one with the
-// lowest sequence cost gets its path NLP. One step of each per round; stop at max_solutions
-// path-feasible leaves.
+// bound. Among pose-feasible leaves, the one with the lowest pose cost gets its sequence bound;
+// among sequence-feasible leaves, the one with the lowest sequence cost gets its path NLP. One
+// step of each per round; stop at max_solutions path-feasible leaves. A node whose pose bound is
+// infeasible is deferred (SearchOptions::pose_infeasible, default): once nothing else is left,
+// deferred nodes are taken in creation order; a deferred node whose sequence bound is infeasible
+// is cut with its subtree (a relaxation), a deferred leaf with a feasible one joins the path
+// queue, a deferred inner node is expanded (its children inherit the infeasible pose chain and
+// are deferred in turn). So every sequence up to max_length is reachable: complete. With
+// pose_infeasible: prune, an infeasible pose bound cuts the subtree at once (the rai code).
 //
 // classifier (baseline): the same loop with a goal-independent feasibility classifier in place
 // of the pose and sequence bounds: a new node whose prediction is below classifier_threshold is
@@ -36,9 +41,23 @@ class MultiboundSearch : public SearchStrategy {
     if (tree.has_leaves()) frontier.push_back(tree.root());
     MinHeap pose_leaves;      // pose-feasible leaves by pose cost (multibound)
     MinHeap sequence_leaves;  // sequence-feasible leaves by sequence cost; classifier: by -prediction
+    deferred_.clear();
     for (;;) {
       bool progressed = false;
       if (run.should_stop()) break;
+      if (frontier.empty() && pose_leaves.empty() && sequence_leaves.empty() && !deferred_.empty()) {
+        // Every pose-feasible alternative is exhausted: the oldest deferred node.
+        const NodeId id = deferred_.front();
+        deferred_.pop_front();
+        if (!run.evaluate(id, BoundLevel::kSequence)) {
+          run.prune(id);
+        } else if (tree.node(id).is_leaf()) {
+          sequence_leaves.emplace(tree.node(id).cost[static_cast<int>(BoundLevel::kSequence)], id);
+        } else if (tree.can_expand(id)) {
+          frontier.push_back(id);
+        }
+        continue;
+      }
       if (!frontier.empty()) {
         progressed = true;
         const NodeId id = frontier.front();
@@ -89,12 +108,18 @@ class MultiboundSearch : public SearchStrategy {
   // The cheap test of a new node: its pose bound, or the classifier's prediction.
   bool admit(SearchRun& run, NodeId c) {
     const bool ok = classifier_ ? run.predict(c) >= options_.classifier_threshold : run.evaluate(c, BoundLevel::kPose);
-    if (!ok) run.prune(c);
-    return ok;
+    if (ok) return true;
+    if (!classifier_ && options_.pose_infeasible == SearchOptions::PoseInfeasible::kDefer) {
+      deferred_.push_back(c);
+    } else {
+      run.prune(c);
+    }
+    return false;
   }
 
   SearchOptions options_;
   bool classifier_;
+  std::deque<NodeId> deferred_;  // pose-infeasible nodes, in creation order (kDefer)
 };
 
 }  // namespace

@@ -63,7 +63,7 @@ void validate_search_options(const SearchOptions& o, const core::InputLocation& 
 
 SearchOptions parse_search_options(const core::ConfigNode& section) {
   section.require_only_keys({"strategy", "time_budget", "max_length", "max_solutions", "threshold_mode", "threshold",
-                             "cost_threshold", "discount", "classifier_threshold", "prune", "trace"});
+                             "cost_threshold", "discount", "classifier_threshold", "prune", "pose_infeasible", "trace"});
   SearchOptions o;
   o.strategy = section.get<std::string>("strategy", o.strategy);
   o.time_budget = section.get<double>("time_budget", o.time_budget);
@@ -91,6 +91,16 @@ SearchOptions parse_search_options(const core::ConfigNode& section) {
       o.prune = SearchOptions::Prune::kSequence;
     } else {
       prune->fail(core::expected_got("none, pose or sequence", "'" + text + "'"));
+    }
+  }
+  if (auto node = section.find("pose_infeasible")) {
+    const std::string text = node->as<std::string>();
+    if (text == "defer") {
+      o.pose_infeasible = SearchOptions::PoseInfeasible::kDefer;
+    } else if (text == "prune") {
+      o.pose_infeasible = SearchOptions::PoseInfeasible::kPrune;
+    } else {
+      node->fail(core::expected_got("defer or prune", "'" + text + "'"));
     }
   }
   o.threshold = section.get<double>("threshold", o.threshold);

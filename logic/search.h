@@ -39,12 +39,19 @@ struct SearchOptions {
   // bound fixes earlier keys greedily and is not (see docs/architecture.md).
   enum class Prune { kNone, kPose, kSequence };
   Prune prune = Prune::kNone;
+  // multibound: what an infeasible pose bound does to a node. kDefer (default) sets it aside
+  // until every pose-feasible alternative is exhausted; a deferred node is then decided by its
+  // sequence bound (a relaxation: an infeasible one cuts the subtree), so the search stays
+  // complete up to max_length. kPrune cuts the subtree at once, as the rai code does (the pose
+  // bound is not a relaxation, so that can lose feasible sequences; docs/architecture.md).
+  enum class PoseInfeasible { kDefer, kPrune };
+  PoseInfeasible pose_infeasible = PoseInfeasible::kDefer;
   bool trace = true;
 };
 
 // Reads a "search" section: strategy, time_budget, max_length, max_solutions, threshold_mode
 // (relaxed | none | fixed), threshold, cost_threshold, discount, classifier_threshold, prune
-// (none | pose | sequence), trace.
+// (none | pose | sequence), pose_infeasible (defer | prune), trace.
 // Unknown keys and out-of-range values throw core::InputError naming file, line and key.
 SearchOptions parse_search_options(const core::ConfigNode& section);
 // Throws InputError(key) for inconsistent values (shared by the parser and programmatic use).

@@ -178,7 +178,13 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
     for (const solvers::Violation& v : fixed) out.solver.max_violation = std::max(out.solver.max_violation, std::abs(v.value));
     out.solver.violations = std::move(fixed);
   }
-  out.feasible = out.solver.status == solvers::Status::kSuccess && out.solver.max_violation <= feasibility_tolerance;
+  // Feasibility is the existence of a point within the tolerance: a backend stopped by its
+  // iteration or time limit at such a point (e.g. Ipopt's keep_feasible_iterate) proves it as well
+  // as a converged one; its cost is reported as it is (not an optimum).
+  const solvers::Status st = out.solver.status;
+  out.feasible = (st == solvers::Status::kSuccess || st == solvers::Status::kIterationLimit ||
+                  st == solvers::Status::kTimeLimit) &&
+                 !out.solver.x.empty() && out.solver.max_violation <= feasibility_tolerance;
   out.cost = out.solver.cost;
   out.max_violation = out.solver.max_violation;
   out.violations = out.solver.violations;

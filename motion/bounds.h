@@ -5,8 +5,8 @@
 //             costs between consecutive keys;
 //   path:     the full trajectory (steps_per_phase slices per action, k-order control costs,
 //             collision avoidance), initialized by interpolating the sequence bound's keys.
-// Feasible = the solver converged (Status::kSuccess) and the largest constraint violation is at
-// most BoundOptions::feasibility_tolerance (1e-3 by default: millimeters and milliradians, the
+// Feasible = the solver returned a point (converged, or stopped by its iteration or time limit)
+// whose largest constraint violation is at most BoundOptions::feasibility_tolerance (1e-3 by default: millimeters and milliradians, the
 // accuracy of the kinematic model). Infeasible results list the violated rows as
 // "feature@slice". Solver errors come back as infeasible results, never as exceptions.
 // solve_path does not solve a path whose sequence bound is infeasible (the result says so, see

@@ -26,7 +26,16 @@
 // (Ipopt's inf_pr, also during restoration) is above the feasibility tolerance and has not
 // fallen below (1 - r) times the best of N iterations earlier: a run that no longer gets closer
 // to feasibility (for example stuck in the restoration phase) ends instead of running to
-// max_iter. Checked in intermediate_callback.
+// max_iter. Checked in intermediate_callback. keep_feasible_iterate yes (dvr; default no): every
+// regular iterate whose inf_pr is small is re-checked with the shared violation test; when the
+// run ends without success (iteration limit, stall, local infeasibility, restoration failure)
+// after such an iterate was within the feasibility tolerance (by Ipopt's inf_pr, which is at most
+// the unscaled violation; the point returned passes the shared re-check), the one with the lowest
+// objective is returned with status kIterationLimit (kTimeLimit when the clock stopped it) and
+// the message "... best feasible iterate k returned": a feasible point, not an optimum. Ipopt can cycle around a feasible optimum with collision rows switching closest
+// features and stop wherever the cycle is at its iteration limit. With feasible_stall_iterations N
+// > 0 too (dvr), the run stops once the best feasible iterate's cost has not fallen by 0.1 %
+// (relative) for N iterations, and returns that iterate.
 // Evaluator exceptions are captured and handled after Ipopt returns (apply_evaluator_exception:
 // InternalError propagates, others give kSolverError); Ipopt's own failures never throw.
 #include <algorithm>
@@ -42,6 +51,10 @@
 #include <vector>
 
 #include <coin/IpIpoptApplication.hpp>
+#include <coin/IpIpoptCalculatedQuantities.hpp>
+#include <coin/IpIpoptData.hpp>
+#include <coin/IpOrigIpoptNLP.hpp>
+#include <coin/IpTNLPAdapter.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 #include <coin/IpoptConfig.h>
@@ -104,6 +117,8 @@ const std::map<std::string, OptionType>& known_options() {
       {"print_timing_statistics", OptionType::kString},
       {"recalc_y", OptionType::kString},
       {"reuse_application", OptionType::kString},  // dvr: yes (default) | no, see make_application
+      {"feasible_stall_iterations", OptionType::kInt},  // dvr: see the header comment
+      {"keep_feasible_iterate", OptionType::kString},  // dvr: see the header comment
       {"stall_iterations", OptionType::kInt},      // dvr: see the header comment
       {"stall_reduction", OptionType::kDouble},    // dvr
       {"start_with_resto", OptionType::kString},
@@ -210,6 +225,15 @@ class ProgramTnlp : public Ipopt::TNLP {
               const core::Deadline& deadline)
       : a_(assembly), x0_(x0), exact_hessian_(exact_hessian), deadline_(deadline), x_final_(x0) {}
 
+  void set_keep_feasible(bool keep, double tolerance, int stall) {
+    keep_feasible_ = keep;
+    keep_tolerance_ = tolerance;
+    feasible_stall_ = stall;
+  }
+  bool feasible_stalled() const { return feasible_stalled_; }
+  const std::vector<double>& best_feasible() const { return best_x_; }
+  int best_feasible_iteration() const { return best_iteration_; }
+
   // Stall detection (stall_iterations > 0): see the header comment.
   void set_stall(int iterations, double reduction, double tolerance) {
     stall_iterations_ = iterations;
@@ -313,10 +337,20 @@ class ProgramTnlp : public Ipopt::TNLP {
     have_final_ = true;
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number inf_pr, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Index, const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     last_iteration_ = std::max(last_iteration_, static_cast<int>(iter));
+    // inf_pr is at most the unscaled violation (Ipopt's row scaling factors are <= 1), so this
+    // filter never skips an iterate that is within the tolerance.
+    if (keep_feasible_ && mode == Ipopt::RegularMode && inf_pr <= keep_tolerance_ && ip_data && ip_cq) {
+      keep_if_feasible(*ip_data, *ip_cq, static_cast<int>(iter), obj);
+    }
+    if (feasible_stall_ > 0 && !best_x_.empty() && iter - improved_iteration_ >= feasible_stall_) {
+      feasible_stalled_ = true;
+      return false;
+    }
     if (stall_iterations_ > 0 && iter >= 0) {
       const double best = best_violation_.empty() ? inf_pr : std::min(best_violation_.back(), inf_pr);
       best_violation_.resize(static_cast<std::size_t>(iter) + 1, best);
@@ -343,6 +377,25 @@ class ProgramTnlp : public Ipopt::TNLP {
   int last_iteration() const { return last_iteration_; }
   bool stopped_at_deadline() const { return stopped_at_deadline_; }
   bool stalled() const { return stalled_; }
+
+ private:
+  // Records the current iterate (in the program's variable order, through Ipopt's TNLPAdapter)
+  // when Ipopt's own numbers say it is within the tolerance with the lowest objective so far; the
+  // shared re-check runs once, on the point returned.
+  void keep_if_feasible(const Ipopt::IpoptData& data, Ipopt::IpoptCalculatedQuantities& cq, int iter, double obj) {
+    if (!best_x_.empty() && obj >= best_cost_) return;
+    auto* orig = dynamic_cast<Ipopt::OrigIpoptNLP*>(Ipopt::GetRawPtr(cq.GetIpoptNLP()));
+    if (orig == nullptr || !Ipopt::IsValid(data.curr())) return;
+    auto* adapter = dynamic_cast<Ipopt::TNLPAdapter*>(Ipopt::GetRawPtr(orig->nlp()));
+    if (adapter == nullptr) return;
+    if (best_x_.empty() || obj < best_cost_ - 1e-3 * std::abs(best_cost_)) improved_iteration_ = iter;
+    best_x_.resize(static_cast<std::size_t>(a_.num_variables()));
+    adapter->ResortX(*data.curr()->x(), best_x_.data());
+    best_cost_ = obj;
+    best_iteration_ = iter;
+  }
+
+ public:
   bool interrupted() const { return interrupted_; }
   std::exception_ptr evaluator_error() const { return evaluator_error_; }
 
@@ -371,6 +424,13 @@ class ProgramTnlp : public Ipopt::TNLP {
   double stall_reduction_ = 0.01, stall_tolerance_ = 0.0;
   std::vector<double> best_violation_;  // per iteration: the smallest inf_pr so far
   bool stalled_ = false;
+  bool keep_feasible_ = false;
+  double keep_tolerance_ = 0.0;
+  std::vector<double> best_x_;  // the best feasible iterate by Ipopt's numbers (keep_feasible_iterate)
+  double best_cost_ = 0.0;
+  int best_iteration_ = -1;
+  int feasible_stall_ = 0, improved_iteration_ = 0;
+  bool feasible_stalled_ = false;
   bool interrupted_ = false;
   std::exception_ptr evaluator_error_;
 };
@@ -487,6 +547,14 @@ class IpoptSolver : public Solver {
           if (!(parsed.double_value > 0.0 && parsed.double_value < 1.0)) {
             option_error("backend option 'stall_reduction': " + core::expected_got("a number in (0, 1)", value));
           }
+        } else if (key == "feasible_stall_iterations") {
+          if (parsed.int_value < 0) {
+            option_error("backend option 'feasible_stall_iterations': " + core::expected_got("an integer >= 0", value));
+          }
+        } else if (key == "keep_feasible_iterate") {
+          if (parsed.string_value != "yes" && parsed.string_value != "no") {
+            option_error("backend option 'keep_feasible_iterate': " + core::expected_got("yes or no", "\"" + value + "\""));
+          }
         } else if (!ipopt_accepts(key, parsed)) {
           option_error("backend option '" + key + "': Ipopt rejected the value \"" + value + "\"");
         }
@@ -519,6 +587,19 @@ class IpoptSolver : public Solver {
     }
     int stall_iterations = 0;
     double stall_reduction = 0.01;
+    bool keep_feasible = false;
+    int feasible_stall = 0;
+    if (auto it = parsed.find("feasible_stall_iterations"); it != parsed.end()) {
+      feasible_stall = it->second.int_value;
+      if (feasible_stall < 0) option_error("backend option 'feasible_stall_iterations': " + core::expected_got("an integer >= 0", options.backend.at("feasible_stall_iterations")));
+      parsed.erase(it);
+    }
+    if (auto it = parsed.find("keep_feasible_iterate"); it != parsed.end()) {
+      const std::string& v = it->second.string_value;
+      if (v != "yes" && v != "no") option_error("backend option 'keep_feasible_iterate': " + core::expected_got("yes or no", "\"" + v + "\""));
+      keep_feasible = v == "yes";
+      parsed.erase(it);
+    }
     if (auto it = parsed.find("stall_iterations"); it != parsed.end()) {
       stall_iterations = it->second.int_value;
       if (stall_iterations < 0) option_error("backend option 'stall_iterations': " + core::expected_got("an integer >= 0", options.backend.at("stall_iterations")));
@@ -592,6 +673,7 @@ class IpoptSolver : public Solver {
 
     Ipopt::SmartPtr<ProgramTnlp> tnlp = new ProgramTnlp(assembly, x0, exact_hessian, deadline);
     tnlp->set_stall(stall_iterations, stall_reduction, options.feasibility_tolerance);
+    tnlp->set_keep_feasible(keep_feasible, options.feasibility_tolerance, keep_feasible ? feasible_stall : 0);
     try {
       status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
     } catch (const std::exception& e) {
@@ -651,7 +733,10 @@ class IpoptSolver : public Solver {
         result.status = Status::kTimeLimit;
         break;
       case Ipopt::User_Requested_Stop:
-        if (tnlp->stalled()) {
+        if (tnlp->feasible_stalled()) {
+          result.status = Status::kIterationLimit;  // replaced by the best feasible iterate below
+          result.message += " (feasible, its cost stalled for " + std::to_string(feasible_stall) + " iterations)";
+        } else if (tnlp->stalled()) {
           result.status = Status::kInfeasible;
           result.message += " (stalled: the constraint violation fell by less than " + std::to_string(stall_reduction) +
                             " relative in " + std::to_string(stall_iterations) + " iterations)";
@@ -667,7 +752,18 @@ class IpoptSolver : public Solver {
         result.status = Status::kSolverError;
         break;
     }
-    finalize_result(assembly, x, options, result);
+    bool kept = false;
+    if (result.status != Status::kSuccess && result.status != Status::kSolverError && !tnlp->best_feasible().empty() &&
+        assembly.max_violation(tnlp->best_feasible().data()) <= options.feasibility_tolerance) {
+      // A feasible point, not a certified optimum: the status stays a limit (kTimeLimit when the
+      // clock stopped the run, else kIterationLimit), never kSuccess.
+      if (result.status != Status::kTimeLimit) result.status = Status::kIterationLimit;
+      result.message += "; stopped before convergence, best feasible iterate " +
+                        std::to_string(tnlp->best_feasible_iteration()) + " returned";
+      finalize_result(assembly, tnlp->best_feasible(), options, result);
+      kept = true;
+    }
+    if (!kept) finalize_result(assembly, x, options, result);
     result.wall_seconds = watch.seconds();
     return result;
   }

@@ -38,6 +38,9 @@ motion::Region table_region(const motion::MotionWorld& world, double margin) {
 
 namespace {
 
+// m: the placement rows' and collision rows' tolerance (feasibility_tolerance) on either side.
+constexpr double kOccupiedSlack = 2e-3;
+
 int mode_number(const std::string& mode) {
   // m1 .. m4 (the domain's constants)
   DVR_DEMAND(mode.size() == 2 && mode[0] == 'm' && mode[1] >= '1' && mode[1] <= '4', "unknown grasp mode " << mode);
@@ -95,7 +98,12 @@ class PickPlaceDomain final : public planning::Domain {
     Holds holds;  // object -> the gripper holding it and how
     // Where each object rests (for the reach test): its start position, then the region it was
     // placed on (the goal; the table is anywhere).
-    std::map<std::string, std::pair<motion::Region, double>> rests;  // region, bottom height above it
+    struct Rest {
+      motion::Region region;  // where its origin is (a point at the start)
+      double bottom = 0.0;    // its bottom's height above the region's surface
+      bool at_start = true;
+    };
+    std::map<std::string, Rest> rests;
     {
       geometry::KinematicTree tree = scene.world.world.tree;
       tree.forward(scene.world.world.home);
@@ -106,7 +114,7 @@ class PickPlaceDomain final : public planning::Domain {
         at.surface = scene.world.table;
         at.center = p.head<2>();
         at.half.setZero();
-        rests[o] = {at, p.z() + scene.world.object_bottom(o)};
+        rests[o] = Rest{at, p.z() + scene.world.object_bottom(o), true};
       }
     }
     const double margin = spec.collisions.margin;
@@ -127,9 +135,10 @@ class PickPlaceDomain final : public planning::Domain {
         auto r = rests.find(object);
         if (from_rest && r != rests.end()) {
           require_reach(spec, scene.world, arm,
-                        grasp_tcp_region(scene.world, object, r->second.first, Hold::Kind::kTop, margin, r->second.second),
+                        grasp_tcp_region(scene.world, object, r->second.region, Hold::Kind::kTop, margin, r->second.bottom),
                         tag, time);
         }
+        rests.erase(object);  // moving
       } else if (op == "place") {
         const std::string surface = task.object_name(args.at(2));
         const motion::Region region = surface == "goal" ? scene.regions.at(goal.region) : table_region(scene.world);
@@ -139,12 +148,19 @@ class PickPlaceDomain final : public planning::Domain {
           require_reach(spec, scene.world, arm, grasp_tcp_region(scene.world, object, region, h->second.kind, margin), tag,
                         time);
         }
-        holds.erase(object);
         if (surface == "goal") {
-          rests[object] = {region, 0.0};
-        } else {
-          rests.erase(object);  // anywhere on the table
+          // Another object resting on the goal since the start may leave no room (constant row).
+          double blocked = 0.0;
+          for (const auto& [other, rest] : rests) {
+            if (other != object && rest.at_start) blocked = std::max(blocked, placement_blocked(scene.world, object, region, other, margin));
+          }
+          if (blocked > kOccupiedSlack) {
+            spec.add(tag + ".occupied", motion::constant(tag + ".occupied", blocked), time, time,
+                     solvers::RowType::kInequality);
+          }
         }
+        holds.erase(object);
+        if (surface == "goal") rests[object] = Rest{region, 0.0, false};  // somewhere in the goal region
       } else {
         DVR_DEMAND(false, "pick_place has no operator '" << op << "'");
       }

@@ -12,6 +12,32 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
   levels:
     # Pose bounds are solved for every node multibound expands: nlopt/slsqp solves one in about
     # 1 ms (Ipopt: 8-15 ms) and reaches Ipopt's verdict on every pose bound of the shipped motion
-    # scenes (tests/motion/bound_options_test.cc). Sequence and path levels keep the defaults
-    # (Ipopt; at the path level tuned options first, Ipopt's defaults as the fallback).
-    pose: [nlopt/slsqp]
+    # scenes (tests/motion/bound_options_test.cc). Sequence and path levels use Ipopt.
+    pose: [nlopt/slsqp, ipopt]
+    # Every sequence bound and path that Ipopt leaves at a feasible iterate without converging
+    # (iteration limit, stall) returns the best such iterate: feasibility is what the search asks.
+    sequence:
+      - {solver: ipopt, options: {keep_feasible_iterate: "yes"}}
+    # Fast path verdicts (docs/benchmarks.md, "Path verdicts"): each attempt stops after 600
+    # iterations, or as infeasible once its best constraint violation fell by less than 1 % in
+    # 150 iterations, or once a feasible iterate's cost has not fallen by 0.1 % in 50 iterations
+    # (that iterate is the plan). Shorter stall windows (50, 100) and lower caps stopped feasible
+    # paths in the measurement. The tuned options first, then Ipopt's defaults as the fallback.
+    path:
+      - solver: ipopt
+        max_iterations: 600
+        options: &fast_verdicts
+          nlp_scaling_method: none
+          mu_strategy: adaptive
+          recalc_y: "yes"
+          acceptable_tol: 1e3
+          acceptable_iter: 10
+          acceptable_obj_change_tol: 1e-4
+          acceptable_constr_viol_tol: 1e-4
+          stall_iterations: 150
+          stall_reduction: 0.01
+          keep_feasible_iterate: "yes"
+          feasible_stall_iterations: 50
+      - solver: ipopt
+        max_iterations: 600
+        options: {stall_iterations: 150, stall_reduction: 0.01, keep_feasible_iterate: "yes", feasible_stall_iterations: 50}

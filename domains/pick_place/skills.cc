@@ -1,6 +1,8 @@
 #include "domains/pick_place/skills.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/error.h"
@@ -150,7 +152,7 @@ namespace {
 
 // The side-grasp handover (see handover() in skills.h).
 void add_side_handover(PathSpec& spec, const MotionWorld& world, const std::string& robot, const std::string& object,
-                       int mode, double time, const std::string& tag) {
+                       int mode, double time, const std::string& tag, const Hold& giver) {
   const RobotInfo& r = world.robot(robot);
   const int tcp = spec.frame(r.tcp), obj = spec.frame(object);
   const Eigen::Vector3d size = world.object_size(object);
@@ -187,6 +189,23 @@ void add_side_handover(PathSpec& spec, const MotionWorld& world, const std::stri
   if (hi < lo) {
     spec.add(tag + ".height", constant(tag + ".height", lo - hi), time, time, RowType::kInequality);
   }
+  if (giver.kind == Hold::Kind::kTop && top_axes(giver.mode).a == a) {
+    // The giver's finger on the approached face vs the taker's palm, in the plane of the approach
+    // axis (u: outward from the face) and the vertical, at the most favourable values: the taker
+    // at its shallowest depth (palm farthest out), the giver's TCP 5 mm off centre away from the
+    // face (its finger closest to the face), the giver at its shallowest depth (finger bottom
+    // highest) and the taker's TCP at the window's bottom. The palm is a cylinder along the
+    // closing axis, longer than the finger's offsets along it.
+    const double palm_u = kPalmBehindTcp - kMinGraspDepth;
+    const double finger_u = kFingerOpening + kFingerThickness - 0.005 - 0.5 * size[a];
+    const double finger_bottom = top - kMinGraspDepth - kFingertipBeyondTcp;
+    const double clearance = std::hypot(std::max(0.0, palm_u - finger_u), std::max(0.0, finger_bottom - lo)) - kPalmRadius;
+    constexpr double kSlack = 2e-3;  // the rows' feasibility tolerance on either side
+    if (clearance + kSlack < spec.collisions.margin) {
+      spec.add(tag + ".palm_under_fingers", constant(tag + ".palm_under_fingers", spec.collisions.margin - clearance),
+               time, time, RowType::kInequality);
+    }
+  }
 }
 
 // Which side of the giver's grasp the taker's starts on: towards the taker's own base along the
@@ -213,7 +232,7 @@ Hold handover(PathSpec& spec, const MotionWorld& world, const std::string& robot
   const std::string tag = "handover(" + robot + "," + object + "," + std::to_string(mode) + ")";
   const double margin = spec.collisions.margin;
   if (side_handover_possible(world, object, margin)) {
-    add_side_handover(spec, world, robot, object, mode, time, tag);
+    add_side_handover(spec, world, robot, object, mode, time, tag, giver);
     return Hold{robot, Hold::Kind::kSide, mode};
   }
   // Top-top: the taker's top grasp beside the giver's, along the common free axis b.
@@ -325,6 +344,52 @@ void require_reach(PathSpec& spec, const MotionWorld& world, const std::string& 
   if (shortfall > kSlack) {
     spec.add(tag + ".reach", constant(tag + ".reach", shortfall), time, time, solvers::RowType::kInequality);
   }
+}
+
+double placement_blocked(const MotionWorld& world, const std::string& object, const Region& region,
+                         const std::string& other, double margin) {
+  const geometry::KinematicTree& start = world.world.tree;
+  geometry::KinematicTree tree = start;
+  tree.forward(world.world.home);
+  const Eigen::Isometry3d surface = tree.pose(tree.frame_index(region.surface));
+  const geometry::Frame& of = tree.frame(tree.frame_index(other));
+  const geometry::Frame& pf = tree.frame(tree.frame_index(object));
+  if (of.shapes.size() != 1 || pf.shapes.size() != 1) return 0.0;
+  // The other object in surface coordinates: upright and resting on the surface plane.
+  const Eigen::Isometry3d o = surface.inverse(Eigen::Isometry) * tree.pose(tree.frame_index(other)) * of.shapes[0].pose;
+  if (o.linear().col(2).z() < 1.0 - 1e-9) return 0.0;
+  const double o_bottom = o.translation().z() - 0.5 * of.shapes[0].shape->height();
+  if (std::abs(o_bottom) > 1e-3) return 0.0;
+  // Distance from a surface point to the other's footprint.
+  std::function<double(const Eigen::Vector2d&)> distance;
+  const std::string type = of.shapes[0].shape->type();
+  const Eigen::Vector2d c = o.translation().head<2>();
+  if (type == "cylinder") {
+    const double r = static_cast<const geometry::Cylinder&>(*of.shapes[0].shape).radius();
+    distance = [c, r](const Eigen::Vector2d& p) { return std::max(0.0, (p - c).norm() - r); };
+  } else if (type == "box") {
+    const Eigen::Vector2d half = 0.5 * static_cast<const geometry::Box&>(*of.shapes[0].shape).size().head<2>();
+    const Eigen::Matrix2d rot = o.linear().topLeftCorner<2, 2>();
+    distance = [c, half, rot](const Eigen::Vector2d& p) {
+      const Eigen::Vector2d local = rot.transpose() * (p - c);
+      return ((local.cwiseAbs() - half).cwiseMax(0.0)).norm();
+    };
+  } else {
+    return 0.0;
+  }
+  // The placed object's inscribed radius (its footprint holds that disc around its origin).
+  double inscribed = 0.0;
+  const std::string ptype = pf.shapes[0].shape->type();
+  if (ptype == "cylinder") inscribed = static_cast<const geometry::Cylinder&>(*pf.shapes[0].shape).radius();
+  if (ptype == "box") inscribed = 0.5 * static_cast<const geometry::Box&>(*pf.shapes[0].shape).size().head<2>().minCoeff();
+  if (!pf.shapes[0].pose.translation().head<2>().isZero(1e-9)) inscribed = 0.0;  // origin off the shape's axis
+  double farthest = 0.0;
+  for (double sx : {-1.0, 1.0}) {
+    for (double sy : {-1.0, 1.0}) {
+      farthest = std::max(farthest, distance(region.center + Eigen::Vector2d(sx * region.half.x(), sy * region.half.y())));
+    }
+  }
+  return inscribed + margin - farthest;
 }
 
 void reach(PathSpec& spec, const MotionWorld& world, const std::string& robot, const Eigen::Vector3d& position,

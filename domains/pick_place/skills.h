@@ -34,6 +34,9 @@ constexpr double kMaxGraspDepth = 0.02;       // the face stays 3.4 mm clear of 
 constexpr double kFingertipBeyondTcp = 0.0008;  // finger boxes end at hand z 0.1042, the TCP is at 0.1034
 constexpr double kGraspFaceMargin = 0.015;    // TCP from the edges along the free axis (finger half width 0.009)
 constexpr double kPalmRadius = 0.04;          // the palm capsule's radius (around the hand's y axis)
+constexpr double kPalmBehindTcp = 0.0634;     // its axis at hand z 0.04, the TCP at 0.1034
+constexpr double kFingerOpening = 0.04;       // each finger's inner face from the hand's centre (open)
+constexpr double kFingerThickness = 0.015;    // along the closing axis
 // Side grasps (handovers of tall objects): the TCP at least kPalmRadius + the collision margin
 // above the object's bottom (the palm, below the TCP when the hand is horizontal, must clear the
 // surface the taker sets the object down on) and kSideGraspBelowTop below its top (under a
@@ -73,7 +76,11 @@ void place_on(PathSpec& spec, const MotionWorld& world, const std::string& objec
 //   side grasp (tall objects): the taker's TCP z along +x, -x, +y, -y of the object for modes
 //     1..4, closing axis the other horizontal axis (TCP centred along it), kMinGraspDepth..
 //     kMaxGraspDepth behind the approached face, between kPalmRadius + margin above the bottom
-//     and kSideGraspBelowTop below the top;
+//     and kSideGraspBelowTop below the top. When the taker approaches a face that the giver's
+//     fingers are on (its approach axis is the giver's closing axis), its palm must pass under
+//     them: if even the most favourable depths and offsets leave the palm capsule closer than
+//     the margin to the giver's finger (a 2-D distance in the approach-vertical plane), the
+//     constant row `.palm_under_fingers` says so;
 //   top grasp (flat objects): the taker's grasp as top_grasp in mode 1..4, its TCP at least
 //     kTopHandoverSeparation from the giver's along the common free axis (either side). A giver
 //     holding from the top with the other closing axis leaves no room (the palms cross): the
@@ -114,6 +121,14 @@ TcpRegion grasp_tcp_region(const MotionWorld& world, const std::string& object, 
 // (constant rows decide every bound level without a solve, motion/bounds.h).
 void require_reach(PathSpec& spec, const MotionWorld& world, const std::string& robot, const TcpRegion& region,
                    const std::string& tag, double time);
+// An occupied region (a necessary condition, no NLP): placing `object` upright with its origin in
+// `region` keeps it the collision margin from `other` (resting upright on the region's surface at
+// its start pose, a box or a cylinder) only if some point of the region is at least `object`'s
+// inscribed radius (half its smaller side) + margin from `other`'s footprint; the distance to a
+// convex footprint is largest at a corner of the region. Returns by how much every point is too
+// close (m; <= 0: not excluded, also for other shapes or poses).
+double placement_blocked(const MotionWorld& world, const std::string& object, const Region& region,
+                         const std::string& other, double margin);
 // TCP at a world position, pointing down, at `time` (equalities).
 void reach(PathSpec& spec, const MotionWorld& world, const std::string& robot, const Eigen::Vector3d& position,
            double time);

@@ -80,6 +80,17 @@ TEST(SearchOptionsConfig, ReadsAllKeysAndRejectsBadOnesWithTheirLine) {
     EXPECT_EQ(e.location().line, 3);
     EXPECT_NE(std::string(e.what()).find("discount"), std::string::npos) << e.what();
   }
+  EXPECT_EQ(o.pose_infeasible, SearchOptions::PoseInfeasible::kDefer);
+  auto prune = core::ConfigNode::load_string("search:\n  max_length: 4\n  pose_infeasible: prune\n", "s.yaml");
+  EXPECT_EQ(parse_search_options(prune["search"]).pose_infeasible, SearchOptions::PoseInfeasible::kPrune);
+  auto wrong = core::ConfigNode::load_string("search:\n  max_length: 4\n  pose_infeasible: skip\n", "s.yaml");
+  try {
+    parse_search_options(wrong["search"]);
+    FAIL() << "pose_infeasible skip accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.location().line, 3);
+    EXPECT_NE(std::string(e.what()).find("defer or prune"), std::string::npos) << e.what();
+  }
   auto typo = core::ConfigNode::load_string("search:\n  max_length: 4\n  treshold: 0.5\n", "s.yaml");
   EXPECT_THROW(parse_search_options(typo["search"]), core::InputError);
   auto unknown = core::ConfigNode::load_string("search:\n  strategy: nope\n  max_length: 4\n", "s.yaml");
@@ -158,7 +169,9 @@ TEST(MultiboundSearch, PrunesPoseInfeasibleSubtreesAndCountsEachBound) {
   // path: 1 each.
   const char* target = "(grasp right b1 m3) (grasp left b1 m2) (place left b1 goal)";
   FakeEvaluator evaluator({{target, 3.0}});
-  SearchResult r = run(options_for("multibound", 3), pick_place(1), evaluator);
+  SearchOptions o = options_for("multibound", 3);
+  o.pose_infeasible = SearchOptions::PoseInfeasible::kPrune;
+  SearchResult r = run(o, pick_place(1), evaluator);
   ASSERT_EQ(r.status, SearchStatus::kSolved);
   EXPECT_EQ(solution_text(r, pick_place(1)), target);
   EXPECT_EQ(r.counters.nlps[0], 14);
@@ -172,6 +185,36 @@ TEST(MultiboundSearch, PrunesPoseInfeasibleSubtreesAndCountsEachBound) {
     for (const auto& bad : infeasible) EXPECT_FALSE(is_prefix(bad, call.first)) << call.first << " below " << bad;
     if (call.second == BoundLevel::kPose && !evaluator.is_prefix_of_feasible(call.first)) infeasible.insert(call.first);
   }
+}
+
+// The pose bound is not a relaxation: here it is infeasible everywhere, while the sequence bound
+// is feasible for the prefixes of a path-feasible sequence. By hand, max length 2, one box: the
+// root's 8 grasps get pose bounds (all deferred); with nothing else left, each gets its sequence
+// bound (7 cut); the feasible grasp(left, m2) is expanded: its one child on a path to a leaf,
+// place(left, goal), gets a pose bound (deferred), then its sequence bound and its path. Pose
+// 8 + 1, sequence 8 + 1, path 1, 7 cut. With pose_infeasible: prune the search finds nothing.
+TEST(MultiboundSearch, DefersPoseInfeasibleNodesAndStaysComplete) {
+  const char* target = "(grasp left b1 m2) (place left b1 goal)";
+  FakeEvaluator evaluator({{target, 1.0}});
+  evaluator.bound_rule = [&](const std::string& text, const std::vector<ActionId>&, BoundLevel level) {
+    return level == BoundLevel::kSequence && evaluator.is_prefix_of_feasible(text);
+  };
+  SearchResult r = run(options_for("multibound", 2), pick_place(1), evaluator);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pick_place(1)), target);
+  EXPECT_EQ(r.counters.nlps[0], 9);
+  EXPECT_EQ(r.counters.nlps[1], 9);
+  EXPECT_EQ(r.counters.nlps[2], 1);
+  EXPECT_EQ(r.counters.pruned, 7);
+
+  FakeEvaluator pruning({{target, 1.0}});
+  pruning.bound_rule = evaluator.bound_rule;
+  SearchOptions o = options_for("multibound", 2);
+  o.pose_infeasible = SearchOptions::PoseInfeasible::kPrune;
+  const SearchResult p = run(o, pick_place(1), pruning);
+  EXPECT_EQ(p.status, SearchStatus::kExhausted);
+  EXPECT_EQ(p.counters.nlps[0], 8);
+  EXPECT_EQ(p.counters.nlps[1], 0);
 }
 
 TEST(MultiboundSearch, SolvesPathOnlyForSequenceFeasibleLeavesAndStopsAfterKSolutions) {

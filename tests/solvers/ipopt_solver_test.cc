@@ -286,6 +286,52 @@ TEST(IpoptSolver, MaxIterationsReachesIpopt) {
   EXPECT_EQ(r.iterations, 2);
 }
 
+// dvr's stall test (stall_iterations / stall_reduction): a run whose best violation no longer
+// falls stops as infeasible, with the reason in the message; a converging run is not stopped.
+TEST(IpoptSolver, StallStopsARunThatNoLongerApproachesFeasibility) {
+  IPOPT_OR_SKIP(solver);
+  Program p = infeasible();
+  Options o;
+  const Result plain = solver->solve(p, {0.0, 0.0}, o);
+  o.backend["stall_iterations"] = "2";
+  o.backend["stall_reduction"] = "0.9";
+  const Result stalled = solver->solve(p, {0.0, 0.0}, o);
+  EXPECT_EQ(stalled.status, Status::kInfeasible) << stalled.message;
+  EXPECT_NE(stalled.message.find("stalled"), std::string::npos) << stalled.message;
+  EXPECT_LT(stalled.iterations, plain.iterations) << plain.message;
+  Options mild;
+  mild.backend["stall_iterations"] = "5";
+  const Result converged = solver->solve(hs071(), kHs071Start, mild);
+  EXPECT_EQ(converged.status, Status::kSuccess) << converged.message;
+}
+
+// keep_feasible_iterate: a run stopped by its iteration limit after a feasible iterate returns the
+// best such iterate, still reported as a limit (a feasible point, not a certified optimum; every
+// interior-point iterate of a bound-only program is feasible).
+TEST(IpoptSolver, KeepFeasibleIterateReturnsTheBestFeasiblePoint) {
+  IPOPT_OR_SKIP(solver);
+  Program p = bound_active();
+  Options o;
+  o.max_iterations = 2;
+  const Result limited = solver->solve(p, {0.5, 0.5}, o);
+  EXPECT_EQ(limited.status, Status::kIterationLimit) << limited.message;
+  o.backend["keep_feasible_iterate"] = "yes";
+  const Result kept = solver->solve(p, {0.5, 0.5}, o);
+  EXPECT_EQ(kept.status, Status::kIterationLimit) << kept.message;
+  EXPECT_LE(kept.cost, limited.cost + 1e-12);  // the best iterate, at most the last one's cost
+  EXPECT_NE(kept.message.find("best feasible iterate"), std::string::npos) << kept.message;
+  EXPECT_LE(kept.max_violation, o.feasibility_tolerance);
+  EXPECT_LT(kept.cost, 4.5);  // better than the start, (0.5 - 2)^2 + (0.5 + 1)^2
+  EXPECT_GE(kept.cost, 2.0 - 1e-9);  // not better than the optimum (1, 0)
+  for (const char* bad : {"keep_feasible_iterate=maybe", "stall_iterations=-1", "stall_reduction=1.5",
+                          "feasible_stall_iterations=-2"}) {
+    const std::string kv = bad;
+    Options b;
+    b.backend[kv.substr(0, kv.find('='))] = kv.substr(kv.find('=') + 1);
+    EXPECT_THROW(solver->solve(p, {0.5, 0.5}, b), core::InputError) << kv;
+  }
+}
+
 TEST(IpoptSolver, AcceptableTolReachesIpopt) {
   IPOPT_OR_SKIP(solver);
   auto problem = testing::chained_rosenbrock(20);

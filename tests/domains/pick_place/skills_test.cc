@@ -304,28 +304,66 @@ TEST(PickPlaceSkillsTest, ReachBoundIsARelaxationOfTheKinematics) {
   }
 }
 
-// Key collisions make the sequence bound reject a placement into another box on the goal square;
-// without them the relaxation accepts it (the path, solved in the verdict benchmark, rejects it).
-TEST(PickPlaceSkillsTest, KeyCollisionBoundRejectsAnOccupiedGoal) {
+// A goal square that another box occupies leaves no room (occupied.yaml: b2, 6.5 cm, on a goal of
+// half size 4 cm, b1 5 cm wide): a constant row rejects the placement at every level without a
+// solve. With b2 moved to a corner of the square there is room and nothing is rejected.
+TEST(PickPlaceSkillsTest, OccupiedGoalIsRejectedWithoutASolve) {
   REQUIRE_IPOPT();
-  const planning::PlanningScene scene =
-      planning::load_planning_scene(dvr::testing::source_dir() + "/domains/pick_place/scenes/occupied.yaml");
-  const logic::Task task = scene.domain->make_task(scene);
+  const std::string path = dvr::testing::source_dir() + "/domains/pick_place/scenes/occupied.yaml";
+  const Solved blocked = solve_all(planning::load_planning_scene(path), {"(grasp right b1 m1)", "(place right b1 goal)"},
+                                   shipped_options(planning::load_planning_scene(path)));
+  for (const motion::BoundResult& r : blocked.bound) {
+    EXPECT_FALSE(r.feasible);
+    EXPECT_EQ(r.solver.iterations, 0) << r.summary();
+    bool named = false;
+    for (const solvers::Violation& v : r.violations) named = named || v.label.find("place(right,b1,goal).occupied") != std::string::npos;
+    EXPECT_TRUE(named) << r.summary();
+  }
+  // The same scene with a 12 cm goal square and b2 (3 cm) in its corner: b1 fits beside it.
+  std::string text;
+  {
+    std::FILE* f = std::fopen(path.c_str(), "r");
+    ASSERT_NE(f, nullptr);
+    char buffer[4096];
+    std::size_t n;
+    while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
+    std::fclose(f);
+  }
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("{xyz: [0.0, 0.2, 0.03], rpy: [0, 0, 0]}, shapes: [{shape: {type: box, size: [0.065, 0.065, 0.06]}}]}",
+          "{xyz: [0.04, 0.24, 0.03], rpy: [0, 0, 0]}, shapes: [{shape: {type: box, size: [0.03, 0.03, 0.06]}}]}");
+  replace("half: [0.04, 0.04]", "half: [0.06, 0.06]");
+  const planning::PlanningScene roomy = scene_of(text);
+  const logic::Task task = roomy.domain->make_task(roomy);
   const std::vector<logic::ActionId> seq = {task.find_action("(grasp right b1 m1)"), task.find_action("(place right b1 goal)")};
-  const motion::SpecBuilder build = [&](int n) { return scene.domain->spec(scene, task, seq, n); };
-  motion::BoundOptions o = shipped_options(scene);
-  o.key_collisions = false;
-  const motion::BoundResult without = motion::solve_sequence_bound(build, 2, o);
-  EXPECT_TRUE(without.feasible) << without.summary();
-  o.key_collisions = true;
-  const motion::BoundResult with = motion::solve_sequence_bound(build, 2, o);
-  EXPECT_FALSE(with.feasible) << with.summary();
-  bool boxes = false;
-  for (const solvers::Violation& v : with.violations) boxes = boxes || v.label.find("collision(b1/") != std::string::npos;
-  EXPECT_TRUE(boxes) << with.summary();
-  const motion::BoundResult path = motion::solve_path(build, 2, o, &with);
-  EXPECT_FALSE(path.feasible);
-  EXPECT_TRUE(path.from_sequence_bound);
+  const motion::SpecBuilder build = [&](int n) { return roomy.domain->spec(roomy, task, seq, n); };
+  const motion::BoundResult room = motion::solve_sequence_bound(build, 2, shipped_options(roomy));
+  EXPECT_TRUE(room.feasible) << room.summary();
+  EXPECT_TRUE(motion::solve_path(build, 2, shipped_options(roomy), &room).feasible);
+  EXPECT_LT(placement_blocked(roomy.world, "b1", roomy.regions.at("goal"), "b2", 0.01), 0.0);
+  EXPECT_GT(placement_blocked(blocked.scene.world, "b1", blocked.scene.regions.at("goal"), "b2", 0.01), 0.0);
+}
+
+// A side handover whose taker approaches the face the giver's fingers are on needs room under
+// them: a 9.4 cm box leaves the palm too close to the giver's finger (constant row), an 11 cm box
+// does not.
+TEST(PickPlaceSkillsTest, SideHandoverPalmMustPassUnderTheGiversFingers) {
+  REQUIRE_IPOPT();
+  for (const double height : {0.094, 0.11}) {
+    const std::string yaml = scene_yaml(0.052, 0.04, height, -0.1, 0.05, 0.6, 0.1);
+    const planning::PlanningScene scene = scene_of(yaml);
+    EXPECT_TRUE(side_handover_possible(scene.world, "b1", 0.01));
+    const logic::Task task = scene.domain->make_task(scene);
+    const std::vector<logic::ActionId> seq = {task.find_action("(grasp left b1 m2)"), task.find_action("(grasp right b1 m2)")};
+    motion::PathSpec spec = scene.domain->spec(scene, task, seq, 2);
+    bool row = false;
+    for (const motion::Objective& o : spec.objectives) row = row || o.name.find(".palm_under_fingers") != std::string::npos;
+    EXPECT_EQ(row, height < 0.1) << height;
+  }
 }
 
 // A motion-scene handover needs a giver; bad fast-verdict settings name their key.
