@@ -23,6 +23,7 @@ option(DVR_WITH_NLOPT "Build the NLopt backends" ON)
 option(DVR_WITH_CERES "Build the Ceres augmented-Lagrangian backend" ON)
 option(DVR_WITH_KDL "Build the Orocos KDL comparison benchmark" ON)
 option(DVR_WITH_TORCH "Build the learned predictor and training with libtorch" ON)
+option(DVR_WITH_MPI "Build dvr datagen's MPI mode (mpirun) when MPI is found" ON)
 
 # Use ccache when the machine has it (developer speed only; never required).
 find_program(DVR_CCACHE ccache)

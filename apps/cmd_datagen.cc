@@ -4,15 +4,19 @@
 // finished scene and, started again with the same command, skips every finished scene; when all
 // scenes of the run are done the chunks are merged into the output file. --jobs runs worker
 // processes on one machine; --shard i/K splits the scene indices over machines, and
-// `dvr datagen merge A.h5 B.h5 -o C.h5` joins their outputs.
+// `dvr datagen merge A.h5 B.h5 -o C.h5` joins their outputs. Under `mpirun -np P` (dvr built
+// with MPI) rank r labels the scenes r, r + P, ... of the run into the shared chunk folder (one
+// file system for all ranks), and rank 0 merges them once every rank is done: one output file.
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <set>
 
 #include "apps/command.h"
+#include "apps/mpi_world.h"
 #include "apps/worker_pool.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -90,7 +94,9 @@ std::size_t finished(const Plan& p, const learning::DatasetChunks& chunks) {
   return n;
 }
 
-int run_worker(const DatagenArgs& a, const Plan& p) {
+// Labels the scenes worker, worker + jobs, ... of the plan that have no chunk yet; after each,
+// `after_scene` (when set) reports progress.
+int run_worker(const DatagenArgs& a, const Plan& p, const std::function<void()>& after_scene = {}) {
   learning::DatasetChunks chunks(p.chunks, a.domain);
   const auto done_ids = chunks.finished_scene_ids();
   const std::set<std::uint64_t> done(done_ids.begin(), done_ids.end());
@@ -112,21 +118,13 @@ int run_worker(const DatagenArgs& a, const Plan& p) {
     chunks.write_chunk({record}, {{"seed", std::to_string(a.seed)},
                                   {"shortest_" + std::to_string(id), std::to_string(stats.shortest)},
                                   {"budget_spent_" + std::to_string(id), stats.budget_spent ? "1" : "0"}});
+    if (after_scene) after_scene();
   }
   return 0;
 }
 
-int run(const DatagenArgs& a) {
-  const Plan p = make_plan(a);
-  if (a.worker >= 0) return run_worker(a, p);
-  core::require_writable(a.output);
-  learning::DatasetChunks chunks(p.chunks, a.domain);
-  const int code = run_worker_pool("datagen", a.jobs, p.ids.size(), [&] { return finished(p, chunks); });
-  if (code == 130) {
-    std::cerr << "dvr datagen: interrupted; run the same command again to continue (finished scenes are kept in "
-              << p.chunks << ")\n";
-    return 130;
-  }
+// Writes the merged output and prints its summary line.
+void finish_output(const DatagenArgs& a, const learning::DatasetChunks& chunks) {
   chunks.finalize(a.output);
   const learning::Dataset data = learning::read_dataset(a.output);
   std::size_t feasible = 0;
@@ -135,6 +133,53 @@ int run(const DatagenArgs& a) {
   }
   std::cout << "datagen: " << data.scenes.size() << " scenes, " << data.num_sequences() << " evaluated sequences ("
             << feasible << " path-feasible), " << data.num_prefixes() << " prefixes -> " << a.output << '\n';
+}
+
+// mpirun: every rank a worker of the run, rank 0 merges (see the file comment).
+int run_mpi(const DatagenArgs& a, const Plan& p, const MpiWorld& world) {
+  if (a.jobs != 1) throw option_error("--jobs", "under mpirun the ranks are the workers: leave --jobs at 1 (use -np)");
+  if (world.rank() == 0) core::require_writable(a.output);
+  int code = 0;
+  try {
+    learning::DatasetChunks chunks(p.chunks, a.domain);  // every rank: creates the folder when missing
+    DatagenArgs w = a;
+    w.worker = world.rank();
+    w.jobs = world.size();
+    const auto progress = [&] {
+      std::cerr << "datagen (" << world.size() << " MPI ranks): " << finished(p, chunks) << " of " << p.ids.size()
+                << " scenes finished\n";
+    };
+    code = run_worker(w, p, world.rank() == 0 ? std::function<void()>(progress) : std::function<void()>());
+  } catch (const std::exception& e) {
+    std::cerr << "dvr datagen (rank " << world.rank() << "): " << e.what() << '\n';
+    world.abort(dynamic_cast<const core::InputError*>(&e) ? 2 : 1);
+  }
+  code = world.max_over_ranks(code);
+  if (code != 0) {
+    if (world.rank() == 0 && code == 130) {
+      std::cerr << "dvr datagen: interrupted; run the same command again to continue (finished scenes are kept in "
+                << p.chunks << ")\n";
+    }
+    return code;
+  }
+  if (world.rank() == 0) finish_output(a, learning::DatasetChunks(p.chunks, a.domain));
+  return world.max_over_ranks(0);  // the others wait for the merge
+}
+
+int run(const DatagenArgs& a) {
+  const Plan p = make_plan(a);
+  if (a.worker >= 0) return run_worker(a, p);
+  const MpiWorld world("mpirun");
+  if (world.active()) return run_mpi(a, p, world);
+  core::require_writable(a.output);
+  learning::DatasetChunks chunks(p.chunks, a.domain);
+  const int code = run_worker_pool("datagen", a.jobs, p.ids.size(), [&] { return finished(p, chunks); });
+  if (code == 130) {
+    std::cerr << "dvr datagen: interrupted; run the same command again to continue (finished scenes are kept in "
+              << p.chunks << ")\n";
+    return 130;
+  }
+  finish_output(a, chunks);
   return 0;
 }
 

@@ -40,6 +40,18 @@ else()
   message(STATUS "DVR_WITH_TORCH=OFF: no network (the learning verbs and network tests say so)")
 endif()
 
+# MPI (Debian's libopenmpi-dev): `mpirun -np P dvr datagen ...` splits the scenes over ranks. Only
+# apps/mpi_world.cc includes mpi.h; without MPI, dvr refuses to run under mpirun (see there).
+if(DVR_WITH_MPI)
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    message(STATUS "MPI ${MPI_CXX_VERSION}: dvr datagen runs under mpirun")
+  else()
+    message(STATUS "MPI not found: dvr datagen runs without mpirun (--jobs, --shard)")
+    set(DVR_WITH_MPI OFF)
+  endif()
+endif()
+
 if(DVR_WITH_IPOPT)
   pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
   if(NOT IPOPT_FOUND)

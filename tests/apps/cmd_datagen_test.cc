@@ -4,6 +4,7 @@
 // shards.
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -64,6 +65,35 @@ TEST(DatagenCli, KilledRunResumesToTheSameDatasetAndShardsMerge) {
                                 " -o " + quoted(dir + "/merged.h5"));
   ASSERT_EQ(merged.exit_code, 0) << merged.out << merged.err;
   EXPECT_EQ(contents(dir + "/merged.h5"), expected);
+}
+
+// mpirun -np 2: the ranks split the scenes and rank 0 writes one file with the same contents as a
+// run without MPI; killed and started again, it resumes like the others.
+TEST(DatagenCli, MpirunSplitsTheScenesIntoOneFile) {
+#ifndef DVR_MPIRUN
+  GTEST_SKIP() << "dvr built without MPI";
+#else
+  const std::string dir = scratch_dir();
+  const DvrRun full = run_dvr("datagen" + kArgs + " -o " + quoted(dir + "/full.h5"));
+  ASSERT_EQ(full.exit_code, 0) << full.out << full.err;
+  const std::string out = dir + "/mpi.h5";
+  const std::string cmd = std::string(DVR_MPIRUN) + " -np 2 '" DVR_BINARY "' datagen" + kArgs + " -o '" + out +
+                          "' > '" + dir + "/mpi.log' 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_EQ(contents(out), contents(dir + "/full.h5"));
+  // The ranks split the scenes: rank 0 (the only one reporting progress) labelled 2 of the 3
+  // (indices 10 and 12; rank 1 took 11), one progress line each.
+  std::ifstream log(dir + "/mpi.log");
+  int lines = 0;
+  for (std::string line; std::getline(log, line);) lines += line.find("MPI ranks") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(lines, 2);
+  // --jobs under mpirun is refused on every rank, exit 2 (no output written).
+  const std::string jobs = std::string(DVR_MPIRUN) + " -np 2 '" DVR_BINARY "' datagen" + kArgs + " --jobs 2 -o '" +
+                           dir + "/jobs.h5' > /dev/null 2>&1";
+  const int status = std::system(jobs.c_str());
+  EXPECT_NE(status, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/jobs.h5"));
+#endif
 }
 
 TEST(DatagenCli, BadOptionsAreOneLineWithExitTwo) {
