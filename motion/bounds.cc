@@ -79,7 +79,7 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (node.is_null()) return o;
   if (!node.is_map()) node.fail(core::expected_got("a map of bound options", "'" + node.scalar_text() + "'"));
   node.require_only_keys({"feasibility_tolerance", "tolerance", "max_iterations", "time_limit_seconds",
-                          "steps_per_phase", "phase_duration", "order", "collisions", "key_collisions",
+                          "steps_per_phase", "phase_duration", "order", "collisions", "key_collisions", "path_start_key_collisions",
                           "solve_infeasible_paths", "levels", "backends"});
   if (auto v = node.find("feasibility_tolerance")) o.feasibility_tolerance = positive(*v, "a positive number");
   if (auto v = node.find("tolerance")) o.solver_options.tolerance = positive(*v, "a positive number");
@@ -92,6 +92,7 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (auto v = node.find("order")) o.order = int_in(*v, 1, 2);
   if (auto v = node.find("collisions")) o.collisions = v->as<bool>();
   if (auto v = node.find("key_collisions")) o.key_collisions = v->as<bool>();
+  if (auto v = node.find("path_start_key_collisions")) o.path_start_key_collisions = v->as<bool>();
   if (auto v = node.find("solve_infeasible_paths")) o.solve_infeasible_paths = v->as<bool>();
   if (auto levels = node.find("levels")) o.levels = parse_level_plans(*levels, o.levels);
   if (auto backends = node.find("backends")) {
@@ -284,17 +285,22 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
 void check_actions(int n) { DVR_DEMAND(n >= 1, "a bound needs at least one action, got " << n); }
 
 // The spec of a key-configuration bound (one slice per action): no end stop; collision rows at
-// every key slice when `key_collisions` (arm vs arm pairs excepted).
-PathSpec level_spec(const SpecBuilder& build, int n, bool key_collisions) {
+// every key slice when `key_collisions`: the table pairs only, or with `all_pairs` every pair
+// class but arm vs arm (the path's start, BoundOptions::path_start_key_collisions).
+PathSpec level_spec(const SpecBuilder& build, int n, bool key_collisions, bool all_pairs = false) {
   PathSpec spec = build(n);
   spec.stop_at_end = false;
   spec.collisions.enabled = spec.collisions.enabled && key_collisions;
   spec.collisions.from = 0.0;
   spec.collisions.to = -1.0;
-  // Arm vs arm rows at the keys: a subset of the path's rows, left out because at a handover
-  // key the two hands are necessarily close and Ipopt, started from the keys of the start
-  // configuration, failed on feasible top-top handovers with them (Restoration_Failed).
+  // The keys check the table pairs only (robot links and held objects vs static shapes), a subset
+  // of the path's rows. Arm vs arm, arm vs object and object vs object rows at a lone key made
+  // Ipopt reject feasible sequences (bench/planning/verdict_bench, docs/benchmarks.md "Path
+  // verdicts"): a top-top handover's palms, a finger next to a neighbouring box are non-convex
+  // constraints, and a lone key has no path to move around them.
   spec.collisions.robot_robot = false;
+  spec.collisions.robot_object = all_pairs;
+  spec.collisions.object_object = all_pairs;
   // The collision rows keep their curvature (CollisionSpec::curvature): without it Ipopt wrongly
   // declared a reachable top grasp next to another box infeasible (occupied.yaml, grasp right
   // b1 m4: Infeasible_Problem_Detected after 44 iterations; with it feasible after 21).
@@ -349,14 +355,32 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
 BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOptions& options) {
   check_actions(n);
   core::Stopwatch watch;
-  // A relaxation, as the pose bound (also with key collisions: a subset of the path's rows).
-  const PathSpec spec = level_spec(build, n, options.collisions && options.key_collisions);
+  // A relaxation: the skill rows at the key slices, and with key collisions a subset of the
+  // path's collision rows there. Those are added in a second step: the collision-free keys are
+  // checked against them and, when some are violated, solved again from there with the rows
+  // (started from the start configuration instead, Ipopt failed on feasible sequences).
+  const PathSpec spec = level_spec(build, n, false);
+  const bool key_collisions = options.collisions && options.key_collisions;
+  const PathSpec spec_kc = key_collisions ? level_spec(build, n, true) : PathSpec();
   const Timing timing{n, 1, options.phase_duration, 1};
   BoundResult r = run_level_plan(BoundLevel::kSequence, options, [&](const std::string& id, const solvers::Options& so) {
-    // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
     auto problem = std::make_shared<PathProblem>(spec, timing);
-    return solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
-                                       options.feasibility_tolerance);
+    BoundResult free = solve_once(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
+                                  options.feasibility_tolerance);
+    if (!free.feasible || !key_collisions || !spec_kc.collisions.enabled) return free;
+    // A fresh problem per attempt: the collision rounds of a failed attempt add rows.
+    auto with_rows = std::make_shared<PathProblem>(spec_kc, timing);
+    const std::vector<double>& x = free.solver.x;
+    DVR_DEMAND(static_cast<int>(x.size()) == with_rows->program().num_variables(),
+               "key collisions changed the sequence bound's variables");
+    if (with_rows->collision_violations(x, options.feasibility_tolerance).empty()) {
+      free.problem = with_rows;  // the keys are clear of every pair the key problem checks
+      return free;
+    }
+    BoundResult kc = solve_with_collision_rounds(with_rows, x, BoundLevel::kSequence, n, id, so,
+                                                 options.feasibility_tolerance);
+    kc.solver.iterations += free.solver.iterations;
+    return kc;
   });
   r.seconds = watch.seconds();
   return r;
@@ -383,12 +407,33 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
     r.seconds = watch.seconds();
     return r;
   }
+  // The path starts from the keys of the sequence bound, or (path_start_key_collisions) from keys
+  // solved again with collision rows when those are feasible.
+  const std::vector<Eigen::VectorXd>* keys = &sequence->keys;
+  const std::map<int, Eigen::VectorXd>* switches = &sequence->switch_values;
+  BoundResult start;
+  bool from_key_collisions = false;
+  if (options.path_start_key_collisions && spec.collisions.enabled) {
+    const PathSpec kc_spec = level_spec(build, n, true, true);
+    const Timing kc_timing{n, 1, options.phase_duration, 1};
+    start = run_level_plan(BoundLevel::kSequence, options, [&](const std::string& id, const solvers::Options& so) {
+      auto problem = std::make_shared<PathProblem>(kc_spec, kc_timing);
+      return solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
+                                         options.feasibility_tolerance);
+    });
+    if (start.feasible) {
+      keys = &start.keys;
+      switches = &start.switch_values;
+      from_key_collisions = true;
+    }
+  }
   BoundResult r = run_level_plan(BoundLevel::kPath, options, [&](const std::string& id, const solvers::Options& so) {
     // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
     auto problem = std::make_shared<PathProblem>(spec, timing);
-    return solve_with_collision_rounds(problem, problem->interpolated_guess(sequence->keys, sequence->switch_values),
-                                       BoundLevel::kPath, n, id, so, options.feasibility_tolerance);
+    return solve_with_collision_rounds(problem, problem->interpolated_guess(*keys, *switches), BoundLevel::kPath, n, id,
+                                       so, options.feasibility_tolerance);
   });
+  r.started_from_key_collisions = from_key_collisions;
   r.seconds = watch.seconds();
   return r;
 }

@@ -63,11 +63,19 @@ struct BoundOptions {
   double phase_duration = 1.0;         // s
   int order = 2;                       // path level control costs
   bool collisions = true;              // collision rows (scene permitting)
-  // Sequence bound: collision rows at its key slices too (the pairs the path checks at the key's
-  // slice, contact windows of zero slices around each switch, arm vs arm pairs left out; with
-  // curvature). A subset of the path's rows, so still a relaxation; it rejects placements into
-  // other objects and hands in the table. The pose bound never has them.
+  // Sequence bound: collision rows at its key slices too, the table pairs only (robot links and
+  // held objects vs static shapes; contact windows of zero slices around each switch; with
+  // curvature), checked at the collision-free keys and solved again from them when violated. A
+  // subset of the path's rows, so still a relaxation: it rejects hands, arms and held objects in
+  // the table at the keys, and it gives the path a better start. The pose bound never has them.
   bool key_collisions = false;
+  // solve_path starts the path from keys solved again with collision rows at the key slices
+  // (every pair class but arm vs arm, from the start configuration, the sequence level's
+  // attempts) when those are feasible, else from the sequence bound's keys. A start only: the
+  // verdicts of the bounds do not change. With it a flat top-top handover path that 825
+  // iterations from the collision-free keys left infeasible solved in 40 (docs/benchmarks.md,
+  // "Path verdicts").
+  bool path_start_key_collisions = false;
   // solve_path with an infeasible sequence bound returns that verdict (the sequence bound is a
   // relaxation of the path) without solving the path, unless this is set.
   bool solve_infeasible_paths = false;
@@ -117,6 +125,7 @@ struct BoundResult {
   // sequence bound carry the sequence bound's attempts.
   std::vector<solvers::AttemptReport> attempts;
   int deciding_attempt = -1;
+  bool started_from_key_collisions = false;  // path level: see BoundOptions::path_start_key_collisions
   bool from_sequence_bound = false;  // path level: infeasible because the sequence bound is
                                      // (violations, keys and solver fields are the sequence's)
   int collision_rounds = 0;      // path level: re-solves after adding collision pairs that the

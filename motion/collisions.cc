@@ -75,12 +75,12 @@ CollisionCandidates collision_candidates(const geometry::KinematicTree& tree, co
         keep = spec.robot_robot && a.index != b.index && a.moving_joints >= 3 && b.moving_joints >= 3;
         p.kind = PairKind::kRobotRobot;
       } else if (a.owner == Owner::kRobot && b.owner == Owner::kObject) {
-        keep = a.moving_joints >= 3;
+        keep = spec.robot_object && a.moving_joints >= 3;
         p.kind = a.gripper ? PairKind::kGripperObject : PairKind::kRobotObject;
         p.robot = a.index;
         p.object = b.index;
       } else if (a.owner == Owner::kObject && b.owner == Owner::kObject) {
-        keep = a.index != b.index;
+        keep = spec.object_object && a.index != b.index;
         p.kind = PairKind::kObjectObject;
       } else if (a.owner == Owner::kStatic && b.owner == Owner::kObject) {
         keep = true;

@@ -77,9 +77,12 @@ struct CollisionSpec {
   std::vector<std::string> grippers;     // one frame per robot (the hand); its subtree is the gripper
   std::vector<std::string> objects;      // movable objects (frames with shapes)
   double from = 0.0, to = -1.0;          // phase interval
-  // Robot vs other robot pairs (off: those pairs have no rows; the key-configuration bounds
-  // leave them out, see motion/bounds.h).
+  // Pair classes that get rows (robot vs static shapes and held objects vs static shapes always
+  // do): robot vs other robot, robot links (gripper included) vs objects, objects vs objects. The
+  // key-configuration bounds choose a subset (motion/bounds.h).
   bool robot_robot = true;
+  bool robot_object = true;
+  bool object_object = true;
   // Finite-difference second derivatives of the collision rows too (see
   // PathSpec::constraint_curvature); costs one row evaluation per variable of a slice.
   bool curvature = true;

@@ -9,6 +9,10 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
   steps_per_phase: 10
   phase_duration: 1.0
   feasibility_tolerance: 1.0e-3
+  # The path starts from keys solved with collision rows at the key slices when those are
+  # feasible (motion/bounds.h): on the measured sets it turned slow infeasible verdicts of
+  # feasible handover paths into fast feasible ones.
+  path_start_key_collisions: true
   levels:
     # Pose bounds are solved for every node multibound expands: nlopt/slsqp solves one in about
     # 1 ms (Ipopt: 8-15 ms) and reaches Ipopt's verdict on every pose bound of the shipped motion
@@ -16,10 +20,14 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
     pose: [nlopt/slsqp, ipopt]
     # Every sequence bound and path that Ipopt leaves at a feasible iterate without converging
     # (iteration limit, stall) returns the best such iterate: feasibility is what the search asks.
+    # When Ipopt declares a sequence bound locally infeasible, a second attempt with the adaptive
+    # barrier and unscaled rows (a sampled direct grasp at the edge of reach needed it: the bound
+    # is a relaxation that bfs prunes with, so a false verdict would cut a feasible subtree).
     sequence:
       - {solver: ipopt, options: {keep_feasible_iterate: "yes"}}
+      - {solver: ipopt, options: {keep_feasible_iterate: "yes", mu_strategy: adaptive, nlp_scaling_method: none}}
     # Fast path verdicts (docs/benchmarks.md, "Path verdicts"): each attempt stops after 600
-    # iterations, or as infeasible once its best constraint violation fell by less than 1 % in
+    # iterations, or as infeasible once its best constraint violation fell by less than 5 % in
     # 150 iterations, or once a feasible iterate's cost has not fallen by 0.1 % in 50 iterations
     # (that iterate is the plan). Shorter stall windows (50, 100) and lower caps stopped feasible
     # paths in the measurement. The tuned options first, then Ipopt's defaults as the fallback.
@@ -35,9 +43,9 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
           acceptable_obj_change_tol: 1e-4
           acceptable_constr_viol_tol: 1e-4
           stall_iterations: 150
-          stall_reduction: 0.01
+          stall_reduction: 0.05
           keep_feasible_iterate: "yes"
           feasible_stall_iterations: 50
       - solver: ipopt
         max_iterations: 600
-        options: {stall_iterations: 150, stall_reduction: 0.01, keep_feasible_iterate: "yes", feasible_stall_iterations: 50}
+        options: {stall_iterations: 150, stall_reduction: 0.05, keep_feasible_iterate: "yes", feasible_stall_iterations: 50}

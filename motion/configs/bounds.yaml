@@ -18,6 +18,7 @@ phase_duration: 1.0           # s
 order: 2                      # Markov order of the path's control costs (1 or 2)
 collisions: true              # collision rows (scene permitting)
 key_collisions: false         # also at the sequence bound's key slices
+path_start_key_collisions: false # the path starts from keys solved with collision rows (motion/bounds.h)
 solve_infeasible_paths: false # solve a path whose sequence bound is infeasible
 
 # What the bounds run unless a backend is chosen (dvr motion solve --solver ID uses `backends`).

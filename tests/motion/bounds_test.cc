@@ -223,8 +223,9 @@ TEST(BoundsTest, HandoverSceneNeedsBothArms) {
   EXPECT_FALSE(solve_sequence_bound(left_places.builder(), 2, options()).feasible);
 }
 
-// BoundOptions::key_collisions: the sequence bound's keys then keep every allowed pair apart by
-// the margin (checked at the solution against all pairs, by a key problem that has them).
+// BoundOptions::key_collisions: the sequence bound's keys then keep the table pairs (robot links
+// and held objects vs static shapes) apart by the margin (checked at the solution against every
+// pair of the key problem).
 TEST(BoundsTest, KeyCollisionsKeepSequenceKeysClear) {
   REQUIRE_SOLVER("ipopt");
   const domains::pick_place::MotionScene s = scene("handover");
@@ -275,6 +276,37 @@ TEST(BoundsTest, KeyCollisionsRejectAHandInTheTable) {
   o.solve_infeasible_paths = true;
   const BoundResult solved = solve_path(build, 1, o, &with);
   EXPECT_FALSE(solved.feasible) << solved.summary();
+}
+
+// BoundOptions::path_start_key_collisions: the path starts from keys solved with collision rows
+// when those are feasible (the handover: feasible, and the path is), else from the sequence
+// bound's own keys (the hand in the table: infeasible with the rows, and the path stays
+// infeasible: only the start changes, never a verdict).
+TEST(BoundsTest, PathStartsFromCollisionFreeKeysWhenThereAreAny) {
+  REQUIRE_SOLVER("ipopt");
+  const domains::pick_place::MotionScene s = scene("handover");
+  BoundOptions o = options();
+  o.path_start_key_collisions = true;
+  const BoundResult seq = solve_sequence_bound(s.builder(), 4, o);
+  ASSERT_TRUE(seq.feasible) << seq.summary();
+  const BoundResult path = solve_path(s.builder(), 4, o, &seq);
+  EXPECT_TRUE(path.feasible) << path.summary();
+  EXPECT_TRUE(path.started_from_key_collisions);
+  o.path_start_key_collisions = false;
+  EXPECT_FALSE(solve_path(s.builder(), 4, o, &seq).started_from_key_collisions);
+
+  const domains::pick_place::MotionScene p = scene("pick_place");
+  SpecBuilder in_table = [&](int) {
+    PathSpec spec = base_spec(p.world, true);
+    domains::pick_place::reach(spec, p.world, "right", Eigen::Vector3d(0.5, 0.1, 0.6 + 0.005), 1.0);
+    return spec;
+  };
+  o.path_start_key_collisions = true;
+  const BoundResult free = solve_sequence_bound(in_table, 1, o);
+  ASSERT_TRUE(free.feasible) << free.summary();
+  const BoundResult stuck = solve_path(in_table, 1, o, &free);
+  EXPECT_FALSE(stuck.started_from_key_collisions);
+  EXPECT_FALSE(stuck.feasible) << stuck.summary();
 }
 
 // The same verdicts with every backend (speed may differ), at every level, on 5-step paths.
