@@ -42,7 +42,7 @@ void SceneEvaluator::count(BoundLevel level, const std::vector<logic::ActionId>&
   if (core::logger().should_log(spdlog::level::debug)) {
     std::string name;
     for (logic::ActionId a : sequence) name += (name.empty() ? "" : " ") + task_.action_name(a);
-    core::logger().debug("{} {}: {}, {} iterations, {:.3f} s{}", core::bound_level_name(level), name,
+    core::logger().debug("{} {}: {}, {} iterations, {:.6f} s{}", core::bound_level_name(level), name,
                          r.feasible ? "feasible" : "infeasible", r.solver.iterations, r.seconds,
                          r.feasible ? "" : " (" + infeasibility_reason(r) + ")");
   }
