@@ -78,6 +78,11 @@ TEST_P(BfsShortest, FindsTheHandDerivedShortestLength) {
 INSTANTIATE_TEST_SUITE_P(Shipped, BfsShortest,
                          ::testing::Values(Expected{"direct", 2}, Expected{"cylinder", 2}, Expected{"handover", 3},
                                            Expected{"occupied", 3}, Expected{"five_boxes", 2},
+                                           Expected{"handover_flat", 3},
+                                           // The slowest test of the suite (about 5,000 sequence
+                                           // bounds, 4-6 minutes on 2 cores): every sequence of
+                                           // length <= 4 is ruled out before the 5-action plan.
+                                           Expected{"handover_occupied", 5},
                                            Expected{"too_wide", 0}, Expected{"out_of_reach", 0}),
                          [](const auto& info) { return std::string(info.param.scene); });
 
