@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "apps/model_predictor.h"
 #include "apps/worker_pool.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -72,7 +73,16 @@ int run(EvalArgs& a) {
   o.sample.shapes = split(a.shapes);
   parse_shard(a.shard, o);
   planning::validate_eval_options(o);
-  if (a.worker >= 0) return run_worker(a);
+  for (const std::string& s : o.strategies) {
+    if (o.model.empty() && strategy_needs_model(s)) {
+      throw core::InputError({"", 0, 0, "--model"}, "the " + s + " strategy needs --model MODEL");
+    }
+  }
+  if (a.worker >= 0) {
+    o.predictor = model_predictor(o.model);  // each worker process loads the model once
+    return run_worker(a);
+  }
+  if (!o.model.empty() && !a.report_only) model_predictor(o.model);  // a bad model file fails before any worker starts
   std::filesystem::create_directories(std::filesystem::path(o.out_dir) / "runs");
   core::require_writable((std::filesystem::path(o.out_dir) / "report.json").string());
   if (!a.report_only) {
@@ -108,6 +118,8 @@ void add_eval(CLI::App& root, CommandContext& context) {
   eval->add_option("--objects", a->options.sample.objects, "objects per scene")->check(CLI::Range(1, 8));
   eval->add_option("--shapes", a->shapes, "comma-separated shapes to sample (domain default when empty)");
   eval->add_option("--config", a->options.config, "planner configuration")->check(CLI::ExistingFile);
+  eval->add_option("--model", a->options.model, "trained model (dvr train) for guided, classifier and cost")
+      ->check(CLI::ExistingFile);
   eval->add_option("-o,--output", a->options.out_dir, "report folder (runs/, scenes/, report.json, summary.txt)")->required();
   eval->add_option("--jobs", a->jobs, "worker processes")
       ->check(CLI::Range(1, 256))

@@ -16,8 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/progress.h"
 #include "motion/trajectory.h"
-#include "learning/model_file.h"
-#include "learning/predictor.h"
+#include "apps/model_predictor.h"
 #include "planning/planner.h"
 
 namespace dvr::apps {
@@ -73,15 +72,10 @@ int run(const PlanArgs& a) {
   for (const std::string& out : {a.json, a.trajectory, a.render}) {
     if (!out.empty()) core::require_writable(out);
   }
-  planning::PredictorFactory predictor;
-  if (!a.model.empty()) {
-    auto model = std::make_shared<learning::Model>(learning::load_model(a.model));
-    predictor = [model](const planning::PlanningScene& s, const logic::Task& task) -> std::unique_ptr<logic::Predictor> {
-      return std::make_unique<learning::NetworkPredictor>(*model, s.domain->scene_images(s, task, model->config.image));
-    };
-  } else if (config.search.strategy == "guided" || config.search.strategy == "classifier" || config.search.strategy == "cost") {
+  if (a.model.empty() && strategy_needs_model(config.search.strategy)) {
     throw core::InputError({"", 0, 0, "--model"}, "the " + config.search.strategy + " strategy needs --model MODEL");
   }
+  const planning::PredictorFactory predictor = model_predictor(a.model);
   StatusLine status(!a.quiet);
   const planning::PlanResult r = planning::plan_scene(
       scene, config, predictor, [&](const planning::EvaluatorCounters& c, double s) { status.update(c, s); });

@@ -71,13 +71,14 @@ void run_eval_job(const EvalOptions& o, const EvalJob& job) {
   config.search.strategy = job.strategy;
   config.search.time_budget = o.time_budget;
   config.search.trace = false;
-  const PlanResult r = plan_scene(scene, config);
+  const PlanResult r = plan_scene(scene, config, o.predictor);
   if (r.status == "interrupted") return;  // not a result: the job runs again on resume
   ordered_json j = ordered_json::parse(plan_json(r));
   j["index"] = job.index;
   j["seed"] = o.seed;
   j["domain"] = o.domain;
   j["time_budget"] = o.time_budget;
+  if (!o.model.empty()) j["model"] = o.model;
   core::write_file_atomically(run_record_path(o, job), j.dump(2) + "\n");
 }
 
@@ -231,6 +232,7 @@ std::string report_json(const std::vector<RunRecord>& records, const EvalOptions
   j["scenes"] = o.scenes;
   j["strategies"] = o.strategies;
   j["time_budget"] = o.time_budget;
+  if (!o.model.empty()) j["model"] = o.model;
   j["objects"] = o.sample.objects;
   ordered_json runs = ordered_json::array();
   for (const RunRecord& r : records) {

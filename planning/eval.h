@@ -29,6 +29,8 @@ struct EvalOptions {
   double time_budget = 60;  // seconds per (scene, strategy)
   SampleOptions sample;
   std::string config;       // planner config file ("" = the domain's default)
+  std::string model;        // model file of the learned strategies (recorded in each run)
+  PredictorFactory predictor;  // from `model`; required by the strategies that ask a predictor
   std::string out_dir;
   int shard = 0, shards = 1;  // this machine runs scene indices with (index - first) % shards == shard
 };

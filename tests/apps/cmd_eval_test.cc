@@ -43,7 +43,9 @@ TEST(EvalCli, ReportMatchesASeparatePlanAndResumes) {
 TEST(EvalCli, BadOptionsAreOneLineWithExitTwo) {
   const std::string out = quoted(scratch_dir() + "/r");
   for (const std::string& args : {"eval --strategies dfs -o " + out, "eval --domain juggling -o " + out,
-                                  "eval --shard 3/2 -o " + out, "eval --objects 0 -o " + out, std::string("eval --scenes 3")}) {
+                                  "eval --shard 3/2 -o " + out, "eval --objects 0 -o " + out, std::string("eval --scenes 3"),
+                                  "eval --strategies guided -o " + out,
+                                  "eval --strategies guided --model " + quoted(scratch_dir() + "/none.dvrm") + " -o " + out}) {
     SCOPED_TRACE(args);
     const DvrRun r = run_dvr(args);
     EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
