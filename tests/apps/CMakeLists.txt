@@ -14,7 +14,8 @@ dvr_cli_test(dvr_apps_scenes_cli_tests cmd_scenes_test.cc)
 dvr_cli_test(dvr_apps_eval_cli_tests cmd_eval_test.cc)
 dvr_cli_test(dvr_apps_datagen_cli_tests cmd_datagen_test.cc dvr_learning)
 if(DVR_WITH_MPI AND MPIEXEC_EXECUTABLE)
-  # --oversubscribe: two ranks on any machine; --allow-run-as-root: CI runs as root.
+  # --oversubscribe: two ranks on any machine; --allow-run-as-root: CI runs as root; shared
+  # memory only, without the single-copy mechanism that containers often forbid (ptrace).
   target_compile_definitions(dvr_apps_datagen_cli_tests PRIVATE
-                             DVR_MPIRUN="${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe")
+                             DVR_MPIRUN="${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --mca btl self,vader --mca btl_vader_single_copy_mechanism none")
 endif()
