@@ -13,6 +13,8 @@ dvr_library(dvr_motion
     features.cc
     path_problem.cc
     collisions.cc
+    collision_policy.cc
+    contact.cc
     motion_world.cc
     bounds.cc
     trajectory.cc

@@ -1,4 +1,5 @@
-// Which shape pairs of a kinematic mode are kept apart by collision-avoidance rows, and when.
+// Which shape pairs of a kinematic mode are kept apart by collision-avoidance rows (the per-slice
+// rules are applied by motion/collision_policy.h).
 // Pair classes (robot = the links of one arm that move with >= 3 joints; links near the base
 // cannot reach anything but their own mount):
 //   robot vs static shapes (the table), robot vs other robots, non-gripper robot links vs
@@ -43,7 +44,7 @@ struct CollisionCandidates {
 };
 
 // Every candidate pair of the tree's shapes under the classes above (the slice rules are applied
-// by the path problem). Throws core::InputError for unknown frame names in `spec`.
+// by motion/collision_policy.h). Throws core::InputError for unknown frame names in `spec`.
 CollisionCandidates collision_candidates(const geometry::KinematicTree& tree, const CollisionSpec& spec,
                                          CollisionShapeCache& cache);
 

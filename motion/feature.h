@@ -8,6 +8,11 @@
 // evaluate(). A feature calls state.ensure_forward() before reading poses, so that FK runs once
 // per slice per solver evaluation no matter how many features read the slice. Features keep
 // scratch buffers sized by reserve(); one feature object is not safe for concurrent evaluation.
+//
+// Contact variables (motion/contact.h): a state also carries the per-slice variables of every
+// declared contact (SliceState::contact, 6 per contact: PoA then force). Features that read them
+// override contact_dependencies() and evaluate_contacts(); the path problem always calls
+// evaluate_contacts(), whose default forwards to evaluate() (no contact columns).
 #pragma once
 
 #include <memory>
@@ -25,6 +30,10 @@ struct SliceState {
   geometry::KinematicTree tree;
   Eigen::VectorXd q;             // tree coordinates
   std::vector<int> active;       // tree coordinates of the per-slice robot joints (problem order)
+  // Contact variables of the slice, 6 per declared contact c at 6 c .. 6 c + 5: the point of
+  // application p (world, m) then the force f (N) that shape A exerts on shape B. Empty when the
+  // problem declares no contacts; constants (the initial guess) outside a contact's interval.
+  Eigen::VectorXd contact;
   int slice = 0;                 // may be negative (prefix)
   int mode = 0;
   bool forward_valid = false;
@@ -38,7 +47,11 @@ struct SliceState {
     }
   }
   int num_coordinates() const { return static_cast<int>(q.size()); }
+  int num_contact_variables() const { return static_cast<int>(contact.size()); }
 };
+
+// Index of variable d (0-2: PoA, 3-5: force) of contact c in SliceState::contact.
+inline int contact_index(int contact, int d) { return 6 * contact + d; }
 
 class Feature {
  public:
@@ -59,6 +72,15 @@ class Feature {
   // y: dim() values. J: num_states() pointers to dim() x state.num_coordinates() matrices, zeroed
   // by the caller, or null when no Jacobian is wanted. Only declared entries may be written.
   virtual void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) = 0;
+  // Indices into states[s]->contact on which row `row` may depend (default: none).
+  virtual void contact_dependencies(const SliceState& state, int s, int row, std::vector<int>& vars) const {}
+  // evaluate() plus the Jacobian with respect to the contact variables: Jc holds num_states()
+  // pointers to dim() x state.num_contact_variables() matrices, zeroed by the caller (or Jc is
+  // null). Default: evaluate(), leaving Jc zero.
+  virtual void evaluate_contacts(SliceState* const* states, double* y, Eigen::MatrixXd* const* J,
+                                 Eigen::MatrixXd* const* Jc) {
+    evaluate(states, y, J);
+  }
 };
 
 using FeaturePtr = std::shared_ptr<Feature>;

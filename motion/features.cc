@@ -376,16 +376,25 @@ class DifferenceFeature final : public Feature {
   void dependencies(const SliceState& state, int s, int row, std::vector<int>& coords) const override {
     base_->dependencies(state, 0, row, coords);
   }
+  void contact_dependencies(const SliceState& state, int s, int row, std::vector<int>& vars) const override {
+    base_->contact_dependencies(state, 0, row, vars);
+  }
   void reserve(int n) override { base_->reserve(n); }
   void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    evaluate_contacts(states, y, J, nullptr);
+  }
+  void evaluate_contacts(SliceState* const* states, double* y, Eigen::MatrixXd* const* J,
+                         Eigen::MatrixXd* const* Jc) override {
     const int d = dim();
     std::fill(y, y + d, 0.0);
     for (int i = 0; i <= order_; ++i) {
       Eigen::MatrixXd* jac[1] = {J ? J[i] : nullptr};
-      base_->evaluate(states + i, y_.data(), J ? jac : nullptr);
+      Eigen::MatrixXd* jac_c[1] = {Jc ? Jc[i] : nullptr};
+      base_->evaluate_contacts(states + i, y_.data(), J ? jac : nullptr, J && Jc ? jac_c : nullptr);
       const double c = coefficients_[static_cast<std::size_t>(i)];
       for (int r = 0; r < d; ++r) y[r] += c * y_[r];
       if (J) *J[i] *= c;
+      if (J && Jc) *Jc[i] *= c;
     }
   }
 
@@ -537,39 +546,58 @@ class SelectFeature final : public Feature {
   void dependencies(const SliceState& state, int s, int row, std::vector<int>& coords) const override {
     base_->dependencies(state, s, rows_[static_cast<std::size_t>(row)], coords);
   }
+  void contact_dependencies(const SliceState& state, int s, int row, std::vector<int>& vars) const override {
+    base_->contact_dependencies(state, s, rows_[static_cast<std::size_t>(row)], vars);
+  }
   void reserve(int n) override {
     base_->reserve(n);
     for (int i = 0; i < base_->num_states(); ++i) full_.emplace_back();
   }
   void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
+    evaluate_contacts(states, y, J, nullptr);
+  }
+  void evaluate_contacts(SliceState* const* states, double* y, Eigen::MatrixXd* const* J,
+                         Eigen::MatrixXd* const* Jc) override {
     const int ns = base_->num_states();
+    const bool with_c = J && Jc;
     if (J) {
-      ptrs_.resize(static_cast<std::size_t>(ns));  // no-op after the first call
-      full_.resize(static_cast<std::size_t>(ns));
-      for (int i = 0; i < ns; ++i) {
-        Eigen::MatrixXd& f = full_[static_cast<std::size_t>(i)];
-        if (f.rows() != base_->dim() || f.cols() != states[i]->num_coordinates()) {
-          f.resize(base_->dim(), states[i]->num_coordinates());
-        }
-        f.setZero();
-        ptrs_[static_cast<std::size_t>(i)] = &f;
-      }
+      prepare(states, full_, ptrs_, false);
+      if (with_c) prepare(states, full_c_, ptrs_c_, true);
     }
-    base_->evaluate(states, y_.data(), J ? ptrs_.data() : nullptr);
+    base_->evaluate_contacts(states, y_.data(), J ? ptrs_.data() : nullptr, with_c ? ptrs_c_.data() : nullptr);
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       y[r] = y_[rows_[r]];
       if (J) {
         for (int i = 0; i < ns; ++i) J[i]->row(static_cast<long>(r)) = full_[static_cast<std::size_t>(i)].row(rows_[r]);
       }
+      if (with_c) {
+        for (int i = 0; i < ns; ++i) Jc[i]->row(static_cast<long>(r)) = full_c_[static_cast<std::size_t>(i)].row(rows_[r]);
+      }
     }
   }
 
  private:
+  // Zeroed full-height scratch Jacobians (tree or contact columns), resized only when a state's
+  // width changes.
+  void prepare(SliceState* const* states, std::vector<Eigen::MatrixXd>& full, std::vector<Eigen::MatrixXd*>& ptrs,
+               bool contact) {
+    const int ns = base_->num_states();
+    ptrs.resize(static_cast<std::size_t>(ns));  // no-op after the first call
+    full.resize(static_cast<std::size_t>(ns));
+    for (int i = 0; i < ns; ++i) {
+      Eigen::MatrixXd& f = full[static_cast<std::size_t>(i)];
+      const int cols = contact ? states[i]->num_contact_variables() : states[i]->num_coordinates();
+      if (f.rows() != base_->dim() || f.cols() != cols) f.resize(base_->dim(), cols);
+      f.setZero();
+      ptrs[static_cast<std::size_t>(i)] = &f;
+    }
+  }
+
   FeaturePtr base_;
   std::vector<int> rows_;
   Eigen::VectorXd y_;
-  std::vector<Eigen::MatrixXd> full_;
-  std::vector<Eigen::MatrixXd*> ptrs_;
+  std::vector<Eigen::MatrixXd> full_, full_c_;
+  std::vector<Eigen::MatrixXd*> ptrs_, ptrs_c_;
 };
 
 }  // namespace
@@ -591,13 +619,23 @@ class SquaredFeature final : public Feature {
   void dependencies(const SliceState& state, int s, int row, std::vector<int>& coords) const override {
     base_->dependencies(state, s, row, coords);
   }
+  void contact_dependencies(const SliceState& state, int s, int row, std::vector<int>& vars) const override {
+    base_->contact_dependencies(state, s, row, vars);
+  }
   void reserve(int n) override { base_->reserve(n); }
   void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
-    base_->evaluate(states, y_.data(), J);
+    evaluate_contacts(states, y, J, nullptr);
+  }
+  void evaluate_contacts(SliceState* const* states, double* y, Eigen::MatrixXd* const* J,
+                         Eigen::MatrixXd* const* Jc) override {
+    base_->evaluate_contacts(states, y_.data(), J, J ? Jc : nullptr);
     for (int r = 0; r < dim(); ++r) {
       y[r] = y_[r] * y_[r];
       if (J) {
         for (int i = 0; i < base_->num_states(); ++i) J[i]->row(r) *= 2.0 * y_[r];
+      }
+      if (J && Jc) {
+        for (int i = 0; i < base_->num_states(); ++i) Jc[i]->row(r) *= 2.0 * y_[r];
       }
     }
   }

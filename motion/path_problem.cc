@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "geometry/collision_world.h"
+#include "motion/collision_policy.h"
 #include "motion/collisions.h"
 
 namespace dvr::motion {
@@ -66,8 +67,12 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
         target_(std::move(target)),
         label_slice_(label_slice) {
     y_.setZero(feature_->dim());
-    for (SliceState* s : states_) jac_.emplace_back(Eigen::MatrixXd::Zero(feature_->dim(), s->num_coordinates()));
+    for (SliceState* s : states_) {
+      jac_.emplace_back(Eigen::MatrixXd::Zero(feature_->dim(), s->num_coordinates()));
+      jac_c_.emplace_back(Eigen::MatrixXd::Zero(feature_->dim(), s->num_contact_variables()));
+    }
     for (Eigen::MatrixXd& m : jac_) jac_ptrs_.push_back(&m);
+    for (Eigen::MatrixXd& m : jac_c_) jac_c_ptrs_.push_back(&m);
     if (curvature) {
       // Second derivatives among the variables that enter the Jacobian (dense lower triangle).
       std::vector<char> used(static_cast<std::size_t>(num_local_variables()), 0);
@@ -141,35 +146,49 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
     }
     // Leave the shared slice states at x; their forward kinematics runs when next read.
     for (std::size_t i = 0; i < states_.size(); ++i) {
-      SliceState& s = *states_[i];
-      for (const Source& src : sources_[i]) s.q[src.coordinate] = x[src.local];
-      s.forward_valid = false;
+      load(*states_[i], sources_[i], x);
+      states_[i]->forward_valid = false;
     }
   }
 
   std::vector<solvers::SparsityEntry> jacobian_sparsity() const override { return sparsity_; }
 
+  // Writes x into a state: tree coordinates (sources below num_coordinates()) and contact
+  // variables (the rest). Returns whether a tree coordinate changed (FK must run again).
+  static bool load(SliceState& s, const std::vector<Source>& sources, const double* x) {
+    const int nq = s.num_coordinates();
+    bool changed = false;
+    for (const Source& src : sources) {
+      const double v = x[src.local];
+      if (src.coordinate >= nq) {
+        s.contact[src.coordinate - nq] = v;
+      } else if (s.q[src.coordinate] != v) {
+        s.q[src.coordinate] = v;
+        changed = true;
+      }
+    }
+    return changed;
+  }
+
   void evaluate(const double* x, double* rows, double* jacobian) const override {
     for (std::size_t i = 0; i < states_.size(); ++i) {
       SliceState& s = *states_[i];
-      bool changed = false;
-      for (const Source& src : sources_[i]) {
-        const double v = x[src.local];
-        if (s.q[src.coordinate] != v) {
-          s.q[src.coordinate] = v;
-          changed = true;
-        }
+      if (load(s, sources_[i], x)) s.forward_valid = false;
+      if (jacobian) {
+        jac_[i].setZero();
+        jac_c_[i].setZero();
       }
-      if (changed) s.forward_valid = false;
-      if (jacobian) jac_[i].setZero();
     }
-    feature_->evaluate(states_.data(), y_.data(), jacobian ? jac_ptrs_.data() : nullptr);
+    feature_->evaluate_contacts(states_.data(), y_.data(), jacobian ? jac_ptrs_.data() : nullptr,
+                                jacobian ? jac_c_ptrs_.data() : nullptr);
     const int d = feature_->dim();
     for (int r = 0; r < d; ++r) rows[r] = scale_ * (y_[r] - (target_.size() ? target_[r] : 0.0));
     if (!jacobian) return;
     std::fill(jacobian, jacobian + sparsity_.size(), 0.0);
     for (const Contribution& c : contributions_) {
-      jacobian[c.entry] += scale_ * jac_[static_cast<std::size_t>(c.state)](c.row, c.coordinate);
+      const std::size_t i = static_cast<std::size_t>(c.state);
+      const int nq = states_[i]->num_coordinates();
+      jacobian[c.entry] += scale_ * (c.coordinate < nq ? jac_[i](c.row, c.coordinate) : jac_c_[i](c.row, c.coordinate - nq));
     }
     if (!hess_sparsity_.empty() && jacobian != jac_cache_.data() && jacobian != jac_fd_.data()) {
       const std::size_t nx = static_cast<std::size_t>(num_local_variables());
@@ -193,8 +212,8 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   Eigen::VectorXd target_;
   int label_slice_;
   mutable Eigen::VectorXd y_;
-  mutable std::vector<Eigen::MatrixXd> jac_;
-  mutable std::vector<Eigen::MatrixXd*> jac_ptrs_;
+  mutable std::vector<Eigen::MatrixXd> jac_, jac_c_;  // tree and contact columns per state
+  mutable std::vector<Eigen::MatrixXd*> jac_ptrs_, jac_c_ptrs_;
   static constexpr double kHessianStep = 1e-7;
   static constexpr double kNegligibleWeight = 1e-12;
   std::vector<int> hess_vars_;
@@ -216,6 +235,7 @@ PathProblem::PathProblem(const PathSpec& spec, const Timing& timing, const Fixed
     DVR_DEMAND(k.size() == num_active(), "fixed slice has " << k.size() << " joints, expected " << num_active());
   }
   build_modes();
+  build_contacts();
   build_variables();
   for (const Objective& o : spec_.objectives) {
     DVR_DEMAND(o.feature != nullptr, "objective " << o.name << " without feature");
@@ -361,6 +381,51 @@ void PathProblem::build_variables() {
       program_.add_variable(sw.spec.name + "/" + c.name, c.lower, c.upper);
     }
   }
+  static const char* kContactNames[6] = {"px", "py", "pz", "fx", "fy", "fz"};
+  for (ContactInfo& c : contacts_) {
+    c.first_variable = program_.num_variables();
+    for (int t = c.t_first; t <= c.t_last; ++t) {
+      for (int d = 0; d < 6; ++d) program_.add_variable(c.spec.name + "@" + std::to_string(t) + "/" + kContactNames[d]);
+    }
+  }
+}
+
+void PathProblem::build_contacts() {
+  const KinematicTree& tree = modes_[0]->tree;
+  for (std::size_t i = 0; i < spec_.contacts.size(); ++i) {
+    ContactInfo c;
+    c.spec = spec_.contacts[i];
+    if (c.spec.name.empty()) c.spec.name = "contact" + std::to_string(i);
+    c.frame_a = tree.frame_index(c.spec.a);
+    c.frame_b = tree.frame_index(c.spec.b);
+    if (c.frame_a == c.frame_b) {
+      throw core::InputError({"", 0, 0, "contacts"}, c.spec.name + ": frames A and B are both '" + c.spec.a + "'");
+    }
+    if (c.spec.to >= 0.0 && c.spec.to < c.spec.from) {
+      throw core::InputError({"", 0, 0, "contacts"}, c.spec.name + ": empty interval [" + std::to_string(c.spec.from) +
+                                                         ", " + std::to_string(c.spec.to) + "]");
+    }
+    c.t_first = timing_.slice(c.spec.from);
+    c.t_last = c.spec.to < 0.0 ? num_slices() - 1 : timing_.slice(c.spec.to);
+    if (!tree.frame(c.frame_a).shapes.empty()) c.shape_a = frame_shape(tree, c.frame_a);
+    if (!tree.frame(c.frame_b).shapes.empty()) c.shape_b = frame_shape(tree, c.frame_b);
+    contacts_.push_back(std::move(c));
+  }
+}
+
+int PathProblem::contact_variable(int c, int t, int d) const {
+  const ContactInfo& info = contacts_[static_cast<std::size_t>(c)];
+  if (t < info.t_first || t > info.t_last) return -1;
+  return info.first_variable + 6 * (t - info.t_first) + d;
+}
+
+Eigen::Matrix<double, 6, 1> PathProblem::contact_values(const std::vector<double>& x, int c, int t) const {
+  Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();
+  for (int d = 0; d < 6; ++d) {
+    const int var = contact_variable(c, t, d);
+    if (var >= 0) v[d] = x[static_cast<std::size_t>(var)];
+  }
+  return v;
 }
 
 int PathProblem::mode_of_slice(int t) const {
@@ -387,6 +452,8 @@ int PathProblem::switch_dof(int i) const { return switches_[static_cast<std::siz
 
 int PathProblem::variable_of(int slice, int mode, int c) const {
   const Mode& m = *modes_[static_cast<std::size_t>(mode)];
+  const int nq = m.tree.num_coordinates();
+  if (c >= nq) return slice < 0 ? -1 : contact_variable((c - nq) / 6, slice, (c - nq) % 6);
   const int j = m.active_of[static_cast<std::size_t>(c)];
   if (j >= 0) return slice >= 0 ? slice_variable(slice, j) : -1;
   const int i = m.switch_of[static_cast<std::size_t>(c)];
@@ -423,6 +490,7 @@ SliceState& PathProblem::state(int slice, int mode) {
   s->q.resize(m.tree.num_coordinates());
   for (int c = 0; c < s->q.size(); ++c) s->q[c] = constant_of(slice, mode, c);
   s->active = m.active;
+  s->contact.setZero(6 * num_contacts());  // constants outside the contact intervals
   s->slice = slice;
   s->mode = mode;
   SliceState& ref = *s;
@@ -452,9 +520,10 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
              name << ": target of size " << target.size() << " for a feature of dimension " << feature->dim());
   // Local variables: sorted union of every variable feeding the states.
   std::set<int> vars;
+  const int ncv = 6 * num_contacts();
   for (const auto& [slice, mode] : keys) {
     const int nq = modes_[static_cast<std::size_t>(mode)]->tree.num_coordinates();
-    for (int c = 0; c < nq; ++c) {
+    for (int c = 0; c < nq + ncv; ++c) {
       const int v = variable_of(slice, mode, c);
       if (v >= 0) vars.insert(v);
     }
@@ -470,7 +539,7 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
     SliceState& s = state(slice, mode);
     states.push_back(&s);
     std::vector<FeatureEvaluator::Source> src;
-    for (int c = 0; c < s.num_coordinates(); ++c) {
+    for (int c = 0; c < s.num_coordinates() + ncv; ++c) {
       const int v = variable_of(slice, mode, c);
       if (v >= 0) src.push_back({c, local_of(v)});
     }
@@ -479,11 +548,17 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
   std::vector<solvers::SparsityEntry> sparsity;
   std::vector<FeatureEvaluator::Contribution> contributions;
   std::map<std::pair<int, int>, int> entry_of;
-  std::vector<int> deps;
+  std::vector<int> deps, contact_deps;
   for (int r = 0; r < feature->dim(); ++r) {
     for (std::size_t i = 0; i < keys.size(); ++i) {
       deps.clear();
       feature->dependencies(*states[i], static_cast<int>(i), r, deps);
+      contact_deps.clear();
+      feature->contact_dependencies(*states[i], static_cast<int>(i), r, contact_deps);
+      for (int k : contact_deps) {
+        DVR_DEMAND(k >= 0 && k < ncv, name << " reads contact " << k / 6 << ", declared: " << num_contacts());
+        deps.push_back(states[i]->num_coordinates() + k);
+      }
       std::sort(deps.begin(), deps.end());
       deps.erase(std::unique(deps.begin(), deps.end()), deps.end());
       for (int c : deps) {
@@ -524,12 +599,7 @@ std::vector<solvers::Violation> PathProblem::constant_violations(double toleranc
 
 struct PathProblem::CollisionState {
   std::vector<CollisionCandidates> modes;   // candidate shapes and pairs per mode
-  std::vector<int> robot_roots, grippers, objects;
-  // Contact events: (robot, object, slice) grasps / releases and (object, slice) pick-ups and
-  // placements, from the switches.
-  std::vector<std::array<int, 3>> gripper_events;
-  std::vector<std::array<int, 2>> object_events;
-  int window = 1;
+  CollisionPolicy policy;                   // which candidate pairs get rows at which slice
   int t_first = 0, t_last = -1;
   std::vector<std::vector<char>> has_row;  // [slice][pair of the slice's mode]
   // Per mode: the candidate shapes in a geometry::CollisionWorld (object id = shape index) with
@@ -600,54 +670,19 @@ void PathProblem::build_collisions() {
     c.worlds.push_back(std::move(world));
     c.pair_of_shapes.push_back(std::move(index));
   }
-  const KinematicTree& t0 = modes_[0]->tree;
-  for (const std::string& n : cs.robot_roots) c.robot_roots.push_back(t0.frame_index(n));
-  for (const std::string& n : cs.grippers) c.grippers.push_back(t0.frame_index(n));
-  for (const std::string& n : cs.objects) c.objects.push_back(t0.frame_index(n));
-  for (std::size_t i = 0; i < switches_.size(); ++i) {
-    const SwitchInfo& sw = switches_[i];
-    const auto o = std::find(c.objects.begin(), c.objects.end(), sw.frame);
-    if (o == c.objects.end()) continue;
-    const int object = static_cast<int>(o - c.objects.begin());
-    c.object_events.push_back({object, sw.slice});
-    for (std::size_t r = 0; r < c.grippers.size(); ++r) {
-      const bool held_before = modes_[i]->tree.is_ancestor(c.grippers[r], sw.frame);
-      const bool held_after = modes_[i + 1]->tree.is_ancestor(c.grippers[r], sw.frame);
-      if (held_before || held_after) c.gripper_events.push_back({static_cast<int>(r), object, sw.slice});
-    }
-  }
-  // Key-configuration problems (one slice per phase) exclude the event slice only: the next key
-  // is a whole phase later, outside every path window, so their rows stay a subset of the path's.
-  c.window = timing_.steps_per_phase == 1 ? 0 : std::max(1, timing_.steps_per_phase / 5);
+  std::vector<const KinematicTree*> trees;
+  for (const auto& m : modes_) trees.push_back(&m->tree);
+  std::vector<CollisionPolicy::SwitchEvent> events;
+  for (const SwitchInfo& sw : switches_) events.push_back({sw.frame, sw.slice});
+  std::vector<CollisionPolicy::ContactWindow> windows;
+  for (const ContactInfo& ci : contacts_) windows.push_back({ci.frame_a, ci.frame_b, ci.t_first, ci.t_last});
+  c.policy = CollisionPolicy(cs, trees, events, timing_, std::move(windows));
   c.t_first = cs.from < 0.0 ? num_slices() - 1 : timing_.slice(cs.from);
   c.t_last = timing_.slice(cs.to);
   c.has_row.resize(static_cast<std::size_t>(num_slices()));
   for (int t = c.t_first; t <= c.t_last; ++t) {
     c.has_row[static_cast<std::size_t>(t)].assign(c.modes[static_cast<std::size_t>(mode_of_slice(t))].pairs.size(), 0);
   }
-}
-
-bool PathProblem::collision_allowed(int t, int pair) const {
-  const CollisionState& c = *collisions_;
-  const int m = mode_of_slice(t);
-  const CollisionCandidates::Pair& p = c.modes[static_cast<std::size_t>(m)].pairs[static_cast<std::size_t>(pair)];
-  const KinematicTree& tree = modes_[static_cast<std::size_t>(m)]->tree;
-  if (p.kind == PairKind::kGripperObject) {
-    if (tree.is_ancestor(c.grippers[static_cast<std::size_t>(p.robot)], c.objects[static_cast<std::size_t>(p.object)])) {
-      return false;  // held by this gripper
-    }
-    for (const auto& [r, o, s] : c.gripper_events) {
-      if (r == p.robot && o == p.object && std::abs(t - s) <= c.window) return false;
-    }
-  } else if (p.kind == PairKind::kObjectStatic) {
-    bool held = false;
-    for (int root : c.robot_roots) held = held || tree.is_ancestor(root, c.objects[static_cast<std::size_t>(p.object)]);
-    if (!held) return false;  // at rest on a surface
-    for (const auto& [o, s] : c.object_events) {
-      if (o == p.object && std::abs(t - s) <= c.window) return false;
-    }
-  }
-  return true;
 }
 
 void PathProblem::add_collision_instance(int t, const std::vector<int>& pairs) {
@@ -678,7 +713,8 @@ int PathProblem::add_collision_rows(const std::vector<double>& x, double select)
     c.near_by_bounds(mode_of_slice(t), tree, select, near);
     pairs.clear();
     for (int p : near) {
-      if (!c.has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] && collision_allowed(t, p)) {
+      if (!c.has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] &&
+          c.policy.allowed(t, mode_of_slice(t), c.modes[static_cast<std::size_t>(mode_of_slice(t))], p)) {
         pairs.push_back(p);
       }
     }
@@ -702,7 +738,7 @@ std::vector<PathProblem::CollisionViolation> PathProblem::collision_violations(c
     const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode_of_slice(t))];
     c.closer_than(mode_of_slice(t), tree, limit, near);
     for (const auto& [p, d] : near) {
-      if (!collision_allowed(t, p)) continue;
+      if (!c.policy.allowed(t, mode_of_slice(t), cand, p)) continue;
       const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
       out.push_back({t, cand.shapes[static_cast<std::size_t>(pair.a)].name + "," + cand.shapes[static_cast<std::size_t>(pair.b)].name,
                      d, c.has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] != 0});
@@ -762,6 +798,24 @@ std::vector<double> PathProblem::interpolated_guess(const std::vector<Eigen::Vec
     const Eigen::VectorXd& init = switches_[static_cast<std::size_t>(i)].initial;
     for (int d = 0; d < switch_dof(i); ++d) {
       x[static_cast<std::size_t>(switch_variable(i, d))] = it != switches.end() ? it->second[d] : init[d];
+    }
+  }
+  KinematicTree tree;
+  Eigen::VectorXd q;
+  for (int c = 0; c < num_contacts(); ++c) {
+    const ContactInfo& info = contacts_[static_cast<std::size_t>(c)];
+    for (int t = info.t_first; t <= info.t_last; ++t) {
+      slice_kinematics(x, t, tree, q);
+      Eigen::Vector3d pa = tree.pose(info.frame_a).translation(), pb = tree.pose(info.frame_b).translation();
+      if (info.shape_a && info.shape_b) {
+        const geometry::DistanceResult r =
+            geometry::signed_distance(info.shape_a->shape, tree.pose(info.frame_a) * info.shape_a->pose,
+                                      info.shape_b->shape, tree.pose(info.frame_b) * info.shape_b->pose);
+        pa = r.point_a;
+        pb = r.point_b;
+      }
+      const Eigen::Vector3d p = 0.5 * (pa + pb);
+      for (int d = 0; d < 3; ++d) x[static_cast<std::size_t>(contact_variable(c, t, d))] = p[d];
     }
   }
   return x;

@@ -6,7 +6,11 @@
 // slices fixed by a FixedPrefix, 0 for a full problem) one block of the `active` joint
 // coordinates, slice-major ("q<t>/<joint>"); then one block per kinematic switch with the
 // coordinates of its new joint ("sw<i>/<coordinate>"), held constant over the whole mode (it is
-// one variable block, not a per-slice copy). The k prefix slices -k .. -1 hold the start.
+// one variable block, not a per-slice copy); then, for every declared contact c (PathSpec::
+// contacts, motion/contact.h) and every slice t of its interval, 6 contact variables
+// ("<contact>@<t>/px" .. "/fz": the PoA p in world coordinates and the force f of A on B),
+// unbounded. Contact slices of a FixedPrefix stay free (the prefix fixes joints only). Without
+// contacts the layout is exactly the joint and switch blocks. The k prefix slices -k .. -1 hold the start.
 // Coordinates that are neither active nor created by a switch (objects at rest, fingers) are
 // constants at the start value.
 //
@@ -33,6 +37,7 @@
 #include <Eigen/Geometry>
 
 #include "geometry/kinematics.h"
+#include "motion/contact.h"
 #include "motion/feature.h"
 #include "motion/features.h"
 #include "motion/timing.h"
@@ -67,7 +72,8 @@ struct Switch {
   std::optional<double> planar_height;
 };
 
-// Which shapes are checked against which (see motion/collisions.h for the policy).
+// Which shapes are checked against which (pair classes: motion/collisions.h; per-slice rules,
+// contacts included: motion/collision_policy.h).
 struct CollisionSpec {
   bool enabled = false;
   double margin = 0.01;   // m
@@ -101,6 +107,10 @@ struct PathSpec {
   // is Gauss-Newton on the cost plus what evaluators supply). Off: Gauss-Newton only.
   bool constraint_curvature = true;
   CollisionSpec collisions;
+  // Contacts (motion/contact.h): per-slice PoA and force variables over each interval; inside it
+  // the avoidance rows between the shapes of the two frames are dropped (motion/collision_policy.h).
+  // The contact features are objectives like any other (they name the contact by its index here).
+  std::vector<ContactSpec> contacts;
 
   // Convenience: adds an objective and returns it for further edits.
   Objective& add(std::string name, FeaturePtr feature, double from, double to, solvers::RowType type,
@@ -141,12 +151,22 @@ class PathProblem {
   int switch_variable(int i, int d) const;
   int switch_dof(int i) const;
 
+  // Contacts: number, slice interval of contact c, and the global variable of its value d (0-2:
+  // PoA, 3-5: force) at slice t (-1 outside the interval).
+  int num_contacts() const { return static_cast<int>(contacts_.size()); }
+  int contact_first_slice(int c) const { return contacts_[static_cast<std::size_t>(c)].t_first; }
+  int contact_last_slice(int c) const { return contacts_[static_cast<std::size_t>(c)].t_last; }
+  int contact_variable(int c, int t, int d) const;
+  // PoA (rows 0-2) and force (rows 3-5) of contact c at slice t under x (zero outside the interval).
+  Eigen::Matrix<double, 6, 1> contact_values(const std::vector<double>& x, int c, int t) const;
+
   // Initial guess: every free slice at the start configuration (or `keys` interpolated, see
   // below), switch blocks at their Switch::initial or no-jump values.
   std::vector<double> initial_guess() const;
   // Linear interpolation of key configurations: keys[p] (active joints) is reached at the end of
   // phase p (phase p = 0 .. phases-1), starting from the start; switch blocks from `switches`
-  // (by switch index) where given.
+  // (by switch index) where given. Contact variables: the PoA midway between the closest points of
+  // the two frames' shapes (between the frame origins when one has no shape) at the guessed slice, force 0.
   std::vector<double> interpolated_guess(const std::vector<Eigen::VectorXd>& keys,
                                          const std::map<int, Eigen::VectorXd>& switches) const;
 
@@ -158,7 +178,7 @@ class PathProblem {
   void slice_kinematics(const std::vector<double>& x, int t, geometry::KinematicTree& tree,
                         Eigen::VectorXd& q) const;
   // Collision rows: for every slice of the collision interval, each allowed pair (see
-  // motion/collisions.h) that is not yet a row and whose signed distance at configuration x is
+  // motion/collision_policy.h) that is not yet a row and whose signed distance at configuration x is
   // below `select` (found through the geometry::CollisionWorld broadphase of the mode, which
   // culls far pairs by their inflated bounding boxes before any exact distance) becomes one
   // inequality row margin - d <= 0 with the exact signed distance d
@@ -197,21 +217,30 @@ class PathProblem {
     int first_variable = -1;  // -1 when fixed
     Eigen::VectorXd initial;  // initial guess of the new joint's coordinates
   };
+  struct ContactInfo {
+    ContactSpec spec;
+    int frame_a = -1, frame_b = -1;
+    int t_first = 0, t_last = -1;
+    int first_variable = -1;
+    std::optional<CollisionShape> shape_a, shape_b;  // for the initial guess
+  };
   struct StateSources;
   class FeatureEvaluator;
 
   void build_modes();
   void build_variables();
+  void build_contacts();
   void add_objective(const Objective& objective, int t_first, int t_last);
   void add_instance(const std::string& name, const FeaturePtr& feature, const std::vector<std::pair<int, int>>& keys,
                     solvers::RowType type, double scale, const Eigen::VectorXd& target, int label_slice,
                     bool curvature = true);
   struct CollisionState;
   void build_collisions();
-  bool collision_allowed(int slice, int pair) const;
+
   void add_collision_instance(int slice, const std::vector<int>& pairs);
   SliceState& state(int slice, int mode);
-  // Variable (or -1) feeding coordinate c of the tree of `mode` at `slice`.
+  // Variable (or -1) feeding coordinate c of the tree of `mode` at `slice`; c >= the tree's
+  // coordinates: contact variable c - nq of the slice (SliceState::contact).
   int variable_of(int slice, int mode, int c) const;
   double constant_of(int slice, int mode, int c) const;
 
@@ -220,6 +249,7 @@ class PathProblem {
   FixedPrefix fixed_;
   solvers::Program program_;
   std::vector<SwitchInfo> switches_;
+  std::vector<ContactInfo> contacts_;
   std::vector<std::unique_ptr<Mode>> modes_;
   std::map<std::pair<int, int>, std::unique_ptr<SliceState>> states_;
   int first_slice_variable_ = 0;
