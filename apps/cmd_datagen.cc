@@ -103,6 +103,7 @@ int run_worker(const DatagenArgs& a, const Plan& p, const std::function<void()>&
   planning::LabelOptions label;
   label.max_length = a.max_length;
   label.time_budget = a.scene_budget;
+  label.exhaustive = p.config.datagen_exhaustive;
   for (std::size_t j = static_cast<std::size_t>(a.worker); j < p.ids.size(); j += static_cast<std::size_t>(a.jobs)) {
     if (core::interrupt_requested()) return 130;
     const std::uint64_t id = p.ids[j];

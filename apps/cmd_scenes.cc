@@ -38,7 +38,7 @@ struct SampleArgs {
   std::string output;
   std::vector<std::string> shapes = {"box"};
   std::uint64_t start = 0;
-  double occupied = 0.5;
+  double occupied = -1.0;  // < 0: the domain's default
 };
 
 core::InputError option_error(const std::string& option, const std::string& message) {
@@ -165,7 +165,7 @@ void add_scenes(CLI::App& root, CommandContext& context) {
   sample->add_option("--shapes", args->shapes, "comma-separated object shapes drawn uniformly: box, cylinder (default box)")
       ->delimiter(',');
   sample->add_option("--start", args->start, "index of the first scene (shards, default 0)")->check(kUnsigned);
-  sample->add_option("--occupied", args->occupied, "fraction of scenes with b2 on the goal, 0..1 (default 0.5)");
+  sample->add_option("--occupied", args->occupied, "pick_place: fraction of scenes with b2 on the goal, 0..1 (default 0.5)");
   sample->callback([args, &context] { run_sample(*args, context); });
 }
 

@@ -15,6 +15,7 @@ dvr_library(dvr_motion
     collisions.cc
     collision_policy.cc
     contact.cc
+    quasi_static.cc
     motion_world.cc
     bounds.cc
     trajectory.cc

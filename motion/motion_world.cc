@@ -51,6 +51,52 @@ MotionWorld make_motion_world(geometry::World world) {
   return mw;
 }
 
+ArmReach arm_reach(const MotionWorld& world, const std::string& robot) {
+  const RobotInfo& r = world.robot(robot);
+  const std::string prefix = r.base.substr(0, r.base.size() - std::string("link0").size());
+  geometry::KinematicTree tree = world.world.tree;
+  tree.forward(world.world.home);
+  auto p = [&](const std::string& link) { return tree.pose(tree.frame_index(prefix + link)).translation(); };
+  ArmReach b;
+  b.shoulder = p("link2");
+  b.link7 = (p("link4") - p("link2")).norm() + (p("link5") - p("link4")).norm() + (p("link7") - p("link5")).norm();
+  b.behind_tcp = (tree.pose(tree.frame_index(r.tcp)).translation() - p("link7")).norm();
+  return b;
+}
+
+Region table_region(const motion::MotionWorld& world, double margin) {
+  const geometry::Frame& table = world.world.tree.frame(world.world.tree.frame_index(world.table));
+  geometry::Aabb box;
+  box.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  box.hi = -box.lo;
+  for (const geometry::AttachedShape& s : table.shapes) {
+    const geometry::Aabb b = s.shape->aabb(s.pose);
+    box.lo = box.lo.cwiseMin(b.lo);
+    box.hi = box.hi.cwiseMax(b.hi);
+  }
+  if (table.shapes.empty()) throw core::InputError(core::InputLocation{world.world.source, 0, 0, "frames.table"}, "the table frame has no shape");
+  Region r;
+  r.surface = world.table;
+  r.center = 0.5 * (box.lo + box.hi).head<2>();
+  r.half = (0.5 * (box.hi - box.lo).head<2>().array() - margin).max(0.01).matrix();
+  return r;
+}
+
+geometry::RasterConfig table_raster_config(const MotionWorld& world, int resolution) {
+  geometry::KinematicTree tree = world.world.tree;
+  tree.forward(world.world.home);
+  const Region table = table_region(world, 0.0);
+  const Eigen::Isometry3d pose = tree.pose(tree.frame_index(table.surface));
+  geometry::RasterConfig rc;
+  rc.x_min = pose.translation().x() + table.center.x() - table.half.x();
+  rc.x_max = pose.translation().x() + table.center.x() + table.half.x();
+  rc.y_min = pose.translation().y() + table.center.y() - table.half.y();
+  rc.y_max = pose.translation().y() + table.center.y() + table.half.y();
+  rc.width = rc.height = resolution;
+  rc.table_z = pose.translation().z();
+  return rc;
+}
+
 PathSpec base_spec(const MotionWorld& world, bool collisions) {
   PathSpec spec;
   spec.tree = world.world.tree;

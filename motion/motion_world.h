@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "geometry/raster.h"
 #include "geometry/world.h"
 #include "motion/path_problem.h"
 
@@ -41,10 +42,30 @@ MotionWorld make_motion_world(geometry::World world);
 // costs, collision avoidance (margin, cut-off) over the whole path when `collisions`.
 PathSpec base_spec(const MotionWorld& world, bool collisions = true);
 
+// The reach of a Panda-convention arm (a necessary condition, no NLP): its link7 origin lies at
+// most `link7` = |link2 -> link4| + |link4 -> link5| + |link5 -> link7| from `shoulder` (link2's
+// origin, on joint 1's axis; each distance is invariant under the joints between the links), and
+// `behind_tcp` = |link7 -> TCP| behind the TCP; measured on the world's tree at its home
+// configuration, so they follow its URDF. World coordinates.
+struct ArmReach {
+  Eigen::Vector3d shoulder = Eigen::Vector3d::Zero();
+  double link7 = 0.0;
+  double behind_tcp = 0.0;
+  double tcp() const { return link7 + behind_tcp; }  // max |shoulder -> TCP|
+};
+ArmReach arm_reach(const MotionWorld& world, const std::string& robot);
+
 struct Region {
   std::string surface = "table";  // frame whose x-y plane holds the region
   Eigen::Vector2d center = Eigen::Vector2d::Zero();
   Eigen::Vector2d half = Eigen::Vector2d(0.1, 0.1);
 };
+
+// The table top as a region (its top face's x-y extent less `margin`, at least 1 cm half
+// extents). Throws core::InputError when the table frame has no shape.
+Region table_region(const MotionWorld& world, double margin = 0.0);
+// The learned planner's image frame: the whole table top seen from above, resolution x
+// resolution pixels, heights from the table top (at the home configuration).
+geometry::RasterConfig table_raster_config(const MotionWorld& world, int resolution);
 
 }  // namespace dvr::motion

@@ -237,9 +237,12 @@ PathProblem::PathProblem(const PathSpec& spec, const Timing& timing, const Fixed
   build_modes();
   build_contacts();
   build_variables();
-  for (const Objective& o : spec_.objectives) {
+  for (Objective& o : spec_.objectives) {
+    if (!o.feature && o.timed_feature) o.feature = o.timed_feature(timing_);
     DVR_DEMAND(o.feature != nullptr, "objective " << o.name << " without feature");
-    add_objective(o, o.from < 0.0 ? num_slices() - 1 : timing_.slice(o.from), timing_.slice(o.to));
+    const int first = (o.from < 0.0 ? num_slices() - 1 : timing_.slice(o.from)) + std::max(0, o.skip_slices);
+    const int last = timing_.slice(o.to);
+    if (first <= last) add_objective(o, first, last);
   }
   const int n = num_active();
   if (spec_.control_scale > 0.0 && n > 0) {
@@ -328,6 +331,18 @@ void PathProblem::build_modes() {
     switches_.push_back(info);
     modes_.push_back(std::move(next));
   }
+  // Moving switches keep variables up to the next switch of their frame (inclusive) or the end.
+  for (std::size_t i = 0; i < switches_.size(); ++i) {
+    SwitchInfo& sw = switches_[i];
+    if (!sw.spec.moving) continue;
+    sw.last_slice = T - 1;
+    for (std::size_t j = i + 1; j < switches_.size(); ++j) {
+      if (switches_[j].frame == sw.frame) {
+        sw.last_slice = switches_[j].slice;
+        break;
+      }
+    }
+  }
   for (std::size_t m = 0; m < modes_.size(); ++m) {
     Mode& mode = *modes_[m];
     const int nq = mode.tree.num_coordinates();
@@ -369,13 +384,22 @@ void PathProblem::build_variables() {
     SwitchInfo& sw = switches_[i];
     if (sw.dof == 0) continue;
     auto it = fixed_.switches.find(static_cast<int>(i));
-    if (it != fixed_.switches.end()) {
+    if (it != fixed_.switches.end() && !sw.spec.moving) {
       DVR_DEMAND(it->second.size() == sw.dof, "fixed switch " << i << " has " << it->second.size() << " values");
       continue;
     }
     const Mode& m = *modes_[i + 1];
     const int first = m.tree.frame(sw.frame).q_index;
     sw.first_variable = program_.num_variables();
+    if (sw.spec.moving) {
+      for (int t = sw.slice; t <= sw.last_slice; ++t) {
+        for (int d = 0; d < sw.dof; ++d) {
+          const geometry::Coordinate& c = m.tree.coordinate(first + d);
+          program_.add_variable(sw.spec.name + "@" + std::to_string(t) + "/" + c.name, c.lower, c.upper);
+        }
+      }
+      continue;
+    }
     for (int d = 0; d < sw.dof; ++d) {
       const geometry::Coordinate& c = m.tree.coordinate(first + d);
       program_.add_variable(sw.spec.name + "/" + c.name, c.lower, c.upper);
@@ -448,6 +472,16 @@ int PathProblem::switch_variable(int i, int d) const {
   return sw.first_variable < 0 ? -1 : sw.first_variable + d;
 }
 
+int PathProblem::switch_variable_at(int i, int d, int t) const {
+  const SwitchInfo& sw = switches_[static_cast<std::size_t>(i)];
+  if (sw.first_variable < 0) return -1;
+  if (!sw.spec.moving) return sw.first_variable + d;
+  if (t < sw.slice || t > sw.last_slice) return -1;
+  return sw.first_variable + (t - sw.slice) * sw.dof + d;
+}
+
+int PathProblem::switch_last_slice(int i) const { return switches_[static_cast<std::size_t>(i)].last_slice; }
+
 int PathProblem::switch_dof(int i) const { return switches_[static_cast<std::size_t>(i)].dof; }
 
 int PathProblem::variable_of(int slice, int mode, int c) const {
@@ -457,10 +491,7 @@ int PathProblem::variable_of(int slice, int mode, int c) const {
   const int j = m.active_of[static_cast<std::size_t>(c)];
   if (j >= 0) return slice >= 0 ? slice_variable(slice, j) : -1;
   const int i = m.switch_of[static_cast<std::size_t>(c)];
-  if (i >= 0) {
-    const int v = switch_variable(i, 0);
-    return v < 0 ? -1 : v + m.switch_offset[static_cast<std::size_t>(c)];
-  }
+  if (i >= 0) return switch_variable_at(i, m.switch_offset[static_cast<std::size_t>(c)], slice);
   return -1;
 }
 
@@ -474,7 +505,9 @@ double PathProblem::constant_of(int slice, int mode, int c) const {
   const int i = m.switch_of[static_cast<std::size_t>(c)];
   if (i >= 0) {
     auto it = fixed_.switches.find(i);
-    if (it != fixed_.switches.end()) return it->second[m.switch_offset[static_cast<std::size_t>(c)]];
+    if (it != fixed_.switches.end() && !switches_[static_cast<std::size_t>(i)].spec.moving) {
+      return it->second[m.switch_offset[static_cast<std::size_t>(c)]];
+    }
     return switches_[static_cast<std::size_t>(i)].initial[m.switch_offset[static_cast<std::size_t>(c)]];
   }
   return m.q_ref[c];
@@ -795,9 +828,13 @@ std::vector<double> PathProblem::interpolated_guess(const std::vector<Eigen::Vec
   for (int i = 0; i < num_switches(); ++i) {
     if (switch_variable(i, 0) < 0) continue;
     auto it = switches.find(i);
-    const Eigen::VectorXd& init = switches_[static_cast<std::size_t>(i)].initial;
-    for (int d = 0; d < switch_dof(i); ++d) {
-      x[static_cast<std::size_t>(switch_variable(i, d))] = it != switches.end() ? it->second[d] : init[d];
+    const SwitchInfo& sw = switches_[static_cast<std::size_t>(i)];
+    const Eigen::VectorXd& init = sw.initial;
+    const int t_last = sw.spec.moving ? sw.last_slice : sw.slice;
+    for (int t = sw.slice; t <= t_last; ++t) {
+      for (int d = 0; d < switch_dof(i); ++d) {
+        x[static_cast<std::size_t>(switch_variable_at(i, d, t))] = it != switches.end() ? it->second[d] : init[d];
+      }
     }
   }
   KinematicTree tree;
@@ -831,11 +868,15 @@ Eigen::VectorXd PathProblem::joints(const std::vector<double>& x, int t) const {
 }
 
 Eigen::VectorXd PathProblem::switch_values(const std::vector<double>& x, int i) const {
+  return switch_values_at(x, i, switch_slice(i));
+}
+
+Eigen::VectorXd PathProblem::switch_values_at(const std::vector<double>& x, int i, int t) const {
   Eigen::VectorXd v(switch_dof(i));
   const Mode& own = *modes_[static_cast<std::size_t>(i) + 1];
   const int first = own.tree.frame(switches_[static_cast<std::size_t>(i)].frame).q_index;
   for (int d = 0; d < switch_dof(i); ++d) {
-    const int var = switch_variable(i, d);
+    const int var = switch_variable_at(i, d, t);
     v[d] = var >= 0 ? x[static_cast<std::size_t>(var)] : constant_of(0, i + 1, first + d);
   }
   return v;

@@ -27,6 +27,7 @@
 // Throws core::InputError for unknown frame or coordinate names and invalid timings.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -54,6 +55,12 @@ struct Objective {
   solvers::RowType type = solvers::RowType::kSumOfSquares;
   double scale = 1.0;           // row = scale * (feature - target)
   Eigen::VectorXd target;       // empty: zero
+  // Slices skipped after slice(from) (none left: no rows), e.g. for a k-order difference of
+  // contact variables, which are constants outside their contact's interval.
+  int skip_slices = 0;
+  // Built by the path problem from its timing when `feature` is null (features whose rows
+  // depend on tau, e.g. motion/quasi_static.h, in specs written before the timing is known).
+  std::function<FeaturePtr(const Timing&)> timed_feature;
 };
 
 struct Switch {
@@ -70,6 +77,13 @@ struct Switch {
   // Without it the plane and rotation are those of the reference configuration (the height the
   // object started at relative to the new parent).
   std::optional<double> planar_height;
+  // Moving switches: the new joint's coordinates are variables at every slice from the switch
+  // slice up to and including the slice of the next switch of the same frame (its pose
+  // continuity row reads them there), or the last slice: an object that moves within the mode,
+  // e.g. pushed across the table under contact forces (motion/quasi_static.h). Otherwise the
+  // joint is one variable block, constant over the mode. Bound levels never fix a moving
+  // switch (FixedPrefix::switches entries for it are ignored).
+  bool moving = false;
 };
 
 // Which shapes are checked against which (pair classes: motion/collisions.h; per-slice rules,
@@ -148,7 +162,13 @@ class PathProblem {
 
   // Global variable of active joint j at slice t (-1 when fixed), and of coordinate d of switch i.
   int slice_variable(int t, int j) const;
+  // For a moving switch: the variable at its switch slice (switch_variable_at for other slices).
   int switch_variable(int i, int d) const;
+  // Variable of coordinate d of switch i at slice t (-1 when fixed or outside a moving switch's
+  // slices); for a constant switch the same variable at every slice of its mode.
+  int switch_variable_at(int i, int d, int t) const;
+  // Last slice with variables of a moving switch (see Switch::moving); -1 for a constant one.
+  int switch_last_slice(int i) const;
   int switch_dof(int i) const;
 
   // Contacts: number, slice interval of contact c, and the global variable of its value d (0-2:
@@ -165,14 +185,17 @@ class PathProblem {
   std::vector<double> initial_guess() const;
   // Linear interpolation of key configurations: keys[p] (active joints) is reached at the end of
   // phase p (phase p = 0 .. phases-1), starting from the start; switch blocks from `switches`
-  // (by switch index) where given. Contact variables: the PoA midway between the closest points of
+  // (by switch index) where given (a moving switch: the same values at every slice of its
+  // range). Contact variables: the PoA midway between the closest points of
   // the two frames' shapes (between the frame origins when one has no shape) at the guessed slice, force 0.
   std::vector<double> interpolated_guess(const std::vector<Eigen::VectorXd>& keys,
                                          const std::map<int, Eigen::VectorXd>& switches) const;
 
   // Active joints of slice t (t >= -order) under solution x, and switch i's coordinates.
   Eigen::VectorXd joints(const std::vector<double>& x, int t) const;
+  // (A moving switch's at its switch slice; switch_values_at for slice t of its range.)
   Eigen::VectorXd switch_values(const std::vector<double>& x, int i) const;
+  Eigen::VectorXd switch_values_at(const std::vector<double>& x, int i, int t) const;
   // Full tree configuration of slice t in its mode; `tree` receives a copy of the mode tree with
   // forward kinematics run.
   void slice_kinematics(const std::vector<double>& x, int t, geometry::KinematicTree& tree,
@@ -215,6 +238,7 @@ class PathProblem {
     std::string joint;      // joint name in the mode trees
     int dof = 0;
     int first_variable = -1;  // -1 when fixed
+    int last_slice = -1;      // moving switches: last slice with variables
     Eigen::VectorXd initial;  // initial guess of the new joint's coordinates
   };
   struct ContactInfo {

@@ -90,13 +90,29 @@ std::string Trajectory::to_json() const {
 
 void Trajectory::write_json(const std::string& path) const { core::write_file_atomically(path, to_json() + "\n"); }
 
+std::optional<Eigen::Isometry3d> final_pose(const BoundResult& result, const MotionWorld& world, const std::string& object,
+                                            const std::string& frame) {
+  const Trajectory t = make_trajectory(result, world, "");
+  const auto it = std::find(t.objects.begin(), t.objects.end(), object);
+  if (it == t.objects.end()) return std::nullopt;
+  geometry::KinematicTree tree = world.world.tree;
+  tree.forward(world.world.home);
+  return tree.pose(tree.frame_index(frame)).inverse() * t.object_poses.back()[static_cast<std::size_t>(it - t.objects.begin())];
+}
+
 void render_contact_sheet(const BoundResult& result, const MotionWorld& world, const std::string& path, int tile) {
   DVR_DEMAND(result.problem != nullptr, "render of a result without problem");
   const PathProblem& p = *result.problem;
   const std::vector<double>& x = result.solver.x;
   std::vector<int> keys = {-1};
   for (int i = 0; i < p.num_switches(); ++i) keys.push_back(p.switch_slice(i));
+  // Contacts: their middle and last slices show the PoA and the force.
+  for (int c = 0; c < p.num_contacts(); ++c) {
+    keys.push_back((p.contact_first_slice(c) + p.contact_last_slice(c)) / 2);
+    keys.push_back(p.contact_last_slice(c));
+  }
   keys.push_back(p.num_slices() - 1);
+  std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
 
   geometry::RasterConfig config;
@@ -142,16 +158,31 @@ void render_contact_sheet(const BoundResult& result, const MotionWorld& world, c
         pixels[static_cast<std::size_t>(r) * sheet_w + x0 + c] = static_cast<std::uint8_t>(40 + 170 * h);
       }
     }
-    for (const auto& line : paths) {
-      for (std::size_t i = 1; i < line.size(); ++i) {
-        const Eigen::Vector2d a = line[i - 1], b = line[i];
-        const int n = 1 + static_cast<int>(2 * (b - a).norm());
-        for (int j = 0; j <= n; ++j) {
-          const Eigen::Vector2d pt = a + (b - a) * (static_cast<double>(j) / n);
-          const int c = static_cast<int>(pt.x()), r = static_cast<int>(pt.y());
-          if (c >= 0 && c < W && r >= 0 && r < H) pixels[static_cast<std::size_t>(r) * sheet_w + x0 + c] = 255;
-        }
+    auto segment = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, std::uint8_t value) {
+      const int n = 1 + static_cast<int>(2 * (b - a).norm());
+      for (int j = 0; j <= n; ++j) {
+        const Eigen::Vector2d pt = a + (b - a) * (static_cast<double>(j) / n);
+        const int c = static_cast<int>(pt.x()), r = static_cast<int>(pt.y());
+        if (c >= 0 && c < W && r >= 0 && r < H) pixels[static_cast<std::size_t>(r) * sheet_w + x0 + c] = value;
       }
+    };
+    for (const auto& line : paths) {
+      for (std::size_t i = 1; i < line.size(); ++i) segment(line[i - 1], line[i], 255);
+    }
+    // Active contacts at this key: a dark cross at the PoA and a dark line along the force
+    // (10 cm per newton, at least 3 pixels).
+    auto pixel = [&](const Eigen::Vector3d& w) {
+      return Eigen::Vector2d((w.x() - config.x_min) / raster.pixel_width(), (config.y_max - w.y()) / raster.pixel_height());
+    };
+    for (int c = 0; c < p.num_contacts(); ++c) {
+      if (keys[k] < p.contact_first_slice(c) || keys[k] > p.contact_last_slice(c)) continue;
+      const Eigen::Matrix<double, 6, 1> v = p.contact_values(x, c, keys[k]);
+      const Eigen::Vector2d at = pixel(v.head<3>());
+      segment(at - Eigen::Vector2d(2, 2), at + Eigen::Vector2d(2, 2), 0);
+      segment(at - Eigen::Vector2d(2, -2), at + Eigen::Vector2d(2, -2), 0);
+      Eigen::Vector2d dir(v[3], -v[4]);
+      const double len = std::max(3.0, 0.1 * dir.norm() / raster.pixel_width());
+      if (dir.norm() > 1e-12) segment(at, at + dir.normalized() * len, 0);
     }
   }
   core::write_file_atomically(path, geometry::encode_png_gray8(sheet_w, H, pixels), true);

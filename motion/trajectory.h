@@ -5,6 +5,7 @@
 // as an 8-bit grayscale PNG.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,8 +45,15 @@ struct Trajectory {
 // Requires result.problem (any bound level; its slices become the trajectory's slices).
 Trajectory make_trajectory(const BoundResult& result, const MotionWorld& world, const std::string& scene_name);
 
-// Contact sheet: one tile per key slice (start, each switch slice, the end), `tile` pixels
-// square over the table region, TCP paths drawn bright. Written atomically.
+// The pose of `object` at the last slice of `result`'s trajectory in the coordinates of `frame`
+// (at the world's home configuration, e.g. the table), or nullopt when the trajectory has no such
+// object. For domains' independent goal checks.
+std::optional<Eigen::Isometry3d> final_pose(const BoundResult& result, const MotionWorld& world, const std::string& object,
+                                            const std::string& frame);
+
+// Contact sheet: one tile per key slice (start, each switch slice, the middle and last slice of
+// each contact, the end), `tile` pixels wide over the table region, TCP paths drawn bright, each
+// active contact's PoA as a dark cross and its force as a dark line from it. Written atomically.
 void render_contact_sheet(const BoundResult& result, const MotionWorld& world, const std::string& path, int tile = 160);
 
 }  // namespace dvr::motion

@@ -12,14 +12,15 @@ using learning::Verdict;
 
 namespace {
 
-// The record of a prefix all of whose shorter prefixes passed their sequence bound.
+// The record of a prefix all of whose shorter prefixes passed their sequence bound, or (with
+// `prefixes_unknown`, exhaustive labelling) were not evaluated.
 learning::EvaluatedSequence record(const std::vector<logic::ActionId>& actions, Verdict last, core::BoundLevel level,
-                                   float seconds, double cost) {
+                                   float seconds, double cost, bool prefixes_unknown = false) {
   learning::EvaluatedSequence s;
   s.actions = actions;
   const std::size_t n = actions.size();
-  s.verdicts.assign(n, Verdict::kFeasible);
-  s.levels.assign(n, static_cast<std::int8_t>(core::BoundLevel::kSequence));
+  s.verdicts.assign(n, prefixes_unknown ? Verdict::kUnknown : Verdict::kFeasible);
+  s.levels.assign(n, prefixes_unknown ? learning::kNoLevel : static_cast<std::int8_t>(core::BoundLevel::kSequence));
   s.seconds.assign(n, 0.0f);
   s.verdicts.back() = last;
   s.levels.back() = static_cast<std::int8_t>(level);
@@ -48,7 +49,7 @@ learning::SceneRecord label_scene(const PlanningScene& scene, const PlannerConfi
   while (!frontier.empty()) {
     const logic::NodeId id_node = frontier.front();
     frontier.pop_front();
-    if (found_at > 0 && tree.node(id_node).depth + 1 > found_at) break;  // the shortest length is complete
+    if (!options.exhaustive && found_at > 0 && tree.node(id_node).depth + 1 > found_at) break;  // shortest complete
     if (!tree.can_expand(id_node)) continue;
     const auto children = tree.expand(id_node);
     for (logic::NodeId c = children.first; c < children.second; ++c) {
@@ -58,7 +59,14 @@ learning::SceneRecord label_scene(const PlanningScene& scene, const PlannerConfi
         break;
       }
       tree.sequence(c, seq);
-      const logic::Evaluation bound = evaluator.evaluate(task, seq, core::BoundLevel::kSequence);
+      if (options.exhaustive) {
+        if (!tree.node(c).is_leaf()) {
+          frontier.push_back(c);
+          continue;
+        }
+      }
+      const logic::Evaluation bound = options.exhaustive ? logic::Evaluation{true, 0.0, 0.0}
+                                                         : evaluator.evaluate(task, seq, core::BoundLevel::kSequence);
       if (!bound.feasible) {
         out.sequences.push_back(record(seq, Verdict::kInfeasible, core::BoundLevel::kSequence,
                                        static_cast<float>(bound.time), 0.0));
@@ -71,7 +79,8 @@ learning::SceneRecord label_scene(const PlanningScene& scene, const PlannerConfi
       }
       const logic::Evaluation path = evaluator.evaluate(task, seq, core::BoundLevel::kPath);
       out.sequences.push_back(record(seq, path.feasible ? Verdict::kFeasible : Verdict::kInfeasible,
-                                     core::BoundLevel::kPath, static_cast<float>(path.time), path.cost));
+                                     core::BoundLevel::kPath, static_cast<float>(path.time), path.cost,
+                                     options.exhaustive));
       if (path.feasible) {
         ++st.feasible;
         if (found_at == 0) found_at = static_cast<int>(seq.size());

@@ -4,7 +4,9 @@
 // as an infeasible prefix (target 0 for everything below it); every leaf whose sequence bound is
 // feasible gets its path NLP. The search finishes the whole length at which the first feasible
 // path was found (so a scene has all its shortest solutions and their infeasible siblings) and
-// stops there, at max_length, or at the per-scene time budget.
+// stops there, at max_length, or at the per-scene time budget. Exhaustive labelling (planner
+// config `datagen: {exhaustive: true}`, pushing) solves the path NLP of every leaf up to
+// max_length instead, with no bound pruning.
 #pragma once
 
 #include <cstdint>
@@ -18,6 +20,7 @@ namespace dvr::planning {
 struct LabelOptions {
   int max_length = 6;
   double time_budget = 600;  // seconds per scene (0: none); the scene is recorded as far as it got
+  bool exhaustive = false;   // see the header comment
 };
 
 struct LabelStats {

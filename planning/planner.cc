@@ -8,9 +8,13 @@
 namespace dvr::planning {
 
 PlannerConfig parse_planner_config(const core::ConfigNode& root) {
-  root.require_only_keys({"search", "bounds"});
+  root.require_only_keys({"search", "bounds", "datagen"});
   PlannerConfig c;
   c.source = root.file();
+  if (auto d = root.find("datagen")) {
+    d->require_only_keys({"exhaustive"});
+    c.datagen_exhaustive = d->get<bool>("exhaustive");
+  }
   c.search = logic::parse_search_options(root["search"]);
   if (auto b = root.find("bounds")) c.bounds = motion::parse_bound_options(*b);
   // The strategy must exist (checked here so that the error points at the file).

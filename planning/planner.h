@@ -25,6 +25,10 @@ struct PlannerConfig {
   std::string source;
   logic::SearchOptions search;
   motion::BoundOptions bounds;
+  // `datagen: {exhaustive: true}`: dvr datagen labels every leaf up to max_length with its path
+  // NLP, without sequence-bound pruning or stopping after the shortest length (planning/datagen.h;
+  // pushing, whose key-level bounds are not relaxations).
+  bool datagen_exhaustive = false;
 };
 
 PlannerConfig parse_planner_config(const core::ConfigNode& root);

@@ -18,26 +18,10 @@ namespace dvr::domains::pick_place {
 
 const std::string* embedded_file(const std::string& name);  // generated (CMakeLists.txt)
 
-motion::Region table_region(const motion::MotionWorld& world, double margin) {
-  const geometry::Frame& table = world.world.tree.frame(world.world.tree.frame_index(world.table));
-  geometry::Aabb box;
-  box.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  box.hi = -box.lo;
-  for (const geometry::AttachedShape& s : table.shapes) {
-    const geometry::Aabb b = s.shape->aabb(s.pose);
-    box.lo = box.lo.cwiseMin(b.lo);
-    box.hi = box.hi.cwiseMax(b.hi);
-  }
-  if (table.shapes.empty()) throw core::InputError(core::InputLocation{world.world.source, 0, 0, "frames.table"}, "the table frame has no shape");
-  motion::Region r;
-  r.surface = world.table;
-  r.center = 0.5 * (box.lo + box.hi).head<2>();
-  r.half = (0.5 * (box.hi - box.lo).head<2>().array() - margin).max(0.01).matrix();
-  return r;
-}
-
 namespace {
 
+// m: objects are placed on the table this far inside its edges.
+constexpr double kTableMargin = 0.05;
 // m: the placement rows' and collision rows' tolerance (feasibility_tolerance) on either side.
 constexpr double kOccupiedSlack = 2e-3;
 
@@ -141,7 +125,7 @@ class PickPlaceDomain final : public planning::Domain {
         rests.erase(object);  // moving
       } else if (op == "place") {
         const std::string surface = task.object_name(args.at(2));
-        const motion::Region region = surface == "goal" ? scene.regions.at(goal.region) : table_region(scene.world);
+        const motion::Region region = surface == "goal" ? scene.regions.at(goal.region) : motion::table_region(scene.world, kTableMargin);
         place_on(spec, scene.world, object, region, time);
         auto h = holds.find(object);
         if (surface == "goal" && h != holds.end()) {
@@ -172,14 +156,9 @@ class PickPlaceDomain final : public planning::Domain {
                              const std::vector<logic::ActionId>&, const motion::BoundResult& path) const override {
     const Goal& goal = scene.domain_data<Goal>();
     const motion::Region& region = scene.regions.at(goal.region);
-    const motion::Trajectory t = motion::make_trajectory(path, scene.world, scene.name);
-    std::size_t k = 0;
-    while (k < t.objects.size() && t.objects[k] != goal.object) ++k;
-    if (k == t.objects.size()) return "the trajectory has no object '" + goal.object + "'";
-    geometry::KinematicTree tree = scene.world.world.tree;
-    tree.forward(scene.world.world.home);
-    const Eigen::Isometry3d surface = tree.pose(tree.frame_index(region.surface));
-    const Eigen::Isometry3d pose = surface.inverse() * t.object_poses.back()[k];
+    const std::optional<Eigen::Isometry3d> end = motion::final_pose(path, scene.world, goal.object, region.surface);
+    if (!end) return "the trajectory has no object '" + goal.object + "'";
+    const Eigen::Isometry3d& pose = *end;
     const Eigen::Vector2d offset = pose.translation().head<2>() - region.center;
     constexpr double kTolerance = 2e-3;  // m: the bound's feasibility tolerance plus slack
     std::ostringstream why;

@@ -18,7 +18,4 @@ struct Goal {
   std::string region;
 };
 
-// The table top as a placement region (its top face's x-y extent less `margin`).
-motion::Region table_region(const motion::MotionWorld& world, double margin = 0.05);
-
 }  // namespace dvr::domains::pick_place

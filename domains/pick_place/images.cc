@@ -29,15 +29,8 @@ learning::SceneImages render_scene_images(const planning::PlanningScene& scene, 
   DVR_DEMAND(settings.channels == 3, "pick_place images have 3 channels, the model asks for " << settings.channels);
   geometry::KinematicTree tree = scene.world.world.tree;
   tree.forward(scene.world.world.home);
-  const motion::Region table = table_region(scene.world, 0.0);
-  const Eigen::Isometry3d table_pose = tree.pose(tree.frame_index(table.surface));
-  geometry::RasterConfig rc;
-  rc.x_min = table_pose.translation().x() + table.center.x() - table.half.x();
-  rc.x_max = table_pose.translation().x() + table.center.x() + table.half.x();
-  rc.y_min = table_pose.translation().y() + table.center.y() - table.half.y();
-  rc.y_max = table_pose.translation().y() + table.center.y() + table.half.y();
-  rc.width = rc.height = settings.resolution;
-  rc.table_z = table_pose.translation().z();
+  const motion::Region table = motion::table_region(scene.world, 0.0);
+  const geometry::RasterConfig rc = motion::table_raster_config(scene.world, settings.resolution);
   const geometry::Rasterizer raster(rc);
 
   // Depth and object masks: one item per movable object (all its shapes), in world order.

@@ -270,31 +270,9 @@ void grasp(PathSpec& spec, const MotionWorld& world, Holds& holds, const std::st
   }
 }
 
-namespace {
-
-struct ReachBound {
-  Eigen::Vector3d shoulder;  // world
-  double link7 = 0.0;        // max |shoulder -> link7 origin|
-  double behind_tcp = 0.0;   // |link7 origin -> TCP|
-};
-
-ReachBound reach_bound(const MotionWorld& world, const std::string& robot) {
-  const RobotInfo& r = world.robot(robot);
-  const std::string prefix = r.base.substr(0, r.base.size() - std::string("link0").size());
-  geometry::KinematicTree tree = world.world.tree;
-  tree.forward(world.world.home);
-  auto p = [&](const std::string& link) { return tree.pose(tree.frame_index(prefix + link)).translation(); };
-  ReachBound b;
-  b.shoulder = p("link2");
-  b.link7 = (p("link4") - p("link2")).norm() + (p("link5") - p("link4")).norm() + (p("link7") - p("link5")).norm();
-  b.behind_tcp = (tree.pose(tree.frame_index(r.tcp)).translation() - p("link7")).norm();
-  return b;
-}
-
-}  // namespace
 
 double reach_shortfall(const MotionWorld& world, const std::string& robot, const TcpRegion& region) {
-  const ReachBound b = reach_bound(world, robot);
+  const motion::ArmReach b = motion::arm_reach(world, robot);
   geometry::KinematicTree tree = world.world.tree;
   tree.forward(world.world.home);
   const Eigen::Vector3d s = tree.pose(tree.frame_index(region.frame)).inverse(Eigen::Isometry) * b.shoulder;

@@ -101,8 +101,11 @@ TEST(ScenesCli, BadOptionsAreOneLineErrors) {
   expect_one_line_error(sample(dir, "--shapes box,teapot --count 2 --seed 1"), "--shapes");
   expect_one_line_error(sample(dir, "--count 0 --seed 1"), "--count");
   expect_one_line_error(sample(dir, "--count 2 --seed -1"), "--seed: expected an integer in 0 .. 2^64-1, got '-1'");
-  expect_one_line_error(run_dvr("scenes sample --domain pushing --count 2 --seed 1 -o " + quoted(dir)),
-                        "unknown domain 'pushing' (known: pick_place)");
+  expect_one_line_error(run_dvr("scenes sample --domain sorting --count 2 --seed 1 -o " + quoted(dir)),
+                        "unknown domain 'sorting' (known: pick_place, pushing)");
+  // Pushing has no goal region to occupy.
+  expect_one_line_error(run_dvr("scenes sample --domain pushing --occupied 0.5 --count 2 --seed 1 -o " + quoted(dir)),
+                        "--occupied");
   EXPECT_FALSE(fs::exists(dir)) << "nothing is created for bad options";
 
   // An output directory that cannot exist (below a regular file).

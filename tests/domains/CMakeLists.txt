@@ -10,3 +10,10 @@ dvr_test(pick_place_skills_test
   SOURCES pick_place/skills_test.cc
   DEPS dvr_planning)
 dvr_link_domains(pick_place_skills_test)
+
+# The pushing domain on real geometry: shipped scenes (bfs, Ipopt), physics checks of a solved
+# push from its solution, the sampler and scene-file errors.
+dvr_test(pushing_test
+  SOURCES pushing/pushing_test.cc
+  DEPS dvr_planning)
+dvr_link_domains(pushing_test)

@@ -106,7 +106,7 @@ TEST(PlanningScene, BadFilesNameFileLineAndKey) {
 
 TEST(PlanningScene, TableRegionIsTheTopLessTheMargin) {
   const PlanningScene s = planning_scene_from_string(scene_text(), "ok.yaml", ".");
-  const motion::Region r = domains::pick_place::table_region(s.world, 0.05);
+  const motion::Region r = motion::table_region(s.world, 0.05);
   EXPECT_NEAR(r.center.norm(), 0.0, 1e-12);
   EXPECT_NEAR(r.half.x(), 1.15 - 0.05, 1e-12);
   EXPECT_NEAR(r.half.y(), 0.62 - 0.05, 1e-12);
