@@ -74,6 +74,8 @@ bool apply_common(solvers::Options& o, const std::string& key, const std::string
     o.tolerance = parse_double(value, entry);
   } else if (key == "feasibility_tolerance") {
     o.feasibility_tolerance = parse_double(value, entry);
+  } else if (key == "stationarity_tolerance") {
+    o.stationarity_tolerance = parse_double(value, entry);
   } else if (key == "max_iterations") {
     o.max_iterations = parse_int(value, entry);
   } else if (key == "time_limit") {
@@ -324,8 +326,8 @@ void add_solvers_command(CLI::App& root, CommandContext& context) {
       ->delimiter(',');
   compare->add_option("--json", args->json_out, "also write the results as a list of JSON records to this file");
   compare->add_option("--option", args->options,
-                      "[solver:]key=value, repeatable; common keys: tolerance, feasibility_tolerance, max_iterations, "
-                      "time_limit, verbosity; other keys go to the backends (solver: restricts to one backend)");
+                      "[solver:]key=value, repeatable; common keys: tolerance, feasibility_tolerance, "
+                      "stationarity_tolerance, max_iterations, time_limit, verbosity; other keys go to the backends (solver: restricts to one backend)");
   compare->add_option("--max-iterations", args->max_iterations, "iteration limit per solve")->check(CLI::Range(1, 1000000000));
   compare->add_option("--time-limit", args->time_limit, "wall-time limit per solve, seconds (0: none)")
       ->check(CLI::NonNegativeNumber);

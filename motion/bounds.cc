@@ -180,11 +180,12 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
     out.solver.violations = std::move(fixed);
   }
   // Feasibility is the existence of a point within the tolerance: a backend stopped by its
-  // iteration or time limit at such a point (e.g. Ipopt's keep_feasible_iterate) proves it as well
-  // as a converged one; its cost is reported as it is (not an optimum).
+  // iteration or time limit at such a point (e.g. Ipopt's keep_feasible_iterate), or stopped as
+  // converged where the shared first-order check fails (kNotStationary), proves it as well as a
+  // converged one; its cost is reported as it is (not an optimum).
   const solvers::Status st = out.solver.status;
   out.feasible = (st == solvers::Status::kSuccess || st == solvers::Status::kIterationLimit ||
-                  st == solvers::Status::kTimeLimit) &&
+                  st == solvers::Status::kTimeLimit || st == solvers::Status::kNotStationary) &&
                  !out.solver.x.empty() && out.solver.max_violation <= feasibility_tolerance;
   out.cost = out.solver.cost;
   out.max_violation = out.solver.max_violation;

@@ -5,12 +5,21 @@
 #include <cstring>
 #include <map>
 
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
 #include "core/error.h"
 
 namespace dvr::solvers {
 namespace {
 
 long hessian_key(int r, int c) { return (static_cast<long>(std::max(r, c)) << 32) | std::min(r, c); }
+
+// How a bound holds a variable in the first-order check.
+enum class Held : signed char { kFree, kLower, kUpper, kConstant };
+
+// Multiplier estimation passes of stationarity(): each releases the wrong-sign rows and bounds.
+constexpr int kMaxSignPasses = 8;
 
 }  // namespace
 
@@ -247,6 +256,106 @@ double ProgramAssembly::cost_at(const double* x) {
   return objective();
 }
 
+double ProgramAssembly::stationarity(const double* x, double active_tolerance) {
+  evaluate(x, true);
+  const int m = num_constraints();
+  const std::size_t nnz = cj_rows_.size();
+  std::vector<double> grad(static_cast<std::size_t>(n_)), g(static_cast<std::size_t>(m)), jac(nnz);
+  gradient(grad.data());
+  constraints(g.data());
+  constraint_jacobian(jac.data());
+
+  std::vector<Held> held(static_cast<std::size_t>(n_), Held::kFree);
+  for (int i = 0; i < n_; ++i) {
+    const bool at_lower = x[i] <= lower_[i] + active_tolerance;
+    const bool at_upper = x[i] >= upper_[i] - active_tolerance;
+    if (lower_[i] == upper_[i] || (at_lower && at_upper)) {
+      held[i] = Held::kConstant;
+    } else if (at_lower) {
+      held[i] = Held::kLower;
+    } else if (at_upper) {
+      held[i] = Held::kUpper;
+    }
+  }
+  // Active rows, numbered into the unknowns of the estimate (-1: inactive).
+  std::vector<int> slot(static_cast<std::size_t>(m), -1);
+  std::vector<char> active(static_cast<std::size_t>(m), 0);
+  for (int k = 0; k < m; ++k) active[k] = k < m_eq_ || g[k] >= -active_tolerance;
+
+  std::vector<double> lambda(static_cast<std::size_t>(m), 0.0), r(grad);
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(nnz);
+  auto lagrangian_gradient = [&] {
+    r = grad;
+    for (std::size_t e = 0; e < nnz; ++e) r[cj_cols_[e]] += lambda[cj_rows_[e]] * jac[e];
+  };
+  for (int pass = 0; pass < kMaxSignPasses; ++pass) {
+    int a = 0;
+    for (int k = 0; k < m; ++k) slot[k] = active[k] ? a++ : -1;
+    std::fill(lambda.begin(), lambda.end(), 0.0);
+    if (a > 0) {
+      // min over lambda of |(grad f + J_A^T lambda)_F|^2 on the free variables F: the normal
+      // equations (J_AF J_AF^T + delta I) lambda = -J_AF grad_F, delta against rank deficiency
+      // (duplicate or constant rows).
+      triplets.clear();
+      for (std::size_t e = 0; e < nnz; ++e) {
+        if (slot[cj_rows_[e]] >= 0 && held[cj_cols_[e]] == Held::kFree) {
+          triplets.emplace_back(slot[cj_rows_[e]], cj_cols_[e], jac[e]);
+        }
+      }
+      Eigen::SparseMatrix<double> j_af(a, n_);
+      j_af.setFromTriplets(triplets.begin(), triplets.end());
+      Eigen::VectorXd grad_f = Eigen::Map<const Eigen::VectorXd>(grad.data(), n_);
+      for (int i = 0; i < n_; ++i) {
+        if (held[i] != Held::kFree) grad_f[i] = 0.0;
+      }
+      Eigen::SparseMatrix<double> normal = j_af * j_af.transpose();
+      double diagonal = 0.0;
+      for (int k = 0; k < a; ++k) diagonal = std::max(diagonal, normal.coeff(k, k));
+      Eigen::SparseMatrix<double> identity(a, a);
+      identity.setIdentity();
+      normal += (1e-12 * std::max(diagonal, 1e-300)) * identity;
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(normal);
+      if (ldlt.info() != Eigen::Success) break;  // lambda = 0: the measure is the plain gradient
+      const Eigen::VectorXd estimate = ldlt.solve(-(j_af * grad_f));
+      for (int k = 0; k < m; ++k) {
+        if (slot[k] >= 0 && std::isfinite(estimate[slot[k]])) lambda[k] = estimate[slot[k]];
+      }
+    }
+    lagrangian_gradient();
+    bool released = false;
+    for (int k = m_eq_; k < m; ++k) {
+      if (active[k] && lambda[k] < 0.0) {
+        active[k] = 0;
+        released = true;
+      }
+    }
+    for (int i = 0; i < n_; ++i) {
+      if ((held[i] == Held::kLower && r[i] < 0.0) || (held[i] == Held::kUpper && r[i] > 0.0)) {
+        held[i] = Held::kFree;  // released for the estimate; still projected below
+        released = true;
+      }
+    }
+    if (!released) break;
+  }
+  for (int k = m_eq_; k < m; ++k) lambda[k] = std::max(lambda[k], 0.0);
+  lagrangian_gradient();
+
+  double scale = 1.0, worst = 0.0;
+  for (int i = 0; i < n_; ++i) scale = std::max(scale, std::abs(grad[i]));
+  std::vector<double> row_size(static_cast<std::size_t>(m), 0.0);
+  for (std::size_t e = 0; e < nnz; ++e) row_size[cj_rows_[e]] = std::max(row_size[cj_rows_[e]], std::abs(jac[e]));
+  for (int k = 0; k < m; ++k) scale = std::max(scale, std::abs(lambda[k]) * row_size[k]);
+  for (int i = 0; i < n_; ++i) {
+    if (lower_[i] == upper_[i]) continue;
+    double part = r[i];
+    if (x[i] <= lower_[i] + active_tolerance) part = std::min(part, 0.0);
+    if (x[i] >= upper_[i] - active_tolerance) part = std::max(part, 0.0);
+    worst = std::max(worst, std::isnan(part) ? kInf : std::abs(part));
+  }
+  return worst / scale;
+}
+
 void apply_evaluator_exception(const std::exception_ptr& error, const std::string& solver_id, Result& result) {
   if (!error) return;
   try {
@@ -267,26 +376,47 @@ void finalize_result(ProgramAssembly& assembly, const std::vector<double>& x, co
     result.message += " (backend returned a point of the wrong size)";
     return;
   }
-  try {
+  // Evaluations at the final point: an InternalError propagates, any other exception ends the
+  // result as kSolverError.
+  auto evaluated = [&result](auto&& evaluate) {
+    try {
+      evaluate();
+      return true;
+    } catch (const core::InternalError&) {
+      throw;
+    } catch (...) {
+      result.status = Status::kSolverError;
+      result.message += "; evaluation at the final point failed: " + core::current_exception_message();
+      return false;
+    }
+  };
+  const bool evaluated_all = evaluated([&] {
+    // One evaluation serves all checks: the first-order check of a success needs the Jacobians.
+    if (result.status == Status::kSuccess) assembly.evaluate(x.data(), true);
     result.cost = assembly.cost_at(x.data());
     result.max_violation = assembly.max_violation(x.data());
     result.violations = assembly.violations(x.data(), options.feasibility_tolerance);
-  } catch (const core::InternalError&) {
-    throw;
-  } catch (...) {
-    result.status = Status::kSolverError;
-    result.message += "; evaluation at the final point failed: " + core::current_exception_message();
-    return;
-  }
+  });
+  if (!evaluated_all || result.status != Status::kSuccess) return;
   bool finite = std::isfinite(result.cost);
   for (double v : x) finite = finite && std::isfinite(v);
-  if (!finite && result.status == Status::kSuccess) {
+  if (!finite) {
     result.status = Status::kSolverError;
     result.message += " (non-finite solution)";
-  } else if (result.status == Status::kSuccess && result.max_violation > options.feasibility_tolerance) {
+    return;
+  }
+  if (result.max_violation > options.feasibility_tolerance) {
     result.status = Status::kInfeasible;
     result.message += " (re-check: max violation " + std::to_string(result.max_violation) + " > tolerance " +
                       std::to_string(options.feasibility_tolerance) + ")";
+    return;
+  }
+  if (!evaluated([&] { result.stationarity = assembly.stationarity(x.data(), options.feasibility_tolerance); })) return;
+  if (!(result.stationarity <= options.stationarity_tolerance)) {
+    result.status = Status::kNotStationary;
+    result.message += " (first-order check: projected Lagrangian gradient " + std::to_string(result.stationarity) +
+                      " relative > stationarity_tolerance " + std::to_string(options.stationarity_tolerance) +
+                      "; a feasible point, not an optimum)";
   }
 }
 

@@ -2,8 +2,9 @@
 // gradient, constraint vector (equalities first, then inequalities) with its sparse Jacobian,
 // the sum-of-squares residual vector with its Jacobian, and a Lagrangian Hessian (Gauss-Newton
 // 2 J^T J from the sum-of-squares rows plus evaluator-supplied second derivatives), together
-// with the shared feasibility re-check. All structures are built once at construction; the
-// evaluation calls allocate nothing. Not thread-safe (one assembly per solve).
+// with the shared post-solve checks (feasibility, first-order stationarity). All structures are
+// built once at construction; the evaluation calls allocate nothing (the post-solve checks,
+// which run once per solve, do). Not thread-safe (one assembly per solve).
 #pragma once
 
 #include <array>
@@ -61,6 +62,22 @@ class ProgramAssembly {
   // Objective at x (evaluates).
   double cost_at(const double* x);
 
+  // Shared first-order check at x (evaluates with Jacobians): the projected gradient of the
+  // Lagrangian with least-squares multiplier estimates, relative to the gradients it balances.
+  // Active set: every equality, each inequality with g >= -active_tolerance, each bound within
+  // active_tolerance of x (a variable with equal bounds is a constant). The multipliers of the
+  // active rows minimise |grad f + J^T lambda| over the variables not held by an active bound
+  // (sparse normal equations); an active inequality with lambda < 0 and a bound whose multiplier
+  // would have the wrong sign are released and the estimate repeated (a few passes). With the
+  // final estimate, inequality multipliers clipped at 0, r = grad f + J^T lambda:
+  //   measure = max_i |P(r)_i| / max(1, |grad f|_inf, max_k |lambda_k| |J_k|_inf),
+  // where P keeps r_i of a free variable, min(r_i, 0) at a lower bound, max(r_i, 0) at an upper
+  // bound, 0 for a constant. 0 at a KKT point (up to round-off), about 1 where nothing balances
+  // the objective gradient (e.g. an interior non-stationary point). Any multipliers give an
+  // upper bound of the best attainable measure, so the estimate never makes a point look more
+  // stationary than it is.
+  double stationarity(const double* x, double active_tolerance);
+
   int evaluation_count() const { return evaluations_; }
   const std::vector<double>& lower_bounds() const { return lower_; }
   const std::vector<double>& upper_bounds() const { return upper_; }
@@ -100,9 +117,13 @@ class ProgramAssembly {
 void apply_evaluator_exception(const std::exception_ptr& error, const std::string& solver_id, Result& result);
 
 // Fills the common fields of a Result from the final point: x, cost, max_violation,
-// violations (with options.feasibility_tolerance), and downgrades a backend's "success" to
-// kInfeasible when the re-check finds a violation. An evaluator exception at the final point
-// follows apply_evaluator_exception's policy (InternalError propagates, else kSolverError).
+// violations (with options.feasibility_tolerance), and re-checks a backend's "success": a
+// violation above options.feasibility_tolerance makes it kInfeasible; at a feasible point,
+// stationarity(x, options.feasibility_tolerance) is stored in result.stationarity and above
+// options.stationarity_tolerance makes it kNotStationary (the backend stopped early: a feasible
+// point, not a certified optimum). Other statuses are kept as the backend set them. An
+// evaluator exception at the final point follows apply_evaluator_exception's policy
+// (InternalError propagates, else kSolverError).
 void finalize_result(ProgramAssembly& assembly, const std::vector<double>& x, const Options& options,
                      Result& result);
 

@@ -1,9 +1,9 @@
 // ceres/auglag: an augmented-Lagrangian outer loop around Ceres 2.1's bounded trust-region
 // least-squares solver.
 //
-// Structure: every program variable is its own Ceres parameter block of size 1 (bounds through
-// SetParameterLower/UpperBound), and every row of the program (each residual and each
-// constraint row) is its own residual block over exactly the variables of its non-zero Jacobian
+// Structure: every program variable (but a constant, see below) is its own Ceres parameter
+// block of size 1 (bounds through SetParameterLower/UpperBound), and every row of the program
+// (each residual and each constraint row) is its own residual block over exactly the variables of its non-zero Jacobian
 // entries, so Ceres sees the full sparsity, also inside one large evaluator. The evaluators run
 // once per Ceres evaluation, through ProgramAssembly, in a ceres::EvaluationCallback; the row
 // cost functions only read the stacked values (so evaluators need not be thread-safe even with
@@ -24,6 +24,9 @@
 // outer loop reaches `max_outer_iterations`; kTimeLimit from the wall-clock budget, which each
 // inner solve receives as max_solver_time_in_seconds and which is checked between outer
 // iterations.
+//
+// Variables with equal bounds are constants: they are left out of the parameter blocks (Ceres
+// rejects a bound pair with lower == upper), and rows that read only constants are not added.
 //
 // Scalar cost rows (RowType::kCost) cannot be least-squares residuals without knowing a lower
 // bound of the cost, so programs with them are refused with kUnsupported.
@@ -288,15 +291,20 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
   std::vector<bool> in_problem(static_cast<std::size_t>(n), false);
   int used_variables = 0;
   const bool has_constraints = assembly.num_constraints() > 0;
+  // A variable with equal bounds is a constant (x holds its value after the clamp above). It is
+  // no parameter block at all: Ceres rejects a lower bound equal to the upper one.
+  auto constant = [&](int col) { return assembly.lower_bounds()[col] == assembly.upper_bounds()[col]; };
   auto add_rows = [&](const RowStructure& structure, int first_row, int end_row, RowCost::Kind kind) {
     std::vector<double*> blocks;
     for (int row = first_row; row < end_row; ++row) {
       const auto& cols = structure.rows[static_cast<std::size_t>(row)];
-      // A row without Jacobian entries is constant: it cannot be moved (re-checked at the end).
-      if (cols.empty()) continue;
+      // A row without Jacobian entries on a non-constant variable cannot be moved (re-checked at
+      // the end).
+      if (std::all_of(cols.begin(), cols.end(), [&](const auto& c) { return constant(c.first); })) continue;
       std::vector<int> begin{0}, entries;
       blocks.clear();
       for (const auto& [col, triplets] : cols) {
+        if (constant(col)) continue;
         entries.insert(entries.end(), triplets.begin(), triplets.end());
         begin.push_back(static_cast<int>(entries.size()));
         blocks.push_back(&x[static_cast<std::size_t>(col)]);

@@ -17,12 +17,15 @@
 // summary through core::logger(); NLopt itself prints nothing.
 //
 // Outcome mapping: SUCCESS / STOPVAL / FTOL / XTOL and ROUNDOFF_LIMITED -> kSuccess, then the
-// shared re-check (finalize_result) downgrades a point with violated constraints to kInfeasible;
+// shared re-check (finalize_result) downgrades a point with violated constraints to kInfeasible
+// and a feasible one that fails the first-order check to kNotStationary (AUGLAG returns the best
+// feasible point it saw with FTOL_REACHED when its multipliers all return to 0, e.g. the start);
 // MAXEVAL -> kIterationLimit; MAXTIME -> kTimeLimit; FAILURE -> kInfeasible when the returned
 // point violates constraints (SLSQP's "incompatible constraints"), else kSolverError;
 // INVALID_ARGS, OUT_OF_MEMORY, an evaluator exception -> kSolverError. A stall test (see Context)
 // ends runs that cycle at an infeasible point as kInfeasible. Backend option `objective_scale`
-// (a number or "auto", see gauss_newton_scale) rescales the objective NLopt sees.
+// (a number, "auto" or "gradient", see Settings; AUGLAG's default is "gradient" on programs with
+// constraint rows) rescales the objective NLopt sees.
 #include <nlopt.h>
 
 #include <algorithm>
@@ -129,22 +132,32 @@ void capture(Context& c) {
   nlopt_force_stop(c.opt);
 }
 
-// 1 / (mean over variables of 2 sum_i J_ij^2 of the residual rows at x), at most 1.
-double gauss_newton_scale(ProgramAssembly& assembly, const std::vector<double>& x) {
-  if (assembly.num_residuals() == 0 || assembly.num_variables() == 0) return 1.0;
-  std::vector<double> jac(assembly.residual_jacobian_rows().size());
+// How objective_scale is chosen (backend option; see Settings).
+enum class ScaleRule { kFixed, kGaussNewton, kGradient };
+
+// The scale of `rule` at the start x: 1 / (mean over variables of 2 sum_i J_ij^2 of the residual
+// rows) for kGaussNewton, 1 / |grad f|_inf for kGradient; at most 1, and 1 when the start cannot
+// be evaluated (the solve itself reports the failing evaluator).
+double start_scale(ProgramAssembly& assembly, const std::vector<double>& x, ScaleRule rule) {
+  if (assembly.num_variables() == 0 || (rule == ScaleRule::kGaussNewton && assembly.num_residuals() == 0)) return 1.0;
+  std::vector<double> values(rule == ScaleRule::kGaussNewton ? assembly.residual_jacobian_rows().size()
+                                                             : static_cast<std::size_t>(assembly.num_variables()));
   try {
     assembly.evaluate(x.data(), true);
-    assembly.residual_jacobian(jac.data());
+    if (rule == ScaleRule::kGaussNewton) {
+      assembly.residual_jacobian(values.data());
+    } else {
+      assembly.gradient(values.data());
+    }
   } catch (const core::InternalError&) {
     throw;
   } catch (...) {
-    return 1.0;  // the solve itself reports the failing evaluator
+    return 1.0;
   }
-  double sum = 0.0;
-  for (double v : jac) sum += 2.0 * v * v;
-  const double mean = sum / assembly.num_variables();
-  return std::isfinite(mean) && mean > 1.0 ? 1.0 / mean : 1.0;
+  double size = 0.0;
+  for (double v : values) size = rule == ScaleRule::kGaussNewton ? size + 2.0 * v * v : std::max(size, std::abs(v));
+  if (rule == ScaleRule::kGaussNewton) size /= assembly.num_variables();
+  return std::isfinite(size) && size > 1.0 ? 1.0 / size : 1.0;
 }
 
 double objective_callback(unsigned n, const double* x, double* grad, void* data) {
@@ -228,7 +241,8 @@ class NloptSolver : public Solver {
     double constraint_tol, max_dense, local_ftol_rel, local_xtol_rel;
     long vector_storage;
     double initial_step;
-    bool auto_scale;
+    ScaleRule scale_rule;
+    bool scale_given;  // objective_scale set by the caller
     double fixed_scale;
     long stall_evaluations;  // -1: the default, which depends on the number of variables
   };
@@ -253,9 +267,18 @@ class NloptSolver : public Solver {
     // objective_scale: NLopt minimizes scale * f. "auto" divides by the mean Gauss-Newton
     // curvature 2 sum_i J_ij^2 of the sum-of-squares rows at the start (when above 1): SLSQP's
     // quasi-Newton matrix starts as the identity, and a badly scaled objective costs it hundreds
-    // of iterations (the motion layer's control costs have curvature ~1e5).
-    st.auto_scale = bo.has("objective_scale") && options.backend.at("objective_scale") == "auto";
-    st.fixed_scale = st.auto_scale ? 1.0 : bo.get_double("objective_scale", 1.0, 1e-12);
+    // of iterations (the motion layer's control costs have curvature ~1e5). "gradient" divides
+    // by the largest objective gradient entry at the start (when above 1). Without the option:
+    // "gradient" for AUGLAG on a program with constraint rows (see solve()), else 1. AUGLAG's
+    // first penalty is 10 whatever the size of f when the start is feasible (Birgin and
+    // Martinez' rule 2|f| / |c|^2 needs a violation), so a steep objective outruns it (HS037,
+    // third_party_notes/nlopt.md).
+    st.scale_given = bo.has("objective_scale");
+    const std::string scale_text = st.scale_given ? options.backend.at("objective_scale") : "1";
+    st.scale_rule = scale_text == "auto"       ? ScaleRule::kGaussNewton
+                    : scale_text == "gradient" ? ScaleRule::kGradient
+                                               : ScaleRule::kFixed;
+    st.fixed_scale = st.scale_rule != ScaleRule::kFixed ? 1.0 : bo.get_double("objective_scale", 1.0, 1e-12);
     st.stall_evaluations = bo.has("stall_evaluations") ? bo.get_int("stall_evaluations", 0, 0) : -1;
     return st;
   }
@@ -287,7 +310,6 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
   const double stopval = st.stopval, constraint_tol = st.constraint_tol, max_dense = st.max_dense;
   const double local_ftol_rel = st.local_ftol_rel, local_xtol_rel = st.local_xtol_rel, initial_step = st.initial_step;
   const long max_evaluations = st.max_evaluations, vector_storage = st.vector_storage;
-  const bool auto_scale = st.auto_scale;
   const double fixed_scale = st.fixed_scale;
   const int n = program.num_variables();
   const long stall_evaluations = st.stall_evaluations >= 0 ? st.stall_evaluations : std::max(500L, 20L * (n + 1));
@@ -303,6 +325,11 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
   };
   const int m_eq = program.num_rows(RowType::kEquality);
   const int m_ineq = program.num_rows(RowType::kInequality);
+  // AUGLAG's penalty has to match the objective only where there are constraint rows (bounds go
+  // to its L-BFGS as they are); an unconstrained program keeps its own objective.
+  const ScaleRule scale_rule = !st.scale_given && spec_.algorithm == NLOPT_AUGLAG && m_eq + m_ineq > 0
+                                   ? ScaleRule::kGradient
+                                   : st.scale_rule;
   if (m_eq > 0 && !spec_.equalities) {
     return refuse("MMA/CCSAQ handle only inequality constraints; use nlopt/slsqp or nlopt/auglag (program has " +
                   std::to_string(m_eq) + " equality rows)");
@@ -338,8 +365,10 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
   Context ctx;
   ctx.assembly = &assembly;
   ctx.opt = opt.get();
-  ctx.objective_scale = auto_scale ? gauss_newton_scale(assembly, x) : fixed_scale;
-  if (options.verbosity >= 1 && auto_scale) core::logger().info("{}: objective_scale = {:.3g}", id(), ctx.objective_scale);
+  ctx.objective_scale = scale_rule == ScaleRule::kFixed ? fixed_scale : start_scale(assembly, x, scale_rule);
+  if (options.verbosity >= 1 && scale_rule != ScaleRule::kFixed) {
+    core::logger().info("{}: objective_scale = {:.3g}", id(), ctx.objective_scale);
+  }
   ctx.n = n;
   ctx.m_eq = m_eq;
   ctx.verbosity = options.verbosity;

@@ -12,6 +12,7 @@ const char* to_string(Status status) {
     case Status::kTimeLimit: return "time_limit";
     case Status::kSolverError: return "solver_error";
     case Status::kUnsupported: return "unsupported";
+    case Status::kNotStationary: return "not_stationary";
   }
   return "?";
 }

@@ -2,6 +2,7 @@
 // registry of backends by id ("ipopt", "nlopt/slsqp", "ceres/auglag", ...).
 #pragma once
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -12,14 +13,18 @@
 
 namespace dvr::solvers {
 
-// Every backend maps its native outcome into this enum.
+// Every backend maps its native outcome into this enum; finalize_result (solvers/assembly.h)
+// then re-checks a kSuccess at the returned point and downgrades it when that fails.
 enum class Status {
-  kSuccess,         // converged and feasible within Options::feasibility_tolerance
+  kSuccess,         // converged: feasible within Options::feasibility_tolerance and first-order
+                    // stationary within Options::stationarity_tolerance (both re-checked)
   kInfeasible,      // stopped (converged or locally stuck) with violated constraints
   kIterationLimit,  // hit max_iterations
   kTimeLimit,       // hit time_limit_seconds
   kSolverError,     // numerical failure, invalid problem, backend exception
-  kUnsupported      // the program needs something this backend cannot do (see reason)
+  kUnsupported,     // the program needs something this backend cannot do (see reason)
+  kNotStationary    // the backend stopped as converged at a feasible point that fails the
+                    // first-order check: an early stop, a feasible point but not an optimum
 };
 const char* to_string(Status status);  // "success", "infeasible", "iteration_limit", ...
 
@@ -35,6 +40,12 @@ struct Capabilities {
 struct Options {
   double tolerance = 1e-8;              // optimality / step tolerance handed to the backend
   double feasibility_tolerance = 1e-6;  // max violation accepted as feasible (shared re-check)
+  // Largest relative projected gradient of the Lagrangian accepted as first-order stationary
+  // (the shared check, Result::stationarity; see finalize_result in solvers/assembly.h). A net
+  // for early stops, which measure about 0.1-1, not a precision target: converged runs of the
+  // shipped backends measured up to 5.5e-3 (COBYLA on HS038) on data/nlp and 7.3e-3 (SLSQP) on
+  // the planner's pose bounds (docs/extending.md, "Status mapping and the shared re-check").
+  double stationarity_tolerance = 1e-2;
   // In the backend's unit (BackendDefaults::iteration_unit); <= 0: the backend's own default
   // (Solver::defaults().max_iterations).
   int max_iterations = 1000;
@@ -58,6 +69,10 @@ struct Result {
   std::vector<double> x;
   double cost = 0.0;                // objective at x (costs + sums of squares)
   double max_violation = 0.0;       // max over equalities |g|, inequalities max(g, 0), bounds
+  // The shared first-order check at x (ProgramAssembly::stationarity): the projected gradient of
+  // the Lagrangian relative to the gradients it balances. Measured when the backend reported
+  // success at a feasible point; NaN when not measured.
+  double stationarity = std::numeric_limits<double>::quiet_NaN();
   std::vector<Violation> violations;
   int iterations = 0;
   int evaluations = 0;              // objective/constraint evaluation rounds

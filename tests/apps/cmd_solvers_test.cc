@@ -84,7 +84,7 @@ TEST(SolversCli, CompareWritesTableAndJsonRecordsForEveryPair) {
   // Table: a header and one row per (problem, solver) naming both and a valid status.
   EXPECT_NE(r.out.find("|f - f*|"), std::string::npos) << r.out;
   const std::set<std::string> statuses = {"success", "infeasible", "iteration_limit", "time_limit", "solver_error",
-                                          "unsupported"};
+                                          "unsupported", "not_stationary"};
   int rows = 0;
   std::istringstream lines(r.out);
   std::string line;

@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <vector>
+
+#include "tests/solvers/backend_test_problems.h"
 
 namespace dvr::solvers {
 namespace {
@@ -171,6 +175,191 @@ TEST(FinalizeResult, DowngradesSuccessWhenTheRecheckFindsViolations) {
   ok.status = Status::kSuccess;
   finalize_result(a, {0.0, 0.0, 0.0}, o, ok);
   EXPECT_EQ(ok.status, Status::kSuccess);
+}
+
+namespace tp = test_problems;
+
+// min (x0 - 2)^2 + (x1 + 1)^2 as one scalar cost row (gradient (2 (x0 - 2), 2 (x1 + 1))), with
+// the given bounds on both variables.
+Program shifted_quadratic(double lower, double upper) {
+  Program p("shifted");
+  p.add_variables("x", 2, lower, upper);
+  p.emplace<tp::FunctionEvaluator>("f", RowType::kCost, 1, std::vector<int>{0, 1},
+                                   [](const double* x, double* r, double* j) {
+                                     r[0] = (x[0] - 2) * (x[0] - 2) + (x[1] + 1) * (x[1] + 1);
+                                     if (j) {
+                                       j[0] = 2 * (x[0] - 2);
+                                       j[1] = 2 * (x[1] + 1);
+                                     }
+                                   });
+  return p;
+}
+
+TEST(Stationarity, ZeroAtAnUnconstrainedMinimumAndRelativeGradientElsewhere) {
+  Program p = shifted_quadratic(-kInf, kInf);
+  ProgramAssembly a(p);
+  const double optimum[] = {2.0, -1.0};
+  EXPECT_NEAR(a.stationarity(optimum, 1e-6), 0.0, 1e-15);
+  // Gradient (-4, 2) and nothing to balance it: |P r| / max(1, |grad|) = 4 / 4.
+  const double start[] = {0.0, 0.0};
+  EXPECT_DOUBLE_EQ(a.stationarity(start, 1e-6), 1.0);
+  // Below 1 the gradient is measured absolutely: (0.2, 0) -> 0.2.
+  const double near[] = {2.1, -1.0};
+  EXPECT_NEAR(a.stationarity(near, 1e-6), 0.2, 1e-12);
+}
+
+TEST(Stationarity, ActiveBoundsAbsorbOnlyOutwardGradients) {
+  // On [0, 1]^2 the minimum is (1, 0): both gradients point out of the box there.
+  Program p = shifted_quadratic(0.0, 1.0);
+  ProgramAssembly a(p);
+  const double corner[] = {1.0, 0.0};
+  EXPECT_NEAR(a.stationarity(corner, 1e-6), 0.0, 1e-15);
+  // At (0, 1) the gradient (-4, 4) points into the box at both bounds: nothing absorbs it.
+  const double wrong_corner[] = {0.0, 1.0};
+  EXPECT_DOUBLE_EQ(a.stationarity(wrong_corner, 1e-6), 1.0);
+  // Within active_tolerance of a bound counts as at it.
+  const double almost[] = {1.0 - 1e-7, 1e-7};
+  EXPECT_LT(a.stationarity(almost, 1e-6), 1e-6);
+  EXPECT_GT(a.stationarity(almost, 1e-9), 0.5);
+}
+
+TEST(Stationarity, ConstantVariablesAreIgnored) {
+  Program p = shifted_quadratic(-kInf, kInf);
+  p.set_bounds(1, 3.0, 3.0);  // x1 == 3: gradient 8 in x1, which no bound multiplier sign limits
+  ProgramAssembly a(p);
+  const double x[] = {2.0, 3.0};
+  EXPECT_NEAR(a.stationarity(x, 1e-6), 0.0, 1e-15);
+  const double off[] = {1.0, 3.0};
+  EXPECT_DOUBLE_EQ(a.stationarity(off, 1e-6), 0.25);  // |-2| / max(1, |(-2, 8)|_inf)
+}
+
+TEST(Stationarity, MultipliersOfActiveRowsBalanceTheGradientWithTheRightSign) {
+  tp::TestProgram t = tp::active_inequality();  // x* = (1, 1, 1): x0 + x1 <= 2 and x2 <= 1 active
+  ProgramAssembly a(t.program);
+  EXPECT_NEAR(a.stationarity(t.x_star.data(), 1e-6), 0.0, 1e-12);
+  // On the row x0 + x1 = 2 but off the optimum: the multiplier cannot cancel (-2, 0).
+  const double along[] = {2.0, 0.0, 1.0};
+  EXPECT_GT(a.stationarity(along, 1e-6), 0.1);
+  // At (0.5, 0.5, 1) the row is inactive (-1) and the gradient (-3, -3, -4) is unbalanced in x0, x1.
+  const double inside[] = {0.5, 0.5, 1.0};
+  EXPECT_DOUBLE_EQ(a.stationarity(inside, 1e-6), 0.75);
+
+  // The same row as an upper bound of the distance to a target inside it: at the boundary point
+  // nearest to (0, 0, 1) the gradient pulls inwards, which needs a negative multiplier; the check
+  // releases the row and measures the unbalanced gradient.
+  Program q("pulled_inwards");
+  q.add_variables("x", 2);
+  tp::add_target_rows(q, "target", {0, 1}, {0, 0});
+  q.emplace<tp::FunctionEvaluator>("x0+x1<=2", RowType::kInequality, 1, std::vector<int>{0, 1},
+                                   [](const double* x, double* r, double* j) {
+                                     r[0] = x[0] + x[1] - 2.0;
+                                     if (j) {
+                                       j[0] = 1;
+                                       j[1] = 1;
+                                     }
+                                   });
+  ProgramAssembly b(q);
+  const double boundary[] = {1.0, 1.0};
+  EXPECT_DOUBLE_EQ(b.stationarity(boundary, 1e-6), 1.0);  // gradient (2, 2), lambda = -2 refused
+}
+
+TEST(Stationarity, ReleasesWrongSignRowsAndBoundsToFindTheMultipliers) {
+  // min -x0 - x1 with x0 in [0, 1] and the rows x0 <= 0, x1 <= 0, -x1 <= 0, all active at (0, 0),
+  // which is a KKT point: multipliers 1 (x0 <= 0), 1 (x1 <= 0), 0 (-x1 <= 0), bound multiplier 0.
+  // The first estimate holds x0 by its bound (so x0 <= 0 gets no multiplier, which leaves
+  // -1 < 0 at the lower bound: released) and splits the pair on x1 into (0.5, -0.5) (the
+  // negative one is released); only after both releases does the estimate reach 0.
+  Program p("releases");
+  p.add_variable("x0", 0.0, 1.0);
+  p.add_variable("x1");
+  p.emplace<tp::FunctionEvaluator>("f", RowType::kCost, 1, std::vector<int>{0, 1},
+                                   [](const double* x, double* r, double* j) {
+                                     r[0] = -x[0] - x[1];
+                                     if (j) j[0] = j[1] = -1;
+                                   });
+  p.emplace<tp::FunctionEvaluator>("x0<=0", RowType::kInequality, 1, std::vector<int>{0},
+                                   [](const double* x, double* r, double* j) {
+                                     r[0] = x[0];
+                                     if (j) j[0] = 1;
+                                   });
+  p.emplace<tp::FunctionEvaluator>("x1=0 as a pair", RowType::kInequality, 2, std::vector<int>{1},
+                                   [](const double* x, double* r, double* j) {
+                                     r[0] = x[0];
+                                     r[1] = -x[0];
+                                     if (j) {
+                                       j[0] = 1;
+                                       j[1] = -1;
+                                     }
+                                   });
+  ProgramAssembly a(p);
+  const double origin[] = {0.0, 0.0};
+  EXPECT_LT(a.stationarity(origin, 1e-6), 1e-9);
+}
+
+TEST(Stationarity, EqualitiesAndRankDeficientRows) {
+  tp::TestProgram t = tp::hs071();  // published x* to 7 digits; multipliers of both rows non-zero
+  ProgramAssembly a(t.program);
+  EXPECT_LT(a.stationarity(t.x_star.data(), 1e-6), 1e-5);
+  EXPECT_GT(a.stationarity(t.x0.data(), 1e-6), 1e-2);
+  // A duplicated active row (singular normal equations) changes nothing.
+  tp::TestProgram u = tp::hs071();
+  u.program.emplace<tp::FunctionEvaluator>("sphere=40 again", RowType::kEquality, 1, std::vector<int>{0, 1, 2, 3},
+                                           [](const double* x, double* r, double* j) {
+                                             r[0] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3] - 40.0;
+                                             if (j) {
+                                               for (int i = 0; i < 4; ++i) j[i] = 2 * x[i];
+                                             }
+                                           });
+  ProgramAssembly b(u.program);
+  EXPECT_LT(b.stationarity(u.x_star.data(), 1e-6), 1e-5);
+}
+
+TEST(FinalizeResult, DowngradesSuccessAtANonStationaryFeasiblePoint) {
+  Program p = shifted_quadratic(0.0, 1.0);
+  ProgramAssembly a(p);
+  Options o;
+  Result early;
+  early.status = Status::kSuccess;
+  early.message = "converged";
+  finalize_result(a, {0.5, 0.5}, o, early);
+  EXPECT_EQ(early.status, Status::kNotStationary);
+  EXPECT_DOUBLE_EQ(early.stationarity, 1.0);
+  EXPECT_NE(early.message.find("converged (first-order check: projected Lagrangian gradient 1"), std::string::npos)
+      << early.message;
+  EXPECT_TRUE(early.violations.empty());
+  EXPECT_EQ(early.max_violation, 0.0);
+
+  Result converged;
+  converged.status = Status::kSuccess;
+  finalize_result(a, {1.0, 0.0}, o, converged);
+  EXPECT_EQ(converged.status, Status::kSuccess) << converged.message;
+  EXPECT_NEAR(converged.stationarity, 0.0, 1e-15);
+
+  // The tolerance decides: 0.2 passes at 0.25 and fails at the default.
+  Program q = shifted_quadratic(-kInf, kInf);
+  ProgramAssembly b(q);
+  for (double tolerance : {0.25, Options{}.stationarity_tolerance}) {
+    Result near;
+    near.status = Status::kSuccess;
+    Options with = o;
+    with.stationarity_tolerance = tolerance;
+    finalize_result(b, {2.1, -1.0}, with, near);
+    EXPECT_EQ(near.status, tolerance > 0.2 ? Status::kSuccess : Status::kNotStationary) << near.message;
+    EXPECT_NEAR(near.stationarity, 0.2, 1e-12);
+  }
+
+  // Other statuses are the backend's; a limit at a non-stationary point is left unmeasured.
+  Result limit;
+  limit.status = Status::kIterationLimit;
+  finalize_result(a, {0.5, 0.5}, o, limit);
+  EXPECT_EQ(limit.status, Status::kIterationLimit);
+  EXPECT_TRUE(std::isnan(limit.stationarity));
+  // A violated point is kInfeasible, whatever its gradient.
+  Result outside;
+  outside.status = Status::kSuccess;
+  finalize_result(a, {1.5, 0.0}, o, outside);
+  EXPECT_EQ(outside.status, Status::kInfeasible);
+  EXPECT_TRUE(std::isnan(outside.stationarity));
 }
 
 class ThrowingRow : public Evaluator {

@@ -26,6 +26,18 @@ class FunctionEvaluator : public Evaluator {
   Fn fn_;
 };
 
+// Sum-of-squares rows x_i - target_i over `vars` (identity Jacobian): |x - target|^2.
+inline void add_target_rows(Program& p, const std::string& name, const std::vector<int>& vars,
+                            const std::vector<double>& target) {
+  const int n = static_cast<int>(vars.size());
+  p.emplace<FunctionEvaluator>(name, RowType::kSumOfSquares, n, vars, [n, target](const double* x, double* r, double* j) {
+    for (int i = 0; i < n; ++i) r[i] = x[i] - target[static_cast<std::size_t>(i)];
+    if (j) {
+      for (int k = 0; k < n * n; ++k) j[k] = k % (n + 1) == 0 ? 1.0 : 0.0;
+    }
+  });
+}
+
 struct TestProgram {
   Program program;
   std::vector<double> x0;
@@ -192,6 +204,34 @@ inline TestProgram hs035() {
                                            j[0] = 1;
                                            j[1] = 1;
                                            j[2] = 2;
+                                         }
+                                       });
+  return t;
+}
+
+// Hock-Schittkowski 37: min -x0 x1 x2  s.t.  0 <= x0 + 2 x1 + 2 x2 <= 72 (two inequality rows),
+// 0 <= x <= 42; x* = (24, 12, 12), f* = -3456. The start (10, 10, 10) is feasible and not
+// stationary (gradient -(100, 100, 100), no active row or bound). Scalar cost row.
+inline TestProgram hs037() {
+  TestProgram t{Program("hs037"), {10, 10, 10}, -3456.0, {24, 12, 12}};
+  t.program.add_variables("x", 3, 0.0, 42.0);
+  t.program.emplace<FunctionEvaluator>("objective", RowType::kCost, 1, std::vector<int>{0, 1, 2},
+                                       [](const double* x, double* r, double* j) {
+                                         r[0] = -x[0] * x[1] * x[2];
+                                         if (j) {
+                                           j[0] = -x[1] * x[2];
+                                           j[1] = -x[0] * x[2];
+                                           j[2] = -x[0] * x[1];
+                                         }
+                                       });
+  t.program.emplace<FunctionEvaluator>("0<=sum<=72", RowType::kInequality, 2, std::vector<int>{0, 1, 2},
+                                       [](const double* x, double* r, double* j) {
+                                         const double sum = x[0] + 2 * x[1] + 2 * x[2];
+                                         r[0] = sum - 72;
+                                         r[1] = -sum;
+                                         if (j) {
+                                           const double d[] = {1, 2, 2, -1, -2, -2};
+                                           for (int k = 0; k < 6; ++k) j[k] = d[k];
                                          }
                                        });
   return t;

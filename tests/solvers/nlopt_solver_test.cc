@@ -371,6 +371,37 @@ TEST(NloptSolver, ObjectiveScaleKeepsTheOptimumAndAutoHelpsStiffObjectives) {
   EXPECT_LT(evaluations["auto"], evaluations["1"]) << "auto " << evaluations["auto"] << ", unscaled " << evaluations["1"];
 }
 
+// HS037 from its feasible start (10, 10, 10), where AUGLAG's first penalty is 10 against an
+// objective gradient of 100. Unscaled, NLopt's AUGLAG returns the start with FTOL_REACHED after 19
+// evaluations (third_party_notes/nlopt.md); the shared first-order check reports that as
+// not_stationary. The default "gradient" scale (1/100 here) solves it.
+TEST(NloptSolver, AuglagScalesASteepObjectiveAgainstItsPenaltyAndNeverCallsItsStartASuccess) {
+  auto s = solver_or_skip("nlopt/auglag");
+  SKIP_IF_UNAVAILABLE(s, "nlopt/auglag");
+  tp::TestProgram t = tp::hs037();
+  ASSERT_TRUE(testing::derivatives_match_finite_differences(t.program, t.x0));
+  ASSERT_TRUE(testing::derivatives_match_finite_differences(t.program, t.x_star));
+  expect_optimum(s->solve(t.program, t.x0, default_options()), t, tolerance_for("nlopt/auglag"));
+
+  Options unscaled = default_options();
+  unscaled.backend["objective_scale"] = "1";
+  const Result r = s->solve(t.program, t.x0, unscaled);
+  EXPECT_EQ(r.status, Status::kNotStationary) << to_string(r.status) << ": " << r.message;
+  EXPECT_NE(r.message.find("NLopt: FTOL_REACHED"), std::string::npos) << r.message;
+  EXPECT_EQ(r.x, t.x0);
+  EXPECT_DOUBLE_EQ(r.cost, -1000.0);
+  EXPECT_NEAR(r.stationarity, 1.0, 1e-12);  // |-(100, 100, 100)|_inf / 100
+  EXPECT_EQ(r.max_violation, 0.0);
+
+  // The other backends solve it with their defaults (COBYLA within its own accuracy).
+  for (const auto& id : kAll) {
+    if (id == "nlopt/auglag") continue;
+    auto other = solver_or_skip(id);
+    SKIP_IF_UNAVAILABLE(other, id);
+    expect_optimum(other->solve(t.program, t.x0, default_options()), t, tolerance_for(id));
+  }
+}
+
 TEST(NloptSolver, ObjectiveScaleIsValidated) {
   auto s = solver_or_skip("nlopt/slsqp");
   SKIP_IF_UNAVAILABLE(s, "nlopt/slsqp");
