@@ -98,7 +98,7 @@ class PushingDomain final : public planning::Domain {
       const core::ConfigNode p = root["physics"];
       p.require_only_keys({"mu", "k", "density", "contact_start", "poa_tolerance", "face_margin", "touch_equality", "penetration",
                            "slide_from_phase_start", "force_weight", "force_acc_weight", "poa_acc_weight",
-                           "sliding_weight", "tangential_scale"});
+                           "sliding_weight", "tangential_scale", "constraint_curvature"});
       PushSettings& st = data->settings;
       for (auto [key, value] : {std::pair<const char*, double*>{"mu", &st.physics.mu}, {"k", &st.physics.k},
                                 {"density", &st.physics.density}, {"contact_start", &st.contact_start},
@@ -109,6 +109,7 @@ class PushingDomain final : public planning::Domain {
       }
       if (p.has("touch_equality")) st.touch_equality = p.get<bool>("touch_equality");
       if (p.has("slide_from_phase_start")) st.slide_from_phase_start = p.get<bool>("slide_from_phase_start");
+      if (p.has("constraint_curvature")) st.constraint_curvature = p.get<bool>("constraint_curvature");
       try {
         data->settings.validate();
       } catch (const core::InputError& e) {
@@ -130,6 +131,8 @@ class PushingDomain final : public planning::Domain {
     DVR_DEMAND(n >= 0 && n <= static_cast<int>(sequence.size()), "spec of " << n << " of " << sequence.size() << " actions");
     const SceneData& d = scene.domain_data<SceneData>();
     motion::PathSpec spec = motion::base_spec(scene.world, scene.collisions);
+    spec.constraint_curvature = d.settings.constraint_curvature;
+    spec.collisions.curvature = d.settings.constraint_curvature;
     // The tool and its parts are one object for the collision classes (its parts never collide
     // with each other).
     spec.collisions.objects = {d.tool.tool};

@@ -38,6 +38,9 @@ struct PushSettings {
   // Scale of the tangential-force rows: the feasibility tolerance on rows (1e-3) then bounds the
   // tangential force by 1e-3 / tangential_scale N.
   double tangential_scale = 1.0;
+  // Second derivatives of the constraint and collision rows (PathSpec::constraint_curvature,
+  // CollisionSpec::curvature) for Ipopt.
+  bool constraint_curvature = true;
   // Throws core::InputError naming the key for out-of-range values.
   void validate() const;
 };
