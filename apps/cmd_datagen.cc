@@ -203,10 +203,22 @@ void add_datagen(CLI::App& root, CommandContext& context) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   gen->add_option("--worker", a->worker, "internal")->group("");
   CLI::App* merge = gen->add_subcommand("merge", "merge dataset files of one domain");
-  gen->callback([a, merge, &context] {
-    if (merge->parsed()) return;
+  CLI::App* compact = gen->add_subcommand("compact", "join the finished chunks of DATA.h5.chunks/ into one chunk file");
+  gen->callback([a, merge, compact, &context] {
+    if (merge->parsed() || compact->parsed()) return;
     if (a->output.empty()) throw option_error("-o", "expected an output file (DATA.h5)");
     context.exit_code = run(*a);
+  });
+  compact->add_option("output", a->merge_output, "the run's dataset file DATA.h5 (its chunks are DATA.h5.chunks/)")
+      ->required();
+  compact->callback([a, &context] {
+    const std::string dir = a->merge_output + ".chunks";
+    if (!std::filesystem::is_directory(dir)) throw option_error("output", "no chunk folder " + dir);
+    const learning::DatasetChunks chunks(dir, "");  // compact() checks that the chunks share one domain
+    const std::size_t before = chunks.chunk_files().size();
+    chunks.compact();
+    std::cout << "compacted " << before << " chunk files into " << chunks.chunk_files().size() << ": " << dir << '\n';
+    context.exit_code = 0;
   });
   merge->add_option("inputs", a->merge_inputs, "dataset files")->required()->check(CLI::ExistingFile);
   merge->add_option("-o,--output", a->merge_output, "merged dataset file")->required();

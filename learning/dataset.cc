@@ -514,4 +514,29 @@ void DatasetChunks::finalize(const std::string& output) const {
   write_dataset(output, merged);
 }
 
+std::size_t DatasetChunks::compact() const {
+  const std::vector<std::string> files = chunk_files();
+  if (files.size() < 2) return 0;
+  std::vector<Dataset> chunks;
+  for (const auto& path : files) chunks.push_back(read_dataset(path));
+  Dataset merged = merge_datasets(chunks, files);
+  std::uint64_t lo = merged.scenes.front().id, hi = merged.scenes.front().id;
+  for (const auto& sc : merged.scenes) {
+    lo = std::min(lo, sc.id);
+    hi = std::max(hi, sc.id);
+  }
+  char name[80];
+  std::snprintf(name, sizeof name, "chunk_%020llu_%020llu.h5", static_cast<unsigned long long>(lo),
+                static_cast<unsigned long long>(hi));
+  const std::string target = (fs::path(directory_) / name).string();
+  write_dataset(target, merged);  // atomic: a superset replaces a chunk of the same name
+  std::size_t removed = 0;
+  for (const auto& path : files) {
+    if (fs::path(path) == fs::path(target)) continue;
+    fs::remove(path);
+    ++removed;
+  }
+  return removed;
+}
+
 }  // namespace dvr::learning

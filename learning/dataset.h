@@ -93,6 +93,11 @@ class DatasetChunks {
   std::vector<std::string> chunk_files() const;
   // Merges every chunk into `output` (atomically).
   void finalize(const std::string& output) const;
+  // Replaces all chunk files by one (chunk_<lowest id>_<highest id>.h5) holding every scene:
+  // writes it atomically, then removes the others, so a kill at any point leaves every finished
+  // scene in some chunk (at worst twice, identically, which merging accepts). Returns the number
+  // of files removed (0 with fewer than two chunks).
+  std::size_t compact() const;
 
  private:
   std::string directory_;

@@ -1,7 +1,7 @@
 // `dvr datagen` end to end on a few small scenes (labels up to length 2): a run killed with
 // SIGKILL and started again with the same command gives the same dataset as an uninterrupted
-// run (no scene lost or duplicated), the same seed gives the same contents, and `merge` joins
-// shards.
+// run (no scene lost or duplicated), the same seed gives the same contents, `compact` joins a
+// run's chunks, and `merge` joins shards.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +55,27 @@ TEST(DatagenCli, KilledRunResumesToTheSameDatasetAndShardsMerge) {
   const DvrRun resumed = run_dvr("datagen" + kArgs + " -o " + quoted(out));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
   EXPECT_EQ(contents(out), expected);
+
+  // compact joins the three chunks into one; a kill between its write and its removals leaves an
+  // identical scene in two chunks (simulated by a copy), which the run and a second compact accept.
+  auto chunk_count = [&] {
+    int n = 0;
+    for (const auto& e : std::filesystem::directory_iterator(chunks)) n += e.path().filename().string().rfind("chunk_", 0) == 0;
+    return n;
+  };
+  ASSERT_EQ(chunk_count(), 3);
+  const DvrRun compacted = run_dvr("datagen compact " + quoted(out));
+  ASSERT_EQ(compacted.exit_code, 0) << compacted.out << compacted.err;
+  EXPECT_EQ(chunk_count(), 1);
+  const std::string single = std::filesystem::directory_iterator(chunks)->path().string();
+  std::filesystem::copy_file(single, chunks + "/chunk_00000000000000000010_00000000000000000010.h5");
+  std::filesystem::remove(out);
+  const DvrRun again = run_dvr("datagen" + kArgs + " -o " + quoted(out));
+  ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_EQ(contents(out), expected);
+  ASSERT_EQ(run_dvr("datagen compact " + quoted(out)).exit_code, 0);
+  EXPECT_EQ(chunk_count(), 1);
+  EXPECT_NE(run_dvr("datagen compact " + quoted(dir + "/none.h5")).exit_code, 0);
 
   // Two shards merged equal the whole.
   for (const char* shard : {"0/2", "1/2"}) {
