@@ -32,6 +32,13 @@ if(DVR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# Install layout (`cmake --install build --prefix P`): libraries in P/lib, headers in
+# P/include/dvr/<layer>/ (included as "solvers/solver.h"), the package files in P/lib/cmake/dvr
+# (find_package(dvr), targets dvr::<layer>), the dvr binary in P/bin and its data in P/share/dvr.
+include(GNUInstallDirs)
+set(DVR_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/dvr)
+set(DVR_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/dvr)
+set(DVR_INSTALL_PLUGINDIR ${CMAKE_INSTALL_LIBDIR}/dvr)
 include(DvrHelpers)
 include(DvrDependencies)
 
@@ -44,6 +51,7 @@ add_subdirectory(learning)
 add_subdirectory(planning)
 add_subdirectory(domains)
 add_subdirectory(apps)
+include(DvrInstall)
 
 if(DVR_BUILD_TESTS)
   enable_testing()

@@ -11,5 +11,11 @@ target_link_libraries(dvr PRIVATE dvr_planning dvr_learning dvr_motion dvr_kinem
 dvr_link_domains(dvr)
 dvr_target_settings(dvr)
 set_target_properties(dvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-# `dvr solvers compare` finds the shipped problem files from any working directory of a checkout.
-set_source_files_properties(cmd_solvers.cc PROPERTIES COMPILE_DEFINITIONS DVR_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+# `dvr solvers compare` finds the shipped problem files from any working directory of a checkout,
+# and an installed dvr finds them in <prefix>/share/dvr (relative to the binary, so that the
+# prefix given to `cmake --install --prefix` at install time is what counts).
+file(RELATIVE_PATH DVR_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${DVR_INSTALL_DATADIR})
+set_source_files_properties(cmd_solvers.cc PROPERTIES COMPILE_DEFINITIONS
+                            "DVR_SOURCE_ROOT=\"${PROJECT_SOURCE_DIR}\";DVR_DATA_FROM_BIN=\"${DVR_DATA_FROM_BIN}\"")
+set_target_properties(dvr PROPERTIES EXPORT_NAME dvr)
+install(TARGETS dvr EXPORT dvrTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

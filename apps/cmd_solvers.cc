@@ -23,6 +23,9 @@
 #ifndef DVR_SOURCE_ROOT
 #define DVR_SOURCE_ROOT "."
 #endif
+#ifndef DVR_DATA_FROM_BIN
+#define DVR_DATA_FROM_BIN ""  // <prefix>/bin to <prefix>/share/dvr, e.g. "../share/dvr"
+#endif
 
 namespace dvr::apps {
 namespace {
@@ -42,11 +45,19 @@ struct CompareArgs {
 };
 
 // A shipped data file: relative to the working directory if it exists there, else to the source
-// tree this binary was built from (so `dvr` works from any directory of a checkout).
+// tree this binary was built from (so `dvr` works from any directory of a checkout), else to the
+// data folder of an installed dvr (<prefix>/share/dvr, found from this binary's own path).
 std::string shipped_path(const std::string& relative) {
   if (std::filesystem::exists(relative)) return relative;
   const std::string in_tree = std::string(DVR_SOURCE_ROOT) + "/" + relative;
-  return std::filesystem::exists(in_tree) ? in_tree : relative;
+  if (std::filesystem::exists(in_tree)) return in_tree;
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && *DVR_DATA_FROM_BIN) {
+    const std::string installed = (exe.parent_path() / DVR_DATA_FROM_BIN / relative).lexically_normal().string();
+    if (std::filesystem::exists(installed)) return installed;
+  }
+  return relative;
 }
 
 core::InputLocation option_location(const std::string& entry) { return core::InputLocation{"", 0, 0, "--option " + entry}; }

@@ -26,6 +26,9 @@ foreach(lib IN LISTS HDF5_CXX_LIBRARIES)
     target_link_libraries(dvr_hdf5 INTERFACE ${lib})
   endif()
 endforeach()
+# Exported with dvr_learning (dvr::hdf5, link-only: no dvr header includes HDF5).
+set_target_properties(dvr_hdf5 PROPERTIES EXPORT_NAME hdf5)
+install(TARGETS dvr_hdf5 EXPORT dvrTargets)
 
 # libtorch (Debian's libtorch-dev ships TorchConfig.cmake): only learning/network.cc includes it.
 if(DVR_WITH_TORCH)

@@ -10,13 +10,25 @@ function(dvr_target_settings target)
   endif()
 endfunction()
 
-# dvr_library(NAME SOURCES ... DEPS ...): one static library per module.
+# dvr_library(NAME [EXPORT_NAME E] SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...): one static
+# library per module. It is installed into the export set dvrTargets (cmake/DvrInstall.cmake) as
+# dvr::E, E defaulting to NAME without its dvr_ prefix (dvr_solvers -> dvr::solvers); the same
+# name is an alias in the build tree. Headers are included as "layer/file.h" both from the source
+# tree and from an install prefix (<prefix>/include/dvr).
 function(dvr_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "EXPORT_NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                            $<INSTALL_INTERFACE:${DVR_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${name} PUBLIC cxx_std_17)
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   dvr_target_settings(${name})
+  if(NOT ARG_EXPORT_NAME)
+    string(REGEX REPLACE "^dvr_" "" ARG_EXPORT_NAME ${name})
+  endif()
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${ARG_EXPORT_NAME})
+  add_library(dvr::${ARG_EXPORT_NAME} ALIAS ${name})
+  install(TARGETS ${name} EXPORT dvrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 # dvr_test(NAME SOURCES ... DEPS ...): one GoogleTest executable registered with ctest.
@@ -65,7 +77,8 @@ endfunction()
 
 # dvr_link_domains(TARGET): links every registered domain into an executable. The domain
 # library is linked as a whole archive because its entries register themselves from static
-# objects that no other code references.
+# objects that no other code references: dvr::domains (domains/CMakeLists.txt) is the interface
+# target that does so, and it is what an installed package's consumers link, too.
 function(dvr_link_domains target)
-  target_link_libraries(${target} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,dvr_domains>")
+  target_link_libraries(${target} PRIVATE dvr::domains)
 endfunction()

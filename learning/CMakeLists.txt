@@ -35,9 +35,16 @@ if(DVR_WITH_TORCH)
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   target_link_options(dvr_torch PRIVATE -Wl,-Bsymbolic)
+  # Installed next to the libraries (<prefix>/lib/dvr); an installed dvr binary finds it relative
+  # to itself (DVR_TORCH_PLUGIN_FROM_BIN), other programs at the configured prefix or through
+  # $DVR_TORCH_PLUGIN (learning/network.cc).
+  install(TARGETS dvr_torch LIBRARY DESTINATION ${DVR_INSTALL_PLUGINDIR})
+  file(RELATIVE_PATH DVR_TORCH_PLUGIN_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${DVR_INSTALL_PLUGINDIR})
   target_compile_definitions(dvr_learning PRIVATE
     DVR_TORCH_PLUGIN_FILE="$<TARGET_FILE_NAME:dvr_torch>"
-    DVR_TORCH_PLUGIN_BUILD_PATH="$<TARGET_FILE:dvr_torch>")
+    DVR_TORCH_PLUGIN_BUILD_PATH="$<TARGET_FILE:dvr_torch>"
+    DVR_TORCH_PLUGIN_FROM_BIN="${DVR_TORCH_PLUGIN_FROM_BIN}"
+    DVR_TORCH_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/${DVR_INSTALL_PLUGINDIR}")
   # Whatever links dvr_learning can build a network at run time: build the plugin with it.
   add_dependencies(dvr_learning dvr_torch)
 endif()

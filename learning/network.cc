@@ -2,7 +2,10 @@
 // Where the plugin is looked for, first hit wins:
 //   1. $DVR_TORCH_PLUGIN (a path to the .so),
 //   2. next to the running executable (the `dvr` binary and libdvr_torch.so share the build root),
-//   3. the path CMake built it at (tests and benchmarks in sub-folders of the build tree).
+//   3. the path CMake built it at (tests and benchmarks in sub-folders of the build tree),
+//   4. where `cmake --install` puts it, relative to the running executable (an installed `dvr`:
+//      <prefix>/bin/../lib/dvr), then at the prefix configured at build time (other programs
+//      linking the installed dvr::learning).
 #include "learning/network.h"
 
 #include <dlfcn.h>
@@ -20,6 +23,12 @@
 #endif
 #ifndef DVR_TORCH_PLUGIN_BUILD_PATH
 #define DVR_TORCH_PLUGIN_BUILD_PATH ""
+#endif
+#ifndef DVR_TORCH_PLUGIN_FROM_BIN
+#define DVR_TORCH_PLUGIN_FROM_BIN ""
+#endif
+#ifndef DVR_TORCH_PLUGIN_INSTALL_DIR
+#define DVR_TORCH_PLUGIN_INSTALL_DIR ""
 #endif
 
 namespace dvr::learning {
@@ -46,8 +55,13 @@ PluginState load() {
   }
   std::vector<std::string> candidates;
   if (const char* env = std::getenv("DVR_TORCH_PLUGIN"); env && *env) candidates.emplace_back(env);
-  if (const std::string dir = executable_dir(); !dir.empty()) candidates.push_back(dir + "/" + file);
+  const std::string exe_dir = executable_dir();
+  if (!exe_dir.empty()) candidates.push_back(exe_dir + "/" + file);
   candidates.emplace_back(DVR_TORCH_PLUGIN_BUILD_PATH);
+  if (!exe_dir.empty() && *DVR_TORCH_PLUGIN_FROM_BIN) {
+    candidates.push_back(exe_dir + "/" + DVR_TORCH_PLUGIN_FROM_BIN + "/" + file);
+  }
+  if (*DVR_TORCH_PLUGIN_INSTALL_DIR) candidates.push_back(std::string(DVR_TORCH_PLUGIN_INSTALL_DIR) + "/" + file);
   std::string tried;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const std::string& path = candidates[i];
