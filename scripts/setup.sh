@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine (run as root from the repository root):
 #   bash scripts/setup.sh run    install missing packages, build, run the main job
-#   bash scripts/setup.sh test   install missing packages, build, run the whole test suite
+#   bash scripts/setup.sh test   install missing packages, build, run the whole test suite and
+#                                the package check (scripts/check_package.sh)
 #   bash scripts/setup.sh build  install missing packages and build only
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), CI (warnings are
 # errors when set).
@@ -54,6 +55,9 @@ case "$mode" in
     install_packages
     build
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+    # dvr as a CMake package: install into a temporary prefix, build and run examples/extension
+    # against it (docs/extending.md, "Using dvr from another project").
+    JOBS="$jobs" bash scripts/check_package.sh "$build_dir"
     ;;
   *)
     echo "usage: bash scripts/setup.sh run|test|build" >&2
