@@ -14,7 +14,7 @@ set_target_properties(dvr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_D
 # `dvr solvers compare` finds the shipped problem files from any working directory of a checkout,
 # and an installed dvr finds them in <prefix>/share/dvr (relative to the binary, so that the
 # prefix given to `cmake --install --prefix` at install time is what counts).
-file(RELATIVE_PATH DVR_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${DVR_INSTALL_DATADIR})
+file(RELATIVE_PATH DVR_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/dvr)
 set_source_files_properties(cmd_solvers.cc PROPERTIES COMPILE_DEFINITIONS
                             "DVR_SOURCE_ROOT=\"${PROJECT_SOURCE_DIR}\";DVR_DATA_FROM_BIN=\"${DVR_DATA_FROM_BIN}\"")
 set_target_properties(dvr PROPERTIES EXPORT_NAME dvr)

@@ -39,12 +39,12 @@ if(DVR_WITH_TORCH)
   # to itself (DVR_TORCH_PLUGIN_FROM_BIN), other programs at the configured prefix or through
   # $DVR_TORCH_PLUGIN (learning/network.cc).
   install(TARGETS dvr_torch LIBRARY DESTINATION ${DVR_INSTALL_PLUGINDIR})
-  file(RELATIVE_PATH DVR_TORCH_PLUGIN_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${DVR_INSTALL_PLUGINDIR})
+  file(RELATIVE_PATH DVR_TORCH_PLUGIN_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/dvr)
   target_compile_definitions(dvr_learning PRIVATE
     DVR_TORCH_PLUGIN_FILE="$<TARGET_FILE_NAME:dvr_torch>"
     DVR_TORCH_PLUGIN_BUILD_PATH="$<TARGET_FILE:dvr_torch>"
     DVR_TORCH_PLUGIN_FROM_BIN="${DVR_TORCH_PLUGIN_FROM_BIN}"
-    DVR_TORCH_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/${DVR_INSTALL_PLUGINDIR}")
+    DVR_TORCH_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/dvr")
   # Whatever links dvr_learning can build a network at run time: build the plugin with it.
   add_dependencies(dvr_learning dvr_torch)
 endif()
