@@ -65,8 +65,9 @@ learning::SceneRecord label_scene(const PlanningScene& scene, const PlannerConfi
           continue;
         }
       }
-      const logic::Evaluation bound = options.exhaustive ? logic::Evaluation{true, 0.0, 0.0}
-                                                         : evaluator.evaluate(task, seq, core::BoundLevel::kSequence);
+      logic::Evaluation bound;
+      bound.feasible = true;  // exhaustive: no bound decides
+      if (!options.exhaustive) bound = evaluator.evaluate(task, seq, core::BoundLevel::kSequence);
       if (!bound.feasible) {
         out.sequences.push_back(record(seq, Verdict::kInfeasible, core::BoundLevel::kSequence,
                                        static_cast<float>(bound.time), 0.0));
