@@ -155,7 +155,7 @@ TEST(PushingPlan, AGoalOutOfReachHasNoSolutionWithoutAPathNlp) {
   // Decided by the reach row, a constant: the path problem of every sequence violates it.
   const logic::Task task = s.domain->make_task(s);
   std::vector<logic::ActionId> sequence;
-  for (const std::string& a : {"(grasp hook)", "(push hook_shaft box box_f4)", "(final box)"}) {
+  for (const char* a : {"(grasp hook)", "(push hook_shaft box box_f4)", "(final box)"}) {
     for (logic::ActionId id = 0; id < static_cast<logic::ActionId>(task.num_actions()); ++id) {
       if (task.action_name(id) == a) sequence.push_back(id);
     }
