@@ -51,8 +51,44 @@ TEST(CollisionWorld, BroadphaseQueryEqualsBruteForce) {
   }
 }
 
-// candidates(): every included pair whose world AABBs are within the cut-off per axis, computed
-// here from the shapes' AABBs directly (and so every pair closer than the cut-off), and no other.
+// World bounds of the shapes fill_random_world makes, derived here from each shape's own
+// parameters (polytope corners, capsule end points, sphere centre), not from Shape::aabb.
+Aabb independent_bounds(const Shape& shape, const Eigen::Isometry3d& pose) {
+  std::vector<Eigen::Vector3d> points;
+  double pad = 0.0;
+  if (const auto* prism = dynamic_cast<const Prism*>(&shape)) {
+    for (const Eigen::Vector2d& p : prism->polygon()) {
+      for (double z : {-0.5, 0.5}) points.push_back(pose * Eigen::Vector3d(p.x(), p.y(), z * prism->height()));
+    }
+  } else if (const auto* box = dynamic_cast<const Box*>(&shape)) {
+    for (int m = 0; m < 8; ++m) {
+      const Eigen::Vector3d s = 0.5 * box->size();
+      points.push_back(pose * Eigen::Vector3d(m & 1 ? s.x() : -s.x(), m & 2 ? s.y() : -s.y(), m & 4 ? s.z() : -s.z()));
+    }
+  } else if (const auto* capsule = dynamic_cast<const Capsule*>(&shape)) {
+    points.push_back(pose * Eigen::Vector3d(0, 0, 0.5 * capsule->length()));
+    points.push_back(pose * Eigen::Vector3d(0, 0, -0.5 * capsule->length()));
+    pad = capsule->radius();
+  } else if (const auto* sphere = dynamic_cast<const Sphere*>(&shape)) {
+    points.push_back(pose.translation());
+    pad = sphere->radius();
+  } else {
+    ADD_FAILURE() << "no independent bounds for " << shape.type();
+    return {};
+  }
+  Aabb b{Eigen::Vector3d::Constant(1e300), Eigen::Vector3d::Constant(-1e300)};
+  for (const auto& p : points) {
+    b.lo = b.lo.cwiseMin(p);
+    b.hi = b.hi.cwiseMax(p);
+  }
+  b.lo.array() -= pad;
+  b.hi.array() += pad;
+  return b;
+}
+
+// candidates(): every included pair whose world AABBs are within the cut-off per axis, the
+// bounds computed here independently of Shape::aabb (and so every pair closer than the cut-off),
+// and no other.
 TEST(CollisionWorld, BroadphaseCandidatesAreThePairsWithNearBounds) {
   core::Rng rng(21);
   CollisionWorld world;
@@ -67,7 +103,8 @@ TEST(CollisionWorld, BroadphaseCandidatesAreThePairsWithNearBounds) {
     for (int a = 0; a < world.size(); ++a) {
       for (int b = a + 1; b < world.size(); ++b) {
         if (world.is_excluded(a, b)) continue;
-        const Aabb ba = world.shape(a).shape().aabb(world.pose(a)), bb = world.shape(b).shape().aabb(world.pose(b));
+        const Aabb ba = independent_bounds(world.shape(a).shape(), world.pose(a));
+        const Aabb bb = independent_bounds(world.shape(b).shape(), world.pose(b));
         bool near = true;
         for (int k = 0; k < 3; ++k) near = near && std::max(ba.lo[k] - bb.hi[k], bb.lo[k] - ba.hi[k]) < cutoff;
         if (near) expected.emplace_back(a, b);
@@ -82,6 +119,25 @@ TEST(CollisionWorld, BroadphaseCandidatesAreThePairsWithNearBounds) {
   }
   world.candidates(std::numeric_limits<double>::infinity(), &found);
   EXPECT_EQ(found.size(), static_cast<std::size_t>(world.size() * (world.size() - 1) / 2 - 2));
+}
+
+// Two triangular prisms whose tips (vertical edges at y = 0) are exactly 5 cm apart along x: at
+// a cut-off 1 mm above the gap the pair is a candidate and reported at distance 0.05; bounds
+// shrunk by a millimetre or more would cull it.
+TEST(CollisionWorld, PrismsJustInsideTheCutoffAreReported) {
+  const double gap = 0.05;
+  CollisionWorld world;
+  world.add("a", make_prism({{0.1, 0.0}, {-0.05, 0.05}, {-0.05, -0.05}}, 0.04), translation(0, 0, 0));
+  world.add("b", make_prism({{-0.1, 0.0}, {0.05, -0.05}, {0.05, 0.05}}, 0.04), translation(0.2 + gap, 0, 0));
+  std::vector<std::pair<int, int>> found;
+  world.candidates(gap + 1e-3, &found);
+  EXPECT_EQ(found, (std::vector<std::pair<int, int>>{{0, 1}}));
+  world.candidates(gap - 1e-3, &found);
+  EXPECT_TRUE(found.empty());
+  std::vector<CollisionWorld::PairDistance> out;
+  world.query(gap + 1e-3, &out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR(out[0].result.distance, gap, 1e-9);
 }
 
 TEST(CollisionWorld, FarPairsNeverReachTheNarrowPhase) {

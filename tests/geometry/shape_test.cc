@@ -60,6 +60,71 @@ TEST(Shape, PosedAabbOfRotatedBoxIsAnalytic) {
   EXPECT_NEAR(c.hi.z(), 0.1, 1e-12);
 }
 
+// The corners of a prism built here from its polygon and height (not from Prism::vertices()).
+std::vector<Eigen::Vector3d> prism_corners(const Prism& prism) {
+  std::vector<Eigen::Vector3d> corners;
+  for (const Eigen::Vector2d& p : prism.polygon()) {
+    for (double z : {-0.5, 0.5}) corners.emplace_back(p.x(), p.y(), z * prism.height());
+  }
+  return corners;
+}
+
+// A polytope's support point along d is one of its corners and maximizes d . corner: checked
+// against a brute-force maximum over the corners (a scaled support point is not a corner).
+TEST(Shape, PrismSupportIsTheBestCornerByBruteForce) {
+  core::Rng rng(17);
+  for (int trial = 0; trial < 50; ++trial) {
+    const ShapePtr shape = trial % 5 == 0 ? make_regular_prism(static_cast<int>(rng.integer(3, 9)), 0.1, 0.05)
+                                          : testutil::random_prism(rng);
+    const auto corners = prism_corners(static_cast<const Prism&>(*shape));
+    for (int i = 0; i < 20; ++i) {
+      const Eigen::Vector3d d(rng.normal(), rng.normal(), rng.normal());
+      double best = -1e300;
+      for (const auto& c : corners) best = std::max(best, c.dot(d));
+      const Eigen::Vector3d s = shape->support(d);
+      EXPECT_NEAR(s.dot(d), best, 1e-12);
+      double nearest = 1e300;
+      for (const auto& c : corners) nearest = std::min(nearest, (c - s).norm());
+      EXPECT_LT(nearest, 1e-12) << "support point is not a corner";
+    }
+  }
+}
+
+// Local and posed AABBs of prisms and boxes are the hull of their corners, computed here.
+TEST(Shape, PolytopeAabbIsTheBoxOfItsCorners) {
+  core::Rng rng(19);
+  auto expect_box_of = [](const Aabb& box, const std::vector<Eigen::Vector3d>& points, const char* what) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+    for (const auto& p : points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(box.lo[k], lo[k], 1e-12) << what << " axis " << k;
+      EXPECT_NEAR(box.hi[k], hi[k], 1e-12) << what << " axis " << k;
+    }
+  };
+  for (int trial = 0; trial < 30; ++trial) {
+    const ShapePtr shape = testutil::random_prism(rng);
+    const auto corners = prism_corners(static_cast<const Prism&>(*shape));
+    expect_box_of(shape->local_aabb(), corners, "local");
+    const Eigen::Isometry3d pose = testutil::random_pose(rng, 0.5);
+    std::vector<Eigen::Vector3d> posed;
+    for (const auto& c : corners) posed.push_back(pose * c);
+    expect_box_of(shape->aabb(pose), posed, "posed");
+  }
+  // A box's corners +-size/2.
+  const Eigen::Vector3d size(0.1, 0.2, 0.3);
+  std::vector<Eigen::Vector3d> box_corners;
+  for (int m = 0; m < 8; ++m) {
+    box_corners.emplace_back((m & 1 ? 0.5 : -0.5) * size.x(), (m & 2 ? 0.5 : -0.5) * size.y(), (m & 4 ? 0.5 : -0.5) * size.z());
+  }
+  const Eigen::Isometry3d pose = testutil::random_pose(rng, 0.5);
+  std::vector<Eigen::Vector3d> posed;
+  for (const auto& c : box_corners) posed.push_back(pose * c);
+  expect_box_of(make_box(size)->aabb(pose), posed, "box");
+}
+
 TEST(Shape, SideFaceNormalsPointOutwardForRandomConvexPolygons) {
   core::Rng rng(11);
   for (int trial = 0; trial < 200; ++trial) {

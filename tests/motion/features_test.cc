@@ -69,6 +69,34 @@ TEST_F(FeaturesTest, InsideBox) {
   expect_fd(w, inside_box("in", ltcp, Eigen::Vector3d::Zero(), box, Eigen::Vector3d(0, 0, 0.01),
                           Eigen::Vector3d(0.03, 0.02, 0.01), 0.005));
 }
+// inside_box's rows at a point placed by hand: the left TCP 1 cm from the box centre along x
+// (box_right's frame), half extents (3, 2, 1) cm, margin 5 mm. Rows +-x: 0.01 - 0.03 + 0.005 and
+// -0.01 - 0.03 + 0.005; +-y: -0.02 + 0.005; +-z: -0.01 + 0.005. 2.7 cm off centre along x the
+// +x row is violated by the margin alone (0.027 - 0.03 + 0.005 = 0.002).
+TEST_F(FeaturesTest, InsideBoxRowsAtAHandPlacedPoint) {
+  SliceState s;
+  s.tree = w.world.tree;
+  s.q = w.world.home;
+  s.ensure_forward();
+  const Eigen::Isometry3d b = s.tree.pose(box);
+  const Eigen::Vector3d rel = b.linear().transpose() * (s.tree.pose(ltcp).translation() - b.translation());
+  const Eigen::Vector3d half(0.03, 0.02, 0.01);
+  SliceState* states[1] = {&s};
+  auto rows = [&](const Eigen::Vector3d& offset) {
+    FeaturePtr f = inside_box("in", ltcp, Eigen::Vector3d::Zero(), box, rel - offset, half, 0.005);
+    f->reserve(s.num_coordinates());
+    Eigen::VectorXd y(f->dim());
+    f->evaluate(states, y.data(), nullptr);
+    return y;
+  };
+  const Eigen::VectorXd inside = rows(Eigen::Vector3d(0.01, 0.0, 0.0));
+  ASSERT_EQ(inside.size(), 6);
+  const double expected[6] = {-0.015, -0.035, -0.015, -0.015, -0.005, -0.005};
+  for (int r = 0; r < 6; ++r) EXPECT_NEAR(inside[r], expected[r], 1e-12) << "row " << r;
+  const Eigen::VectorXd in_margin = rows(Eigen::Vector3d(0.027, 0.0, 0.0));
+  EXPECT_NEAR(in_margin[0], 0.002, 1e-12);
+  EXPECT_NEAR(in_margin[1], -0.052, 1e-12);
+}
 TEST_F(FeaturesTest, AboveRegion) {
   expect_fd(w, above_region("above", box, table, Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(0.1, 0.1), 0.01));
 }

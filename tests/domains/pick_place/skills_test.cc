@@ -178,6 +178,127 @@ TEST(PickPlaceSkillsTest, LowBoxesAreGraspedByTheFingersAndPlaced) {
   }
 }
 
+// The TCP's position in the box's frame at configuration (tree, q) after forward kinematics.
+Eigen::Vector3d tcp_in_box(geometry::KinematicTree& tree, const Eigen::VectorXd& q, const std::string& robot) {
+  tree.forward(q);
+  return tree.pose(tree.frame_index("b1")).inverse(Eigen::Isometry) * tree.pose(tree.frame_index(robot + "_tcp")).translation();
+}
+
+// Every top grasp mode solved (pose bound, Ipopt) on a box elongated along its free axis: 5 cm
+// across the closing axis (x for modes 1, 2; y for 3, 4), 14 cm along the other. Per mode, with
+// its sign: the fingers close along +x, -x, +y, -y of the box (the TCP's y axis in box
+// coordinates). The centring rows (".on_top") are checked against the model's geometry computed
+// here: the TCP within 5 mm of the centre line across the closing axis and within the top face
+// less 1.5 cm along the free axis (half 7 - 1.5 = 5.5 cm). With the box moved in the hand so that
+// the TCP is centred and 3 cm along the free axis the largest row is -5 mm (satisfied); 1.2 cm
+// across the closing axis it is +7 mm (violated).
+TEST(PickPlaceSkillsTest, EveryTopGraspModeClosesAlongItsSignedAxisAndCentresAcrossIt) {
+  REQUIRE_IPOPT();
+  for (int mode = 1; mode <= 4; ++mode) {
+    const int a = mode <= 2 ? 0 : 1, b = 1 - a;      // closing and free axes (skills.h)
+    const double sign = mode % 2 == 1 ? 1.0 : -1.0;  // +x, -x, +y, -y
+    Eigen::Vector3d size(0.05, 0.05, 0.06);
+    size[b] = 0.14;
+    const std::string yaml = scene_yaml(size.x(), size.y(), size.z(), 0.45, 0.15, 0.55, 0.35);
+    const planning::PlanningScene scene = scene_of(yaml);
+    const logic::Task task = scene.domain->make_task(scene);
+    const std::string m = "m" + std::to_string(mode);
+    const std::vector<logic::ActionId> seq = {task.find_action("(grasp right b1 " + m + ")")};
+    const motion::SpecBuilder build = [&](int n) { return scene.domain->spec(scene, task, seq, n); };
+    const motion::BoundResult r = motion::solve_pose_bound(build, 1, shipped_options(scene));
+    ASSERT_TRUE(r.feasible) << m << " " << r.summary();
+    const int grasp = r.problem->switch_slice(0);
+    geometry::KinematicTree tree;
+    Eigen::VectorXd q;
+    r.problem->slice_kinematics(r.solver.x, grasp, tree, q);
+    const Eigen::Matrix3d tcp_in_box_axes = tree.pose(tree.frame_index("b1")).linear().transpose() *
+                                            tree.pose(tree.frame_index("right_tcp")).linear();
+    EXPECT_GT(sign * tcp_in_box_axes.col(1)[a], 0.999) << m << ": closing axis\n" << tcp_in_box_axes;
+    EXPECT_LT(tcp_in_box_axes.col(2).z(), -0.999) << m << ": pointing down";
+
+    // The centring rows at the solution and with the box moved in the hand (free joint of b1,
+    // translation in TCP coordinates: along the TCP's x is along the box's free axis, along its y
+    // across).
+    motion::FeaturePtr on_top;
+    for (const motion::Objective& o : r.problem->spec().objectives) {
+      if (o.name == "grasp(right,b1," + std::to_string(mode) + ").on_top") on_top = o.feature;
+    }
+    ASSERT_TRUE(on_top) << m;
+    const int tx = tree.frame(tree.frame_index("b1")).q_index;
+    ASSERT_GE(tx, 0);
+    Eigen::Vector3d half;
+    half[a] = 0.005;
+    half[b] = 0.5 * size[b] - 0.015;
+    // Moves the box in the hand so that the TCP sits at `target` (box coordinates, x-y; z kept):
+    // the box's offset in TCP coordinates changes by s = -R^T (target - p).
+    const Eigen::Vector3d at_solution = tcp_in_box(tree, q, "right");
+    auto rows_at = [&](Eigen::Vector3d target, double* largest) {
+      target.z() = at_solution.z();
+      motion::SliceState s;
+      s.tree = tree;
+      s.q = q;
+      s.q.segment<3>(tx) -= tcp_in_box_axes.transpose() * (target - at_solution);
+      const Eigen::Vector3d p = tcp_in_box(s.tree, s.q, "right");
+      EXPECT_LT((p - target).norm(), 1e-9) << m << ": " << p.transpose() << " vs " << target.transpose();
+      on_top->reserve(s.num_coordinates());
+      motion::SliceState* states[1] = {&s};
+      Eigen::VectorXd y(on_top->dim());
+      on_top->evaluate(states, y.data(), nullptr);
+      ASSERT_EQ(y.size(), 4);
+      const double expected[4] = {p.x() - half.x(), -p.x() - half.x(), p.y() - half.y(), -p.y() - half.y()};
+      for (int k = 0; k < 4; ++k) EXPECT_NEAR(y[k], expected[k], 1e-9) << m << " row " << k << " at " << p.transpose();
+      *largest = y.maxCoeff();
+    };
+    double largest = 0;
+    rows_at(at_solution, &largest);
+    EXPECT_LE(largest, 1e-6) << m;
+    Eigen::Vector3d target = Eigen::Vector3d::Zero();
+    target[b] = 0.03;
+    rows_at(target, &largest);
+    EXPECT_NEAR(largest, -0.005, 1e-9) << m << ": centred, 3 cm along the free axis";
+    target[b] = 0.0;
+    target[a] = 0.012;
+    rows_at(target, &largest);
+    EXPECT_NEAR(largest, 0.007, 1e-9) << m << ": 1.2 cm across the closing axis";
+  }
+}
+
+// An object wider than the gripper opens (14 cm > 7 cm) across the closing axis of modes 3, 4
+// (1, 2 for the turned box): the constant row ".width" is violated by exactly 14 - 7 = 7 cm at
+// the pose bound, decided without a solve; the other modes have no such row.
+TEST(PickPlaceSkillsTest, WidthRowOfATooWideObjectIsItsExcessWidth) {
+  REQUIRE_IPOPT();
+  for (const bool turned : {false, true}) {
+    const std::string yaml = turned ? scene_yaml(0.14, 0.05, 0.06, 0.45, 0.15, 0.55, 0.35)
+                                    : scene_yaml(0.05, 0.14, 0.06, 0.45, 0.15, 0.55, 0.35);
+    const planning::PlanningScene scene = scene_of(yaml);
+    const logic::Task task = scene.domain->make_task(scene);
+    for (int mode = 1; mode <= 4; ++mode) {
+      const bool too_wide = turned ? mode <= 2 : mode >= 3;
+      const std::string m = "m" + std::to_string(mode);
+      const std::vector<logic::ActionId> seq = {task.find_action("(grasp right b1 " + m + ")"),
+                                                task.find_action("(place right b1 goal)")};
+      const motion::PathSpec spec = scene.domain->spec(scene, task, seq, 2);
+      const std::string label = "grasp(right,b1," + std::to_string(mode) + ").width";
+      int rows = 0;
+      for (const motion::Objective& o : spec.objectives) rows += o.name == label ? 1 : 0;
+      EXPECT_EQ(rows, too_wide ? 1 : 0) << (turned ? "turned " : "") << m;
+      if (!too_wide) continue;
+      const motion::SpecBuilder build = [&](int n) { return scene.domain->spec(scene, task, seq, n); };
+      const motion::BoundResult r = motion::solve_pose_bound(build, 2, shipped_options(scene));
+      EXPECT_FALSE(r.feasible) << m;
+      EXPECT_EQ(r.solver.iterations, 0) << r.summary();
+      bool found = false;
+      for (const solvers::Violation& v : r.violations) {
+        if (v.label.find(label) == std::string::npos) continue;
+        found = true;
+        EXPECT_NEAR(v.value, 0.07, 1e-12) << v.label;
+      }
+      EXPECT_TRUE(found) << r.summary();
+    }
+  }
+}
+
 // A box lower than the minimal overlap plus the fingertips' clearance (1.5 cm) cannot be
 // grasped: a constant row says so at every level, without a solve.
 TEST(PickPlaceSkillsTest, BoxTooLowForTheFingersIsInfeasibleWithoutASolve) {
