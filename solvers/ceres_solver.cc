@@ -183,6 +183,7 @@ class CeresAuglagSolver : public Solver {
     c.bounds = true;
     c.needs_gradients = true;
     c.exploits_sum_of_squares = true;
+    c.cost_rows = false;
     c.notes =
         "augmented Lagrangian around Ceres' trust-region least squares; the objective must be sum-of-squares rows "
         "(refuses scalar cost rows)";

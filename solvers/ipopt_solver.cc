@@ -21,6 +21,8 @@
 // all). Backend options are the typed whitelist in known_options() below; an unknown key, a
 // malformed value or a value Ipopt rejects is a core::InputError (also from validate_options(),
 // which checks values against Ipopt's option registry without solving). Status mapping: see the switch at the end of solve().
+// An interrupt (core::request_interrupt, polled once per iteration) ends the solve as kTimeLimit
+// with "(interrupted)" in the message.
 // dvr's own backend options (not Ipopt's): stall_iterations N (0: off) and stall_reduction r
 // (default 0.01) stop a solve as kInfeasible once the best constraint violation seen so far
 // (Ipopt's inf_pr, also during restoration) is above the feasibility tolerance and has not
@@ -743,9 +745,13 @@ class IpoptSolver : public Solver {
         } else if (tnlp->stopped_at_deadline()) {
           result.status = Status::kTimeLimit;
           result.message += " (wall-clock time limit)";
+        } else if (tnlp->interrupted()) {
+          // core::request_interrupt (SIGINT/SIGTERM in the CLI): a stop from outside like a
+          // time limit, not a numerical failure; the point reached is returned.
+          result.status = Status::kTimeLimit;
+          result.message += " (interrupted)";
         } else {
           result.status = Status::kSolverError;
-          result.message += tnlp->interrupted() ? " (interrupted)" : "";
         }
         break;
       default:

@@ -17,6 +17,18 @@ const char* to_string(Status status) {
   return "?";
 }
 
+std::string capability_gaps(const Capabilities& caps, const Program& program) {
+  std::string gaps;
+  auto add = [&](bool missing, const char* what) {
+    if (missing) gaps += (gaps.empty() ? "" : ", ") + std::string(what);
+  };
+  add(program.has_rows(RowType::kEquality) && !caps.equalities, "equality rows");
+  add(program.has_rows(RowType::kInequality) && !caps.inequalities, "inequality rows");
+  add(program.has_bounds() && !caps.bounds, "bounds");
+  add(program.has_rows(RowType::kCost) && !caps.cost_rows, "scalar cost rows");
+  return gaps;
+}
+
 namespace {
 
 class UnavailableSolver : public Solver {

@@ -20,7 +20,8 @@ enum class Status {
                     // stationary within Options::stationarity_tolerance (both re-checked)
   kInfeasible,      // stopped (converged or locally stuck) with violated constraints
   kIterationLimit,  // hit max_iterations
-  kTimeLimit,       // hit time_limit_seconds
+  kTimeLimit,       // hit time_limit_seconds, or stopped by core::request_interrupt (backends that
+                    // poll it: ipopt); the point reached is returned, not a verdict
   kSolverError,     // numerical failure, invalid problem, backend exception
   kUnsupported,     // the program needs something this backend cannot do (see reason)
   kNotStationary    // the backend stopped as converged at a feasible point that fails the
@@ -34,6 +35,8 @@ struct Capabilities {
   bool bounds = false;
   bool needs_gradients = true;
   bool exploits_sum_of_squares = false;  // uses the Gauss-Newton / residual structure
+  bool cost_rows = true;                 // accepts scalar RowType::kCost rows (false: the
+                                         // objective must be sum-of-squares rows)
   std::string notes;                     // e.g. "refuses equality constraints (MMA is for <= 0)"
 };
 
@@ -49,7 +52,7 @@ struct Options {
   // In the backend's unit (BackendDefaults::iteration_unit); <= 0: the backend's own default
   // (Solver::defaults().max_iterations).
   int max_iterations = 1000;
-  double time_limit_seconds = 0.0;      // <= 0: no limit
+  double time_limit_seconds = 0.0;      // <= 0 or +inf: no limit
   int verbosity = 0;                    // 0 silent, 1 summary, 2+ backend output
   // Backend-specific options, string-keyed and string-valued; each backend parses its own and
   // rejects an unknown key with core::InputError naming it.
@@ -117,6 +120,11 @@ SolverRegistry& solver_registry();
 std::unique_ptr<Solver> make_solver(const std::string& id);
 // Whether a backend's library is compiled in (false for stubs).
 bool solver_available(const std::string& id);
+// The row kinds and bounds of `program` that `caps` excludes ("equality rows", "inequality rows",
+// "bounds", "scalar cost rows", comma-separated); empty when the capabilities cover the program.
+// A backend must refuse (kUnsupported) what they exclude; it may still refuse a covered program
+// for a reason its notes give (e.g. the NLopt backends' dense-size limit).
+std::string capability_gaps(const Capabilities& caps, const Program& program);
 // options.max_iterations when positive, else the backend's default.
 inline int resolved_max_iterations(const Options& options, const BackendDefaults& defaults) {
   return options.max_iterations > 0 ? options.max_iterations : defaults.max_iterations;

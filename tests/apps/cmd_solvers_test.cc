@@ -5,6 +5,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -132,6 +133,45 @@ TEST(SolversCli, CompareWritesTableAndJsonRecordsForEveryPair) {
       EXPECT_EQ(status, "infeasible");
     }
   }
+}
+
+// Feasible problems with published optima, run through the CLI on every available backend:
+// a program the backend's capabilities cover must come back "success" at f* (within 1e-4
+// relative, the loosest entry of the conformance table in
+// tests/solvers/problem_file_conformance_test.cc); one they exclude must be "unsupported".
+TEST(SolversCli, CompareSolvesFeasibleProblemsToTheirOptimum) {
+  const auto problems = solvers::load_problem_file(shipped("reference_problems.json"));
+  std::string ids;
+  for (const auto& id : solvers::solver_registry().names()) {
+    if (solvers::solver_available(id)) ids += (ids.empty() ? "" : ",") + id;
+  }
+  if (ids.empty()) GTEST_SKIP() << "no backend available in this build";
+  const std::string json_path = testing::scratch_dir() + "/optima.json";
+  const DvrRun r = run_dvr("solvers compare --problems " + quoted(shipped("reference_problems.json")) + " --solvers " +
+                           ids + " --json " + quoted(json_path) + " --max-iterations 50000");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json records = nlohmann::json::parse(slurp(json_path));
+  int checked = 0;
+  for (const auto& rec : records) {
+    SCOPED_TRACE(rec.dump());
+    const std::string name = rec.at("problem"), id = rec.at("solver"), status = rec.at("status");
+    const solvers::TestProblem* problem = nullptr;
+    for (const auto& p : problems) {
+      if (p.name == name) problem = &p;
+    }
+    ASSERT_NE(problem, nullptr);
+    if (!problem->feasible || !problem->f_star) continue;
+    const std::string gaps = solvers::capability_gaps(solvers::make_solver(id)->capabilities(), problem->program);
+    if (!gaps.empty()) {
+      EXPECT_EQ(status, "unsupported") << gaps;
+      continue;
+    }
+    ++checked;
+    ASSERT_EQ(status, "success");
+    EXPECT_NEAR(rec.at("f").get<double>(), *problem->f_star, 1e-4 * std::max(1.0, std::fabs(*problem->f_star)));
+    EXPECT_LE(rec.at("abs_error").get<double>(), 1e-4 * std::max(1.0, std::fabs(*problem->f_star)));
+  }
+  EXPECT_GT(checked, 0) << r.out;
 }
 
 TEST(SolversCli, CommonOptionsReachTheBackends) {

@@ -5,10 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "core/interrupt.h"
 #include "domains/pick_place/problem.h"
 #include "domains/pushing/problem.h"
 #include "logic/count.h"
@@ -156,6 +159,66 @@ TEST(AllStrategies, StopWhenTheTimeBudgetIsSpent) {
     EXPECT_LT(nlps, static_cast<std::int64_t>(leaves) / 2) << name;
     EXPECT_GT(nlps, 0) << name;
   }
+}
+
+// A time budget of zero, a negative one and +inf all mean "no budget" (logic/search.h): bfs runs
+// to its answer (kShortest after the 8 length-3 leaves) whatever the clock says; NaN is refused.
+// The YAML forms 0 and .inf read the same way.
+TEST(AllStrategies, ZeroNegativeOrInfiniteTimeBudgetIsNoBudget) {
+  for (const double budget : {0.0, -1.0, std::numeric_limits<double>::infinity()}) {
+    FakeEvaluator evaluator({{kShortest, 2.0}});
+    SearchOptions o = options_for("bfs", 4);
+    o.time_budget = budget;
+    SearchResult r = run(o, pushing4(), evaluator);
+    ASSERT_EQ(r.status, SearchStatus::kSolved) << "budget " << budget;
+    EXPECT_EQ(solution_text(r, pushing4()), kShortest);
+    EXPECT_EQ(r.counters.nlps[2], 8) << "budget " << budget;
+  }
+  SearchOptions nan = options_for("bfs", 4);
+  nan.time_budget = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(validate_search_options(nan), core::InputError);
+  for (const char* text : {"0", ".inf"}) {
+    auto config = core::ConfigNode::load_string(std::string("search:\n  max_length: 4\n  time_budget: ") + text + "\n", "s.yaml");
+    const double b = parse_search_options(config["search"]).time_budget;
+    EXPECT_TRUE(b == 0.0 || std::isinf(b)) << text << " -> " << b;
+  }
+}
+
+// Interruption (core::request_interrupt, SIGINT in the CLI): every strategy finishes the NLP in
+// hand, solves no other and reports kInterrupted (not kBudgetExhausted or kExhausted). One
+// requested before the search starts stops it before any NLP.
+class InterruptingEvaluator : public FakeEvaluator {
+ public:
+  explicit InterruptingEvaluator(std::size_t at_call) : FakeEvaluator({}), at_call_(at_call) {
+    bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
+  }
+  Evaluation evaluate(const Task& task, const std::vector<ActionId>& skeleton, BoundLevel level) override {
+    Evaluation e = FakeEvaluator::evaluate(task, skeleton, level);
+    if (calls.size() == at_call_) core::request_interrupt();
+    return e;
+  }
+
+ private:
+  std::size_t at_call_;
+};
+
+TEST(AllStrategies, StopWithInterruptedAfterTheNlpInHand) {
+  const Task& task = pick_place(2);
+  for (const std::string name : {"bfs", "multibound", "guided", "classifier", "cost"}) {
+    for (const std::size_t at : {std::size_t{0}, std::size_t{3}}) {
+      InterruptingEvaluator evaluator(at);
+      FakePredictor predictor([](const std::string&) { return 0.7; },
+                              name == "cost" ? PredictionKind::kCost : PredictionKind::kFeasibility);
+      if (at == 0) core::request_interrupt();
+      SearchResult r = run(options_for(name, 5), task, evaluator, &predictor);
+      core::clear_interrupt();
+      EXPECT_EQ(r.status, SearchStatus::kInterrupted) << name << " at " << at;
+      EXPECT_EQ(evaluator.calls.size(), at) << name << " at " << at;
+      EXPECT_EQ(r.counters.nlps[0] + r.counters.nlps[1] + r.counters.nlps[2], static_cast<std::int64_t>(at)) << name;
+      EXPECT_TRUE(r.solutions.empty()) << name;
+    }
+  }
+  EXPECT_STREQ(search_status_name(SearchStatus::kInterrupted), "interrupted");
 }
 
 // -------------------------------------------------------------------------------- multibound

@@ -1,10 +1,11 @@
 // Policies every backend shares, checked on each backend of the build: what an evaluator's
 // exception does to a solve, that a result carries the solver's id, that a backend stopped early
 // is never reported as success (the shared first-order check), and that variables with equal
-// bounds are constants.
+// bounds are constants, and that a zero, negative or infinite time limit is no limit.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -191,6 +192,23 @@ TEST_P(BackendPolicy, VariablesWithEqualBoundsAreConstants) {
   ASSERT_EQ(a.status, Status::kSuccess) << to_string(a.status) << ": " << a.message;
   EXPECT_EQ(a.x, (std::vector<double>{2.0, -1.0}));
   EXPECT_DOUBLE_EQ(a.cost, 4.0);
+}
+
+// Options::time_limit_seconds <= 0 means no limit (solvers/solver.h), and so does +infinity: a
+// sum-of-squares program with an active inequality and an active bound (f* = 6, every backend
+// accepts it) converges to its optimum with 0, -1 and inf alike.
+TEST_P(BackendPolicy, ZeroNegativeOrInfiniteTimeLimitIsNoLimit) {
+  if (!solver_available(GetParam())) GTEST_SKIP() << GetParam() << ": not available in this build";
+  auto solver = make_solver(GetParam());
+  for (const double limit : {0.0, -1.0, std::numeric_limits<double>::infinity()}) {
+    tp::TestProgram t = tp::active_inequality();
+    Options options;
+    options.max_iterations = 20000;
+    options.time_limit_seconds = limit;
+    const Result r = solver->solve(t.program, t.x0, options);
+    EXPECT_EQ(r.status, Status::kSuccess) << "limit " << limit << ": " << to_string(r.status) << ": " << r.message;
+    EXPECT_NEAR(r.cost, t.f_star, 1e-4) << "limit " << limit;
+  }
 }
 
 std::string name_of(const ::testing::TestParamInfo<std::string>& info) {

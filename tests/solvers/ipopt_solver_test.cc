@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "solvers/solver.h"
 #include "tests/testing/jacobian_check.h"
 #include "tests/testing/scalable_problems.h"
@@ -456,6 +457,23 @@ TEST(IpoptSolver, WallClockLimitStopsBetweenIterations) {
   Result r = solver->solve(p, {-1.2, 1.0}, o);
   EXPECT_EQ(r.status, Status::kTimeLimit) << r.message;
   EXPECT_NE(r.message.find("wall-clock"), std::string::npos) << r.message;
+}
+
+// core::request_interrupt() stops a solve at its next iteration like a time limit (a stop from
+// outside, not a numerical failure): kTimeLimit with "(interrupted)" in the message, the point
+// reached returned. After clear_interrupt() the same solve converges.
+TEST(IpoptSolver, InterruptStopsTheSolveAsATimeLimit) {
+  IPOPT_OR_SKIP(solver);
+  Program p = hs071();
+  core::request_interrupt();
+  const Result r = solver->solve(p, kHs071Start, Options{});
+  core::clear_interrupt();
+  EXPECT_EQ(r.status, Status::kTimeLimit) << to_string(r.status) << ": " << r.message;
+  EXPECT_NE(r.message.find("(interrupted)"), std::string::npos) << r.message;
+  EXPECT_LE(r.iterations, 1) << r.message;
+  EXPECT_EQ(r.x.size(), 4u);
+  const Result again = solver->solve(p, kHs071Start, Options{});
+  EXPECT_EQ(again.status, Status::kSuccess) << again.message;
 }
 
 TEST(IpoptSolver, VerbosityZeroPrintsNothing) {

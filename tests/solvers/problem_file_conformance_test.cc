@@ -1,8 +1,10 @@
 // Conformance of every backend on every shipped problem file problem (data/nlp/*.json), loaded
 // through solvers/problem_file: a feasible problem must be solved to its published optimum within
-// the backend's tolerance (table below), an infeasible one reported infeasible. A backend that
-// cannot accept a program skips with its own reason; an unavailable backend skips with "not
-// available in this build".
+// the backend's tolerance (table below), an infeasible one reported infeasible. A backend whose
+// Capabilities exclude a program (capability_gaps: equalities, inequalities, bounds, scalar
+// cost rows) must refuse it (kUnsupported) and the case skips with its reason; refusing a
+// program its capabilities cover fails. An unavailable backend skips with "not available in
+// this build".
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -100,17 +102,17 @@ TEST_P(ProblemFileConformance, SolvesToPublishedOptimumOrReportsInfeasible) {
   options.tolerance = tol.tolerance;
 
   const Capabilities caps = solver->capabilities();
-  const bool must_refuse = (problem.program.has_rows(RowType::kEquality) && !caps.equalities) ||
-                           (problem.program.has_rows(RowType::kInequality) && !caps.inequalities) ||
-                           (problem.program.has_bounds() && !caps.bounds);
+  const std::string gaps = capability_gaps(caps, problem.program);
+  const bool must_refuse = !gaps.empty();
   const Result r = solver->solve(problem.program, problem.x0, options);
   if (must_refuse) {
-    EXPECT_EQ(r.status, Status::kUnsupported) << "capabilities say the program cannot be accepted";
-  }
-  if (r.status == Status::kUnsupported) {
+    EXPECT_EQ(r.status, Status::kUnsupported) << "capabilities exclude the program's " << gaps;
     EXPECT_FALSE(r.message.empty()) << "unsupported without a reason";
-    GTEST_SKIP() << c.solver << " does not accept " << c.problem << ": " << r.message;
+    GTEST_SKIP() << c.solver << " does not accept " << c.problem << " (capabilities): " << r.message;
   }
+  // A refusal of a program that the declared capabilities cover is a failure, not a skip.
+  ASSERT_NE(r.status, Status::kUnsupported) << c.solver << " refused " << c.problem
+                                            << " although its capabilities cover it: " << r.message;
   EXPECT_EQ(r.solver_id, c.solver);
   EXPECT_EQ(r.x.size(), problem.x0.size());
 
