@@ -169,7 +169,10 @@ int run_mpi(const DatagenArgs& a, const Plan& p, const MpiWorld& world) {
 
 int run(const DatagenArgs& a) {
   const Plan p = make_plan(a);
-  if (a.worker >= 0) return run_worker(a, p);
+  if (a.worker >= 0) {
+    tie_worker_to_parent();
+    return run_worker(a, p);
+  }
   const MpiWorld world("mpirun");
   if (world.active()) return run_mpi(a, p, world);
   core::require_writable(a.output);

@@ -79,6 +79,7 @@ int run(EvalArgs& a) {
     }
   }
   if (a.worker >= 0) {
+    tie_worker_to_parent();
     o.predictor = model_predictor(o.model);  // each worker process loads the model once
     return run_worker(a);
   }

@@ -1,6 +1,10 @@
 #include "apps/worker_pool.h"
 
 #include <spawn.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+#include <csignal>
+#include <cstdlib>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -41,6 +45,7 @@ int run_worker_pool(const std::string& label, int jobs, std::size_t total, const
   bar.set(progress());
   std::vector<pid_t> children;
   const std::vector<std::string> base = own_command_line();
+  setenv("DVR_WORKER_PARENT", std::to_string(getpid()).c_str(), 1);  // read by tie_worker_to_parent
   for (int w = 0; w < jobs; ++w) {
     std::vector<std::string> args = base;
     for (const std::string& extra : {std::string("--worker"), std::to_string(w), std::string("--jobs"), std::to_string(jobs)}) {
@@ -75,6 +80,13 @@ int run_worker_pool(const std::string& label, int jobs, std::size_t total, const
   if (core::interrupt_requested()) return 130;
   if (failures > 0) throw core::Error(std::to_string(failures) + " worker process(es) failed (see their messages above)");
   return 0;
+}
+
+void tie_worker_to_parent() {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  // The parent may have died before prctl: then we were re-parented already.
+  const char* parent = std::getenv("DVR_WORKER_PARENT");
+  if (parent != nullptr && getppid() != static_cast<pid_t>(std::atol(parent))) std::_Exit(130);
 }
 
 }  // namespace dvr::apps

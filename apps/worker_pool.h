@@ -15,4 +15,10 @@ namespace dvr::apps {
 // interrupted; throws core::Error when a worker fails.
 int run_worker_pool(const std::string& label, int jobs, std::size_t total, const std::function<std::size_t()>& progress);
 
+// Called first by a worker process: it is killed when its parent dies (Linux PR_SET_PDEATHSIG),
+// and exits at once when the parent that started it is already gone. Without it a parent killed
+// with SIGKILL would leave its workers running, and they would write results after a restarted
+// run (or a `dvr datagen compact`) had already accounted for those jobs.
+void tie_worker_to_parent();
+
 }  // namespace dvr::apps
