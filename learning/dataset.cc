@@ -449,6 +449,23 @@ void merge_dataset_files(const std::vector<std::string>& inputs, const std::stri
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// chunk_<lowest id>_<highest id>.h5 (ids zero-padded to 20 digits) in `directory`.
+std::string chunk_path(const std::string& directory, const std::vector<SceneRecord>& scenes) {
+  std::uint64_t lo = scenes.front().id, hi = scenes.front().id;
+  for (const auto& s : scenes) {
+    lo = std::min(lo, s.id);
+    hi = std::max(hi, s.id);
+  }
+  char name[80];
+  std::snprintf(name, sizeof name, "chunk_%020llu_%020llu.h5", static_cast<unsigned long long>(lo),
+                static_cast<unsigned long long>(hi));
+  return (fs::path(directory) / name).string();
+}
+
+}  // namespace
+
 DatasetChunks::DatasetChunks(std::string directory, std::string domain)
     : directory_(std::move(directory)), domain_(std::move(domain)) {
   std::error_code ec;
@@ -487,15 +504,7 @@ std::vector<std::uint64_t> DatasetChunks::finished_scene_ids() const {
 std::string DatasetChunks::write_chunk(const std::vector<SceneRecord>& scenes,
                                        const std::map<std::string, std::string>& attributes) {
   DVR_DEMAND(!scenes.empty(), "an empty chunk");
-  std::uint64_t lo = scenes.front().id, hi = scenes.front().id;
-  for (const auto& s : scenes) {
-    lo = std::min(lo, s.id);
-    hi = std::max(hi, s.id);
-  }
-  char name[80];
-  std::snprintf(name, sizeof name, "chunk_%020llu_%020llu.h5", static_cast<unsigned long long>(lo),
-                static_cast<unsigned long long>(hi));
-  const std::string path = (fs::path(directory_) / name).string();
+  const std::string path = chunk_path(directory_, scenes);
   Dataset d;
   d.domain = domain_;
   d.attributes = attributes;
@@ -520,15 +529,7 @@ std::size_t DatasetChunks::compact() const {
   std::vector<Dataset> chunks;
   for (const auto& path : files) chunks.push_back(read_dataset(path));
   Dataset merged = merge_datasets(chunks, files);
-  std::uint64_t lo = merged.scenes.front().id, hi = merged.scenes.front().id;
-  for (const auto& sc : merged.scenes) {
-    lo = std::min(lo, sc.id);
-    hi = std::max(hi, sc.id);
-  }
-  char name[80];
-  std::snprintf(name, sizeof name, "chunk_%020llu_%020llu.h5", static_cast<unsigned long long>(lo),
-                static_cast<unsigned long long>(hi));
-  const std::string target = (fs::path(directory_) / name).string();
+  const std::string target = chunk_path(directory_, merged.scenes);
   write_dataset(target, merged);  // atomic: a superset replaces a chunk of the same name
   std::size_t removed = 0;
   for (const auto& path : files) {
