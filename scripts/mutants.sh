@@ -113,7 +113,11 @@ MUTANTS = [
     ("max_violation_signed_equalities", "solvers/assembly.cc",
      "for (double r : b.rows) worst = std::max(worst, std::isnan(r) ? kInf : std::abs(r));",
      "for (double r : b.rows) worst = std::max(worst, std::isnan(r) ? kInf : r);",
-     [("dvr_solvers_problem_file_conformance_tests", "*"), ("dvr_solvers_ipopt_tests", "*")]),
+     [("dvr_solvers_assembly_tests", "ProgramAssembly.NegativeEqualityResidualIsAViolationOfItsMagnitude")]),
+    ("side_handover_width_axis", "domains/pick_place/skills.cc",
+     "  if (size[b] > kMaxGraspWidth) {\n    spec.add(tag + \".width\", constant(tag + \".width\", size[b] - kMaxGraspWidth)",
+     "  if (size[a] > kMaxGraspWidth) {\n    spec.add(tag + \".width\", constant(tag + \".width\", size[a] - kMaxGraspWidth)",
+     [("pick_place_skills_test", "PickPlaceSkillsTest.SideHandoverWidthRowIsTheExcessAcrossTheClosingAxis")]),
 ]
 
 def log_path(name):

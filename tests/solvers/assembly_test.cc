@@ -149,6 +149,25 @@ TEST(ProgramAssembly, ViolationsNameRowsAndBounds) {
   EXPECT_DOUBLE_EQ(a.max_violation(x), 2.25);
 }
 
+TEST(ProgramAssembly, NegativeEqualityResidualIsAViolationOfItsMagnitude) {
+  Program p = make_program();
+  ProgramAssembly a(p);
+  // a = 0 keeps the inequality rows (c a, a^2) at 0; b = -2, c = 0.5: equality rows
+  // b c = -1 and c^2 = 0.25. The worst violation is |-1| = 1, not the positive 0.25.
+  const double x[3] = {0.0, -2.0, 0.5};
+  EXPECT_DOUBLE_EQ(a.max_violation(x), 1.0);
+  auto v = a.violations(x, 1e-6);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_EQ(v[0].label, "prod[0]");
+  EXPECT_DOUBLE_EQ(v[0].value, -1.0);
+  Result r;
+  r.status = Status::kSuccess;
+  Options o;
+  finalize_result(a, {0.0, -2.0, 0.5}, o, r);
+  EXPECT_EQ(r.status, Status::kInfeasible);
+  EXPECT_DOUBLE_EQ(r.max_violation, 1.0);
+}
+
 TEST(ProgramAssembly, CachedPointIsNotReevaluated) {
   Program p = make_program();
   ProgramAssembly a(p);

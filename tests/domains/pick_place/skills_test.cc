@@ -487,6 +487,46 @@ TEST(PickPlaceSkillsTest, SideHandoverPalmMustPassUnderTheGiversFingers) {
   }
 }
 
+// The side handover closes across the axis it does not approach along: modes 1 and 2 approach
+// along x and close along y, modes 3 and 4 the other way round. A 5 x 9 x 12 cm box is 2 cm too
+// wide along y (the hand opens 7 cm), so exactly modes 1 and 2 carry a `.width` row of 0.02,
+// which refuses the pose bound without a solve.
+TEST(PickPlaceSkillsTest, SideHandoverWidthRowIsTheExcessAcrossTheClosingAxis) {
+  REQUIRE_IPOPT();
+  const std::string yaml = scene_yaml(0.05, 0.09, 0.12, -0.1, 0.05, 0.6, 0.1);
+  const planning::PlanningScene scene = scene_of(yaml);
+  ASSERT_TRUE(side_handover_possible(scene.world, "b1", 0.01));
+  const logic::Task task = scene.domain->make_task(scene);
+  for (int mode = 1; mode <= 4; ++mode) {
+    const std::string m = "m" + std::to_string(mode);
+    // The giver's top grasp m1 closes along x (5 cm): no width row of its own.
+    const std::vector<logic::ActionId> seq = {task.find_action("(grasp left b1 m1)"),
+                                              task.find_action("(grasp right b1 " + m + ")")};
+    const motion::PathSpec spec = scene.domain->spec(scene, task, seq, 2);
+    const std::string label = "handover(right,b1," + std::to_string(mode) + ").width";
+    int rows = 0, others = 0;
+    for (const motion::Objective& o : spec.objectives) {
+      rows += o.name == label ? 1 : 0;
+      others += o.name != label && o.name.find(".width") != std::string::npos ? 1 : 0;
+    }
+    const bool too_wide = mode <= 2;
+    EXPECT_EQ(rows, too_wide ? 1 : 0) << m;
+    EXPECT_EQ(others, 0) << m;
+    if (!too_wide) continue;
+    const motion::SpecBuilder build = [&](int n) { return scene.domain->spec(scene, task, seq, n); };
+    const motion::BoundResult r = motion::solve_pose_bound(build, 2, shipped_options(scene));
+    EXPECT_FALSE(r.feasible) << m;
+    EXPECT_EQ(r.solver.iterations, 0) << r.summary();
+    bool found = false;
+    for (const solvers::Violation& v : r.violations) {
+      if (v.label.find(label) == std::string::npos) continue;
+      found = true;
+      EXPECT_NEAR(v.value, 0.02, 1e-12) << v.label;
+    }
+    EXPECT_TRUE(found) << r.summary();
+  }
+}
+
 // A motion-scene handover needs a giver; bad fast-verdict settings name their key.
 TEST(PickPlaceSkillsTest, BadInputNamesItsKey) {
   const std::string dir = dvr::testing::scratch_dir();
