@@ -79,7 +79,7 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (node.is_null()) return o;
   if (!node.is_map()) node.fail(core::expected_got("a map of bound options", "'" + node.scalar_text() + "'"));
   node.require_only_keys({"feasibility_tolerance", "tolerance", "max_iterations", "time_limit_seconds",
-                          "steps_per_phase", "phase_duration", "order", "collisions", "key_collisions", "path_start_key_collisions",
+                          "steps_per_phase", "sequence_steps_per_phase", "phase_duration", "order", "collisions", "key_collisions", "path_start_key_collisions",
                           "solve_infeasible_paths", "levels", "backends"});
   if (auto v = node.find("feasibility_tolerance")) o.feasibility_tolerance = positive(*v, "a positive number");
   if (auto v = node.find("tolerance")) o.solver_options.tolerance = positive(*v, "a positive number");
@@ -88,6 +88,12 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
     o.solver_options.time_limit_seconds = positive(*v, "a positive number of seconds");
   }
   if (auto v = node.find("steps_per_phase")) o.steps_per_phase = int_in(*v, 1, 1000);
+  if (auto v = node.find("sequence_steps_per_phase")) o.sequence_steps_per_phase = int_in(*v, 1, 1000);
+  if (o.steps_per_phase % o.sequence_steps_per_phase != 0) {
+    const std::optional<core::ConfigNode> v = node.find("sequence_steps_per_phase");
+    (v ? *v : node).fail("sequence_steps_per_phase " + std::to_string(o.sequence_steps_per_phase) +
+                         " must divide steps_per_phase " + std::to_string(o.steps_per_phase));
+  }
   if (auto v = node.find("phase_duration")) o.phase_duration = positive(*v, "a positive duration in seconds");
   if (auto v = node.find("order")) o.order = int_in(*v, 1, 2);
   if (auto v = node.find("collisions")) o.collisions = v->as<bool>();
@@ -193,7 +199,16 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
   const std::vector<double>& x = out.solver.x.empty() ? x0 : out.solver.x;
   const Timing& timing = problem->timing();
   for (int p = 0; p < timing.phases; ++p) out.keys.push_back(problem->joints(x, timing.slice(p + 1.0)));
-  for (int i = 0; i < problem->num_switches(); ++i) out.switch_values[i] = problem->switch_values(x, i);
+  out.key_slices_per_phase = timing.steps_per_phase;
+  for (int t = 0; t < timing.num_slices(); ++t) out.key_slices.push_back(problem->joints(x, t));
+  for (int i = 0; i < problem->num_switches(); ++i) {
+    out.switch_values[i] = problem->switch_values(x, i);
+    if (!problem->switch_spec(i).moving || problem->switch_variable(i, 0) < 0) continue;
+    std::vector<std::pair<double, Eigen::VectorXd>>& k = out.switch_keys[i];
+    for (int t = problem->switch_slice(i); t <= problem->switch_last_slice(i); ++t) {
+      k.emplace_back(timing.time_of_slice(t), problem->switch_values_at(x, i, t));
+    }
+  }
   out.problem = problem;
   out.seconds = watch.seconds();
   return out;
@@ -363,7 +378,7 @@ BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOpt
   const PathSpec spec = level_spec(build, n, false);
   const bool key_collisions = options.collisions && options.key_collisions;
   const PathSpec spec_kc = key_collisions ? level_spec(build, n, true) : PathSpec();
-  const Timing timing{n, 1, options.phase_duration, 1};
+  const Timing timing{n, options.sequence_steps_per_phase, options.phase_duration, 1};
   BoundResult r = run_level_plan(BoundLevel::kSequence, options, [&](const std::string& id, const solvers::Options& so) {
     auto problem = std::make_shared<PathProblem>(spec, timing);
     BoundResult free = solve_once(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
@@ -404,34 +419,33 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
     r.level = BoundLevel::kPath;
     r.from_sequence_bound = true;  // iterations, variables, non-zeros, attempts: the sequence bound's
     r.problem = std::make_shared<PathProblem>(spec, timing);
-    r.solver.x = r.problem->interpolated_guess(sequence->keys, sequence->switch_values);
+    r.solver.x = r.problem->interpolated_guess(sequence->key_slices, sequence->switch_values, sequence->switch_keys,
+                                               sequence->key_slices_per_phase);
     r.seconds = watch.seconds();
     return r;
   }
   // The path starts from the keys of the sequence bound, or (path_start_key_collisions) from keys
   // solved again with collision rows when those are feasible.
-  const std::vector<Eigen::VectorXd>* keys = &sequence->keys;
-  const std::map<int, Eigen::VectorXd>* switches = &sequence->switch_values;
+  const BoundResult* keys = sequence;
   BoundResult start;
   bool from_key_collisions = false;
   if (options.path_start_key_collisions && spec.collisions.enabled) {
     const PathSpec kc_spec = level_spec(build, n, true, true);
-    const Timing kc_timing{n, 1, options.phase_duration, 1};
+    const Timing kc_timing{n, options.sequence_steps_per_phase, options.phase_duration, 1};
     start = run_level_plan(BoundLevel::kSequence, options, [&](const std::string& id, const solvers::Options& so) {
       auto problem = std::make_shared<PathProblem>(kc_spec, kc_timing);
       return solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
                                          options.feasibility_tolerance);
     });
     if (start.feasible) {
-      keys = &start.keys;
-      switches = &start.switch_values;
+      keys = &start;
       from_key_collisions = true;
     }
   }
   BoundResult r = run_level_plan(BoundLevel::kPath, options, [&](const std::string& id, const solvers::Options& so) {
     // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
     auto problem = std::make_shared<PathProblem>(spec, timing);
-    return solve_with_collision_rounds(problem, problem->interpolated_guess(*keys, *switches), BoundLevel::kPath, n, id,
+    return solve_with_collision_rounds(problem, problem->interpolated_guess(keys->key_slices, keys->switch_values, keys->switch_keys, keys->key_slices_per_phase), BoundLevel::kPath, n, id,
                                        so, options.feasibility_tolerance);
   });
   r.started_from_key_collisions = from_key_collisions;

@@ -60,6 +60,10 @@ struct BoundOptions {
   solvers::Options solver_options;
   double feasibility_tolerance = 1e-3;
   int steps_per_phase = 10;            // path level
+  // Sequence level (and the path's key-collision start): slices per phase, dividing
+  // steps_per_phase. With 2 the keys include each phase's mid time (a push's contact start),
+  // and the path starts from all of them.
+  int sequence_steps_per_phase = 1;
   double phase_duration = 1.0;         // s
   int order = 2;                       // path level control costs
   bool collisions = true;              // collision rows (scene permitting)
@@ -97,7 +101,8 @@ const BoundOptions& default_bound_options();
 
 // Reads bound options from YAML on top of `base` (keys absent keep base's values):
 //   feasibility_tolerance, tolerance, max_iterations, time_limit_seconds (common solver options
-//   of every attempt), steps_per_phase, phase_duration, order, collisions, key_collisions,
+//   of every attempt), steps_per_phase, sequence_steps_per_phase, phase_duration, order,
+//   collisions, key_collisions,
 //   solve_infeasible_paths,
 //   levels: {pose: PLAN, sequence: PLAN, path: PLAN}           (each optional)
 //   backends: {ID: {pose: PLAN, sequence: PLAN, path: PLAN}}  (use_backend's plans)
@@ -132,6 +137,12 @@ struct BoundResult {
                                  // solution brought within the margin without a row
   std::vector<Eigen::VectorXd> keys;               // active joints at the end of each phase
   std::map<int, Eigen::VectorXd> switch_values;    // by switch index
+  // Active joints at every slice of the solved problem (key_slices_per_phase per phase), and
+  // the coordinates of moving switches (Switch::moving) at every slice of their range as (phase
+  // time, value), by switch index: the path's initial guess interpolates them.
+  std::vector<Eigen::VectorXd> key_slices;
+  int key_slices_per_phase = 1;
+  std::map<int, std::vector<std::pair<double, Eigen::VectorXd>>> switch_keys;
   std::shared_ptr<PathProblem> problem;            // the solved problem (path level: trajectory)
   std::string summary() const;
 };

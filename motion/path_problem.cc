@@ -807,8 +807,10 @@ int PathProblem::add_collision_rows(const std::vector<CollisionViolation>& list)
 
 std::vector<double> PathProblem::initial_guess() const { return interpolated_guess({}, {}); }
 
-std::vector<double> PathProblem::interpolated_guess(const std::vector<Eigen::VectorXd>& keys,
-                                                    const std::map<int, Eigen::VectorXd>& switches) const {
+std::vector<double> PathProblem::interpolated_guess(
+    const std::vector<Eigen::VectorXd>& keys, const std::map<int, Eigen::VectorXd>& switches,
+    const std::map<int, std::vector<std::pair<double, Eigen::VectorXd>>>& switch_keys, int keys_per_phase) const {
+  DVR_DEMAND(keys_per_phase >= 1, "keys_per_phase " << keys_per_phase);
   std::vector<double> x(static_cast<std::size_t>(program_.num_variables()), 0.0);
   const Mode& m0 = *modes_[0];
   Eigen::VectorXd start(num_active());
@@ -817,10 +819,13 @@ std::vector<double> PathProblem::interpolated_guess(const std::vector<Eigen::Vec
   for (int t = num_fixed_slices(); t < num_slices(); ++t) {
     Eigen::VectorXd q = start;
     if (!keys.empty()) {
-      const int p = std::min(t / S, static_cast<int>(keys.size()) - 1);
-      const Eigen::VectorXd& from = p == 0 ? start : keys[static_cast<std::size_t>(p - 1)];
-      const Eigen::VectorXd& to = keys[static_cast<std::size_t>(p)];
-      const double a = std::min(1.0, (t - p * S + 1.0) / S);
+      // Slice t ends at phase time u = (t + 1) / S; key j is reached at (j + 1) / K: the
+      // segment with j / K < u <= (j + 1) / K, in integers j = ceil((t + 1) K / S) - 1.
+      const int K = keys_per_phase;
+      const int j = std::min(((t + 1) * K + S - 1) / S - 1, static_cast<int>(keys.size()) - 1);
+      const Eigen::VectorXd& from = j == 0 ? start : keys[static_cast<std::size_t>(j - 1)];
+      const Eigen::VectorXd& to = keys[static_cast<std::size_t>(j)];
+      const double a = std::clamp((double(t + 1) * K / S - j), 0.0, 1.0);
       q = (1.0 - a) * from + a * to;
     }
     for (int j = 0; j < num_active(); ++j) x[static_cast<std::size_t>(slice_variable(t, j))] = q[j];
@@ -831,10 +836,25 @@ std::vector<double> PathProblem::interpolated_guess(const std::vector<Eigen::Vec
     const SwitchInfo& sw = switches_[static_cast<std::size_t>(i)];
     const Eigen::VectorXd& init = sw.initial;
     const int t_last = sw.spec.moving ? sw.last_slice : sw.slice;
-    for (int t = sw.slice; t <= t_last; ++t) {
-      for (int d = 0; d < switch_dof(i); ++d) {
-        x[static_cast<std::size_t>(switch_variable_at(i, d, t))] = it != switches.end() ? it->second[d] : init[d];
+    // Control points (slice, value) of a moving switch with phase-end keys; else one constant.
+    std::vector<std::pair<int, Eigen::VectorXd>> points{{sw.slice, it != switches.end() ? it->second : init}};
+    const auto k = switch_keys.find(i);
+    if (sw.spec.moving && k != switch_keys.end()) {
+      points.front().second = init;
+      for (const auto& [time, value] : k->second) {
+        const int at = timing_.slice(time);
+        if (at > points.back().first && at <= t_last) points.emplace_back(at, value);
       }
+    }
+    std::size_t seg = 0;
+    for (int t = sw.slice; t <= t_last; ++t) {
+      while (seg + 1 < points.size() && points[seg + 1].first <= t) ++seg;
+      Eigen::VectorXd v = points[seg].second;
+      if (seg + 1 < points.size()) {
+        const double a = double(t - points[seg].first) / (points[seg + 1].first - points[seg].first);
+        v = (1.0 - a) * points[seg].second + a * points[seg + 1].second;
+      }
+      for (int d = 0; d < switch_dof(i); ++d) x[static_cast<std::size_t>(switch_variable_at(i, d, t))] = v[d];
     }
   }
   KinematicTree tree;

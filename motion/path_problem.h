@@ -183,13 +183,18 @@ class PathProblem {
   // Initial guess: every free slice at the start configuration (or `keys` interpolated, see
   // below), switch blocks at their Switch::initial or no-jump values.
   std::vector<double> initial_guess() const;
-  // Linear interpolation of key configurations: keys[p] (active joints) is reached at the end of
-  // phase p (phase p = 0 .. phases-1), starting from the start; switch blocks from `switches`
-  // (by switch index) where given (a moving switch: the same values at every slice of its
-  // range). Contact variables: the PoA midway between the closest points of
-  // the two frames' shapes (between the frame origins when one has no shape) at the guessed slice, force 0.
-  std::vector<double> interpolated_guess(const std::vector<Eigen::VectorXd>& keys,
-                                         const std::map<int, Eigen::VectorXd>& switches) const;
+  // Linear interpolation of key configurations: keys_per_phase keys per phase, key j (active
+  // joints) reached at phase time (j + 1) / keys_per_phase (keys_per_phase 1: keys[p] at the end
+  // of phase p), starting from the start; switch blocks from `switches` (by switch index) where
+  // given (a moving switch: the same values at every slice of its range), or, for a moving
+  // switch with `switch_keys` ((phase time, value) pairs), piecewise linear from its
+  // Switch::initial (or no-jump) value at its first slice through the pairs whose slices lie
+  // inside its range. Contact variables: the PoA midway between the closest points of the two
+  // frames' shapes (between the frame origins when one has no shape) at the guessed slice, force 0.
+  std::vector<double> interpolated_guess(
+      const std::vector<Eigen::VectorXd>& keys, const std::map<int, Eigen::VectorXd>& switches,
+      const std::map<int, std::vector<std::pair<double, Eigen::VectorXd>>>& switch_keys = {},
+      int keys_per_phase = 1) const;
 
   // Active joints of slice t (t >= -order) under solution x, and switch i's coordinates.
   Eigen::VectorXd joints(const std::vector<double>& x, int t) const;

@@ -168,4 +168,10 @@ FeaturePtr quasi_static(std::string name, int frame, std::vector<int> contacts, 
   return std::make_shared<QuasiStaticFeature>(std::move(name), frame, std::move(contacts), body, constants, tau);
 }
 
+FeaturePtr planar_twist(std::string name, int frame, const QuasiStaticBody& body, double tau) {
+  QuasiStaticConstants unit;
+  unit.mu = 1.0;
+  return quasi_static(std::move(name), frame, {}, body, unit, tau);
+}
+
 }  // namespace dvr::motion

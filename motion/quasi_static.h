@@ -60,6 +60,10 @@ QuasiStaticBody quasi_static_body(const geometry::Shape& shape, double density,
 FeaturePtr quasi_static(std::string name, int frame, std::vector<int> contacts, const QuasiStaticBody& body,
                         const QuasiStaticConstants& constants, double tau);
 
+// The object's twist alone, mu = 1 and no contacts: the 6 rows [v; w] (m/s, rad/s) of `frame`'s
+// centre between slices t - 1 and t, e.g. for speed limits on planar_rows().
+FeaturePtr planar_twist(std::string name, int frame, const QuasiStaticBody& body, double tau);
+
 // Row indices of the planar equations (equalities) and of the support rows (sums of squares).
 inline std::vector<int> planar_rows() { return {0, 1, 5}; }
 inline std::vector<int> support_rows() { return {2, 3, 4}; }

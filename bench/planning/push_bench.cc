@@ -5,7 +5,11 @@
 // (domains/pushing/planner.yaml) as dvr plan uses it; other ids run that backend's attempts from
 // the bounds file's `backends:` section (BoundOptions::use_backend).
 //   push_bench SCENE.yaml --sequence "(grasp hook);(push hook_shaft box box_f4);(final box)"
-//              [--sequence ...] [--backends domain,ceres/auglag] [--repeat N]
+//              [--sequence ...] [--backends domain,ceres/auglag] [--repeat N] [--trace]
+//              [--config PLANNER.yaml] [--log-level debug]
+// --trace solves each sequence's bounds again directly and prints the path's violated rows and,
+// per slice, the pushed object's pose (x, y, yaw) and the summed contact force (the object is
+// the argument of the sequence's last action).
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -16,7 +20,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+
 #include "core/error.h"
+#include "core/log.h"
+#include "geometry/kinematics.h"
+#include "motion/bounds.h"
+#include "motion/path_problem.h"
 #include "planning/evaluator.h"
 #include "planning/planner.h"
 #include "planning/scene.h"
@@ -43,6 +53,25 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The object's pose and the summed contact force at every slice of a solved path.
+void print_trace(const motion::BoundResult& r, const std::string& object) {
+  const motion::PathProblem& p = *r.problem;
+  const int frame = p.spec().frame(object);
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  std::printf("  slice        x        y      yaw       Fx       Fy   iterations %d\n", r.solver.iterations);
+  for (int t = 0; t < p.num_slices(); ++t) {
+    p.slice_kinematics(r.solver.x, t, tree, q);
+    const Eigen::Isometry3d& pose = tree.pose(frame);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (int c = 0; c < p.num_contacts(); ++c) {
+      if (t >= p.contact_first_slice(c) && t <= p.contact_last_slice(c)) f += p.contact_values(r.solver.x, c, t).tail<3>();
+    }
+    std::printf("  %5d %8.4f %8.4f %8.4f %8.4f %8.4f\n", t, pose.translation().x(), pose.translation().y(),
+                std::atan2(pose.linear()(1, 0), pose.linear()(0, 0)), f.x(), f.y());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -51,11 +80,18 @@ int main(int argc, char** argv) {
   std::vector<std::string> sequences;
   std::string backends = "domain";
   int repeat = 1;
+  bool trace = false;
+  std::string log_level = "warn";
+  std::string config_file;
   app.add_option("scene", scene_file, "pushing scene file")->required()->check(CLI::ExistingFile);
   app.add_option("--sequence", sequences, "actions separated by ';'")->required();
   app.add_option("--backends", backends, "comma-separated: domain (the planner config) or backend ids");
   app.add_option("--repeat", repeat, "solves per sequence and backend")->check(CLI::Range(1, 100));
+  app.add_flag("--trace", trace, "print violated rows, the object's pose and the contact force per slice of each path");
+  app.add_option("--config", config_file, "planner configuration (default: the domain's planner.yaml)")->check(CLI::ExistingFile);
+  app.add_option("--log-level", log_level, "trace, debug (every NLP's verdict and violations), info, warn, error or off");
   CLI11_PARSE(app, argc, argv);
+  core::set_log_level(log_level);
   try {
     const planning::PlanningScene scene = planning::load_planning_scene(scene_file);
     const logic::Task task = scene.domain->make_task(scene);
@@ -71,7 +107,8 @@ int main(int argc, char** argv) {
       }
       seqs.push_back(seq);
     }
-    const planning::PlannerConfig config = planning::default_planner_config(*scene.domain);
+    const planning::PlannerConfig config =
+        config_file.empty() ? planning::default_planner_config(*scene.domain) : planning::load_planner_config(config_file);
     std::printf("%-14s %-70s %-10s %9s %9s\n", "backend", "sequence", "verdict", "path s", "start s");
     for (const std::string& backend : split(backends, ',')) {
       motion::BoundOptions options = config.bounds;
@@ -86,6 +123,21 @@ int main(int argc, char** argv) {
           times.push_back(seconds);
           std::printf("%-14s %-70s %-10s %9.3f %9.3f\n", backend.c_str(), sequences[k].c_str(),
                       e.feasible ? "feasible" : "infeasible", seconds, evaluator.counters().seconds[1]);
+          if (trace) {
+            // The same bounds solved directly (the evaluator keeps feasible paths only), so that
+            // an infeasible path's violations and trajectory show too.
+            const std::vector<std::string> last = split(task.action_name(seqs[k].back()), ' ');
+            std::string object = last.back();
+            if (!object.empty() && object.back() == ')') object.pop_back();
+            const motion::SpecBuilder build = evaluator.builder(seqs[k]);
+            const int n = static_cast<int>(seqs[k].size());
+            const motion::BoundResult key = motion::solve_sequence_bound(build, n, options);
+            const motion::BoundResult path = motion::solve_path(build, n, options, &key);
+            std::printf("  trace: sequence bound %s, path %s\n", key.feasible ? "feasible" : "infeasible",
+                        path.feasible ? "feasible" : "infeasible");
+            for (const solvers::Violation& v : path.violations) std::printf("  violated %s = %.4g\n", v.label.c_str(), v.value);
+            if (path.problem && !path.solver.x.empty()) print_trace(path, object);
+          }
           std::fflush(stdout);
         }
       }

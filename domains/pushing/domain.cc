@@ -98,18 +98,21 @@ class PushingDomain final : public planning::Domain {
       const core::ConfigNode p = root["physics"];
       p.require_only_keys({"mu", "k", "density", "contact_start", "poa_tolerance", "face_margin", "touch_equality", "penetration",
                            "slide_from_phase_start", "force_weight", "force_acc_weight", "poa_acc_weight",
-                           "sliding_weight", "tangential_scale", "constraint_curvature"});
+                           "sliding_weight", "tangential_scale", "constraint_curvature", "collision_curvature",
+                           "max_speed", "max_turn_rate"});
       PushSettings& st = data->settings;
       for (auto [key, value] : {std::pair<const char*, double*>{"mu", &st.physics.mu}, {"k", &st.physics.k},
                                 {"density", &st.physics.density}, {"contact_start", &st.contact_start},
                                 {"poa_tolerance", &st.poa_tolerance}, {"penetration", &st.penetration}, {"face_margin", &st.face_margin},
                                 {"force_weight", &st.force_weight}, {"force_acc_weight", &st.force_acc_weight},
-                                {"poa_acc_weight", &st.poa_acc_weight}, {"sliding_weight", &st.sliding_weight}, {"tangential_scale", &st.tangential_scale}}) {
+                                {"poa_acc_weight", &st.poa_acc_weight}, {"sliding_weight", &st.sliding_weight}, {"tangential_scale", &st.tangential_scale},
+                                {"max_speed", &st.max_speed}, {"max_turn_rate", &st.max_turn_rate}}) {
         if (p.has(key)) *value = p.get<double>(key);
       }
       if (p.has("touch_equality")) st.touch_equality = p.get<bool>("touch_equality");
       if (p.has("slide_from_phase_start")) st.slide_from_phase_start = p.get<bool>("slide_from_phase_start");
       if (p.has("constraint_curvature")) st.constraint_curvature = p.get<bool>("constraint_curvature");
+      if (p.has("collision_curvature")) st.collision_curvature = p.get<bool>("collision_curvature");
       try {
         data->settings.validate();
       } catch (const core::InputError& e) {
@@ -132,7 +135,7 @@ class PushingDomain final : public planning::Domain {
     const SceneData& d = scene.domain_data<SceneData>();
     motion::PathSpec spec = motion::base_spec(scene.world, scene.collisions);
     spec.constraint_curvature = d.settings.constraint_curvature;
-    spec.collisions.curvature = d.settings.constraint_curvature;
+    spec.collisions.curvature = d.settings.collision_curvature;
     // The tool and its parts are one object for the collision classes (its parts never collide
     // with each other).
     spec.collisions.objects = {d.tool.tool};

@@ -9,6 +9,7 @@ datagen:
   exhaustive: true       # dvr datagen: the path NLP of every sequence (72 for a box, 42 for a triangle)
 bounds:                  # motion/configs/bounds.yaml is the base; these keys replace its values
   steps_per_phase: 10
+  sequence_steps_per_phase: 2   # keys at each phase's middle too: a push's contact start (the path starts from them)
   phase_duration: 1.0
   feasibility_tolerance: 1.0e-3
   # A push needs the path's slices: its key-level bounds (one slice per phase) only start the

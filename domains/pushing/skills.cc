@@ -36,6 +36,8 @@ void PushSettings::validate() const {
   require_in(poa_acc_weight, 0.0, 1e6, "poa_acc_weight");
   require_in(sliding_weight, 0.0, 1e6, "sliding_weight");
   require_in(tangential_scale, 1e-3, 1e6, "tangential_scale");
+  require_in(max_speed, 1e-3, 100.0, "max_speed");
+  require_in(max_turn_rate, 1e-3, 1000.0, "max_turn_rate");
 }
 
 void grasp_tool(PathSpec& spec, const motion::MotionWorld& world, const ToolFrames& tool, double time) {
@@ -161,6 +163,17 @@ void add_quasi_static(PathSpec& spec, const PushSettings& s, const PushLog& log)
       o.timed_feature = [=](const motion::Timing& t) {
         return motion::select_rows(motion::quasi_static(name, b, contacts, body, physics, t.tau()),
                                    planar ? motion::planar_rows() : motion::support_rows());
+      };
+    }
+    // Speed limits (PushSettings::max_speed, max_turn_rate): the object's planar twist
+    // (vx, vy, wz) within +-limit, two inequality rows per component.
+    Eigen::VectorXd limit(3);
+    limit << s.max_speed, s.max_speed, s.max_turn_rate;
+    for (const double side : {1.0, -1.0}) {
+      motion::Objective& o = spec.add(name + (side > 0 ? ".speed_max" : ".speed_min"), nullptr, from, -1.0,
+                                      RowType::kInequality, side, side * limit);
+      o.timed_feature = [=](const motion::Timing& t) {
+        return motion::select_rows(motion::planar_twist(name + ".twist", b, body, t.tau()), motion::planar_rows());
       };
     }
   }

@@ -38,9 +38,20 @@ struct PushSettings {
   // Scale of the tangential-force rows: the feasibility tolerance on rows (1e-3) then bounds the
   // tangential force by 1e-3 / tangential_scale N.
   double tangential_scale = 1.0;
-  // Second derivatives of the constraint and collision rows (PathSpec::constraint_curvature,
-  // CollisionSpec::curvature) for Ipopt.
+  // Speed limits of a pushed object while it slides (table axes, per slice): |vx|, |vy| <=
+  // max_speed (m/s) and |wz| <= max_turn_rate (rad/s). The quasi-static model holds for slow
+  // pushes only, and without a limit a large force moves the object between two slices by
+  // any amount (centimetres and radians per slice), where the contact rows, checked at the
+  // slices only, no longer describe a push. At 0.5 m/s and 3 rad/s a push (its contact over
+  // the second half of its phase: 6 slices of 0.1 s at contact_start 0.5 and 10 slices per
+  // phase) moves the object by at most 30 cm along each axis and 1.8 rad, 5 cm and 0.3 rad per
+  // slice. (At 0.3 m/s and 2 rad/s Ipopt found none of the one-push paths of prism_one_push.)
+  double max_speed = 0.5;
+  double max_turn_rate = 3.0;
+  // Second derivatives of the constraint rows (PathSpec::constraint_curvature) and of the
+  // collision rows (CollisionSpec::curvature) for Ipopt.
   bool constraint_curvature = true;
+  bool collision_curvature = true;
   // Throws core::InputError naming the key for out-of-range values.
   void validate() const;
 };

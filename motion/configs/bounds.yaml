@@ -14,6 +14,7 @@
 feasibility_tolerance: 1e-3   # largest violation of a feasible bound (m, rad)
 tolerance: 1e-6               # solver optimality / step tolerance of every attempt that sets none
 steps_per_phase: 10           # path level
+sequence_steps_per_phase: 1   # sequence level (must divide steps_per_phase); the path starts from its slices
 phase_duration: 1.0           # s
 order: 2                      # Markov order of the path's control costs (1 or 2)
 collisions: true              # collision rows (scene permitting)

@@ -90,6 +90,7 @@ TEST(BoundOptionsTest, UseBackendTakesTheBackendsSectionOrItsDefaults) {
 TEST(BoundOptionsTest, AFileChangesOnlyWhatItSays) {
   const BoundOptions o = parse_bound_options(yaml(
       "steps_per_phase: 20\n"
+      "sequence_steps_per_phase: 4\n"
       "key_collisions: true\n"
       "max_iterations: 300\n"
       "levels:\n"
@@ -98,6 +99,8 @@ TEST(BoundOptionsTest, AFileChangesOnlyWhatItSays) {
       "backends:\n"
       "  ceres/auglag: {path: {solver: ceres/auglag, options: {penalty_growth: 5}}}\n"));
   EXPECT_EQ(o.steps_per_phase, 20);
+  EXPECT_EQ(o.sequence_steps_per_phase, 4);
+  EXPECT_EQ(default_bound_options().sequence_steps_per_phase, 1);
   EXPECT_TRUE(o.key_collisions);
   EXPECT_EQ(o.solver_options.max_iterations, 300);
   EXPECT_EQ(o.phase_duration, 1.0);  // not in the file: the default
@@ -134,6 +137,7 @@ void expect_error(const std::string& text, const std::vector<std::string>& parts
 TEST(BoundOptionsTest, BadFilesNameFileLineAndKey) {
   expect_error("steps_per_phase: -3\n", {"bounds.yaml:1", "steps_per_phase", "-3"});
   expect_error("order: 3\n", {"bounds.yaml:1", "order", "[1, 2]"});
+  expect_error("steps_per_phase: 10\nsequence_steps_per_phase: 3\n", {"bounds.yaml:2", "sequence_steps_per_phase", "divide"});
   expect_error("phase_duration: 0\n", {"phase_duration", "positive"});
   expect_error("feasibility_tolerance: abc\n", {"feasibility_tolerance", "a number"});
   expect_error("collisions: maybe\n", {"collisions", "boolean"});

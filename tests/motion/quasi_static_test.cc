@@ -66,6 +66,30 @@ TEST(MovingSwitch, HasOneVariableBlockPerSliceUpToTheEnd) {
   EXPECT_NEAR((t3.pose(box).translation() - t2.pose(box).translation()).norm(), 0.1, 1e-12);
 }
 
+// The path's guess from two keys per phase (phase times 0.5 and 1.0 = slices 1 and 3 of 4): the
+// joints linear from the start through both keys; the moving joint from its no-jump value at its
+// first slice (1) to its key at slice 3 (the key at 0.5 falls on the first slice and is left out).
+TEST(MovingSwitch, GuessInterpolatesKeysPerHalfPhaseAndTheMovingJoint) {
+  PathSpec spec = pushed_box_spec();
+  spec.contacts.clear();
+  PathProblem p(spec, kTiming);
+  const Eigen::Vector3d start(0.3, 0.4, 0.5), k0(1.0, 0.0, -1.0), k1(2.0, 2.0, 1.0);
+  const Eigen::VectorXd init = p.switch_values(p.initial_guess(), 0);
+  const Eigen::Vector3d va(5.0, 5.0, 5.0), vb = init + Eigen::Vector3d(0.2, -0.4, 0.6);
+  // (The switch's single value, which a moving switch with keys ignores, is far off.)
+  const std::vector<double> x =
+      p.interpolated_guess({k0, k1}, {{0, Eigen::Vector3d(9.0, 9.0, 9.0)}}, {{0, {{0.5, va}, {1.0, vb}}}}, 2);
+  const Eigen::Vector3d expected[4] = {0.5 * (start + k0), k0, 0.5 * (k0 + k1), k1};
+  for (int t = 0; t < 4; ++t) EXPECT_LT((p.joints(x, t) - expected[t]).norm(), 1e-12) << "slice " << t;
+  EXPECT_LT((p.switch_values_at(x, 0, 1) - init).norm(), 1e-12);
+  EXPECT_LT((p.switch_values_at(x, 0, 2) - (0.5 * (init + vb))).norm(), 1e-12);
+  EXPECT_LT((p.switch_values_at(x, 0, 3) - vb).norm(), 1e-12);
+  // One key per phase (the default) reaches k0 at the phase's end.
+  const std::vector<double> y = p.interpolated_guess({k0}, {});
+  EXPECT_LT((p.joints(y, 1) - (0.5 * (start + k0))).norm(), 1e-12);
+  EXPECT_LT((p.joints(y, 3) - k0).norm(), 1e-12);
+}
+
 TEST(MovingSwitch, EndsAtTheNextSwitchOfTheSameFrame) {
   PathSpec spec = pushed_box_spec();
   spec.contacts.clear();

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "geometry/shape.h"
 #include "motion/path_problem.h"
+#include "planning/evaluator.h"
 #include "planning/planner.h"
 #include "planning/scene.h"
 #include "tests/testing/test_paths.h"
@@ -123,6 +124,11 @@ void expect_physical_push(const PlanningScene& s, const PlanResult& r, const Fil
     EXPECT_NEAR(v.y(), F.y() / mass, 2e-3);
     EXPECT_NEAR(w, torque[static_cast<std::size_t>(t)].z() / iz, 2e-3);
     if (F.norm() == 0.0) drift += (b.translation() - a.translation()).norm();
+    // Slow enough for the quasi-static model and for the slices to describe the push: the
+    // documented speed limits (PushSettings: 0.5 m/s along each table axis, 3 rad/s).
+    EXPECT_LE(std::abs(v.x()), 0.5 + 1e-3);
+    EXPECT_LE(std::abs(v.y()), 0.5 + 1e-3);
+    EXPECT_LE(std::abs(w), 3.0 + 1e-3);
   }
   EXPECT_LE(drift, 1e-3) << "the object moved without a force";
   // The final pose at the goal (table frame at z = 0.6, identity rotation).
@@ -143,6 +149,28 @@ TEST(PushingPlan, OnePushBringsTheBoxToTheGoalPhysically) {
   EXPECT_EQ(r.sequence.back(), "(final box)");
   expect_physical_push(s, r, read_goal(scene_path("box_one_push")),
                        c.bounds.phase_duration / c.bounds.steps_per_phase);
+}
+
+// box_two_push: the goal is 35 cm ahead and one push moves the box by at most 30 cm (6 contact
+// slices of 0.1 s at 0.5 m/s, the scene file's derivation), so no one-push path exists, and
+// two pushes on the near face reach it, physically.
+TEST(PushingPlan, TheFarGoalNeedsTwoPushesAndTwoReachItPhysically) {
+  const PlanningScene s = load_planning_scene(scene_path("box_two_push"));
+  const PlannerConfig c = config(s, 4);
+  const auto task = std::make_shared<logic::Task>(s.domain->make_task(s));
+  SceneEvaluator evaluator(s, *task, c.bounds);
+  const std::vector<logic::ActionId> one = {task->find_action("(grasp hook)"),
+                                            task->find_action("(push hook_blade box box_f4)"),
+                                            task->find_action("(final box)")};
+  EXPECT_FALSE(evaluator.evaluate(*task, one, core::BoundLevel::kPath).feasible);
+  std::vector<logic::ActionId> two = one;
+  two.insert(two.begin() + 2, task->find_action("(push hook_blade box box_f4)"));
+  ASSERT_TRUE(evaluator.evaluate(*task, two, core::BoundLevel::kPath).feasible);
+  PlanResult r;
+  r.solved = true;
+  r.task = task;
+  r.path = evaluator.solved_path(two);
+  expect_physical_push(s, r, read_goal(scene_path("box_two_push")), c.bounds.phase_duration / c.bounds.steps_per_phase);
 }
 
 TEST(PushingPlan, AGoalOutOfReachHasNoSolutionWithoutAPathNlp) {
