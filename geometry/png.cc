@@ -38,6 +38,27 @@ std::string encode(int width, int height, const std::vector<std::uint8_t>& pixel
   return out;
 }
 
+// Decodes any PNG into `format` (libpng converts: gray to RGB, alpha composited away, ...).
+std::vector<std::uint8_t> decode(const std::string& bytes, png_uint_32 format, int* width, int* height,
+                                 const std::string& source) {
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) {
+    throw core::InputError({source, 0, 0, ""}, std::string("not a readable PNG: ") + image.message);
+  }
+  image.format = format;
+  std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) {
+    const std::string message = image.message;
+    png_image_free(&image);
+    throw core::InputError({source, 0, 0, ""}, "PNG decoding failed: " + message);
+  }
+  *width = static_cast<int>(image.width);
+  *height = static_cast<int>(image.height);
+  return pixels;
+}
+
 }  // namespace
 
 std::string encode_png_gray8(int width, int height, const std::vector<std::uint8_t>& pixels) {
@@ -49,22 +70,11 @@ std::string encode_png_rgb8(int width, int height, const std::vector<std::uint8_
 }
 
 std::vector<std::uint8_t> decode_png_gray8(const std::string& bytes, int* width, int* height, const std::string& source) {
-  png_image image;
-  std::memset(&image, 0, sizeof image);
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) {
-    throw core::InputError({source, 0, 0, ""}, std::string("not a readable PNG: ") + image.message);
-  }
-  image.format = PNG_FORMAT_GRAY;
-  std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) {
-    const std::string message = image.message;
-    png_image_free(&image);
-    throw core::InputError({source, 0, 0, ""}, "PNG decoding failed: " + message);
-  }
-  *width = static_cast<int>(image.width);
-  *height = static_cast<int>(image.height);
-  return pixels;
+  return decode(bytes, PNG_FORMAT_GRAY, width, height, source);
+}
+
+std::vector<std::uint8_t> decode_png_rgb8(const std::string& bytes, int* width, int* height, const std::string& source) {
+  return decode(bytes, PNG_FORMAT_RGB, width, height, source);
 }
 
 }  // namespace dvr::geometry
