@@ -12,6 +12,83 @@
 
 namespace dvr::motion {
 
+namespace {
+
+// The frames of `tree` that carry shapes, each with its kind and convex shapes (compounds
+// flattened), in tree order.
+std::vector<Trajectory::Body> shape_bodies(const geometry::World& world) {
+  const geometry::KinematicTree& tree = world.tree;
+  auto listed = [](const std::vector<int>& frames, int f) { return std::find(frames.begin(), frames.end(), f) != frames.end(); };
+  std::vector<Trajectory::Body> bodies;
+  for (int f = 0; f < tree.num_frames(); ++f) {
+    const geometry::Frame& frame = tree.frame(f);
+    if (frame.shapes.empty()) continue;
+    Trajectory::Body b;
+    b.frame = frame.name;
+    b.kind = listed(world.objects, f) ? "object" : listed(world.static_frames, f) ? "static" : "robot";
+    for (const geometry::AttachedShape& s : frame.shapes) {
+      if (!s.shape->is_compound()) {
+        b.shapes.push_back({s.name, s.shape, s.pose});
+        continue;
+      }
+      for (const geometry::CompoundPart& part : s.shape->parts()) b.shapes.push_back({s.name + "/" + part.name, part.shape, s.pose * part.pose});
+    }
+    bodies.push_back(std::move(b));
+  }
+  return bodies;
+}
+
+nlohmann::json pose_json(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond quat(T.linear());
+  return {{"xyz", {T.translation().x(), T.translation().y(), T.translation().z()}},
+          {"quat", {quat.w(), quat.x(), quat.y(), quat.z()}}};
+}
+
+// A pose as [x, y, z, qw, qx, qy, qz], rounded to 1e-6 (a micrometre; keeps the file small).
+nlohmann::json compact_pose_json(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond quat(T.linear());
+  nlohmann::json a = nlohmann::json::array();
+  for (double v : {T.translation().x(), T.translation().y(), T.translation().z(), quat.w(), quat.x(), quat.y(), quat.z()}) {
+    a.push_back(std::round(v * 1e6) / 1e6);
+  }
+  return a;
+}
+
+// A convex shape in scene-file terms ({type: box, size: [...]}, ...; geometry/shape.h).
+nlohmann::json shape_json(const geometry::Shape& shape) {
+  if (const auto* b = dynamic_cast<const geometry::Box*>(&shape)) {
+    return {{"type", "box"}, {"size", {b->size().x(), b->size().y(), b->size().z()}}};
+  }
+  if (const auto* c = dynamic_cast<const geometry::Cylinder*>(&shape)) {
+    return {{"type", "cylinder"}, {"radius", c->radius()}, {"height", c->height()}};
+  }
+  if (const auto* s = dynamic_cast<const geometry::Sphere*>(&shape)) return {{"type", "sphere"}, {"radius", s->radius()}};
+  if (const auto* c = dynamic_cast<const geometry::Capsule*>(&shape)) {
+    return {{"type", "capsule"}, {"radius", c->radius()}, {"length", c->length()}};
+  }
+  if (const auto* p = dynamic_cast<const geometry::Prism*>(&shape)) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const Eigen::Vector2d& v : p->polygon()) points.push_back({v.x(), v.y()});
+    return {{"type", "prism"}, {"points", points}, {"height", p->height()}};
+  }
+  // A shape type added later (docs/extending.md): its bounding box stands in for it.
+  const geometry::Aabb box = shape.local_aabb();
+  const Eigen::Vector3d size = box.hi - box.lo;
+  return {{"type", "box"}, {"size", {size.x(), size.y(), size.z()}}, {"stand_in_for", shape.type()}};
+}
+
+nlohmann::json posed_shape_json(const geometry::RasterItem& item) {
+  nlohmann::json j = {{"name", item.name}, {"shape", shape_json(*item.shape)}, {"pose", pose_json(item.pose)}};
+  if (j["shape"].contains("stand_in_for")) {
+    // The stand-in box is centred on the shape's bounding box, not on its origin.
+    const geometry::Aabb box = item.shape->local_aabb();
+    j["pose"] = pose_json(item.pose * Eigen::Translation3d(0.5 * (box.lo + box.hi)));
+  }
+  return j;
+}
+
+}  // namespace
+
 Trajectory make_trajectory(const BoundResult& result, const MotionWorld& world, const std::string& scene_name) {
   DVR_DEMAND(result.problem != nullptr, "trajectory of a result without problem");
   const PathProblem& p = *result.problem;
@@ -24,6 +101,7 @@ Trajectory make_trajectory(const BoundResult& result, const MotionWorld& world, 
   t.joints = p.spec().active;
   t.objects = world.objects;
   for (const RobotInfo& r : world.robots) t.grippers.push_back(r.tcp);
+  t.bodies = shape_bodies(world.world);
   geometry::KinematicTree tree;
   Eigen::VectorXd q;
   for (int s = -1; s < p.num_slices(); ++s) {
@@ -35,6 +113,9 @@ Trajectory make_trajectory(const BoundResult& result, const MotionWorld& world, 
     std::vector<Eigen::Vector3d> tcps;
     for (const std::string& g : t.grippers) tcps.push_back(tree.pose(tree.frame_index(g)).translation());
     t.tcp_positions.push_back(tcps);
+    std::vector<Eigen::Isometry3d> body_poses;
+    for (const Trajectory::Body& b : t.bodies) body_poses.push_back(tree.pose(tree.frame_index(b.frame)));
+    t.body_poses.push_back(body_poses);
   }
   for (int i = 0; i < p.num_switches(); ++i) {
     const Switch& sw = p.switch_spec(i);
@@ -64,12 +145,7 @@ std::string Trajectory::to_json() const {
     e["time"] = (static_cast<int>(s)) * tau;
     e["q"] = std::vector<double>(q[s].data(), q[s].data() + q[s].size());
     nlohmann::json objs = nlohmann::json::object();
-    for (std::size_t o = 0; o < objects.size(); ++o) {
-      const Eigen::Isometry3d& T = object_poses[s][o];
-      const Eigen::Quaterniond quat(T.linear());
-      objs[objects[o]] = {{"xyz", {T.translation().x(), T.translation().y(), T.translation().z()}},
-                          {"quat", {quat.w(), quat.x(), quat.y(), quat.z()}}};
-    }
+    for (std::size_t o = 0; o < objects.size(); ++o) objs[objects[o]] = pose_json(object_poses[s][o]);
     e["objects"] = objs;
     nlohmann::json tcps = nlohmann::json::object();
     for (std::size_t g = 0; g < grippers.size(); ++g) {
@@ -77,6 +153,11 @@ std::string Trajectory::to_json() const {
       tcps[grippers[g]] = {p.x(), p.y(), p.z()};
     }
     e["tcp"] = tcps;
+    if (s < body_poses.size()) {
+      nlohmann::json poses = nlohmann::json::array();
+      for (const Eigen::Isometry3d& T : body_poses[s]) poses.push_back(compact_pose_json(T));
+      e["bodies"] = poses;
+    }
     slices.push_back(e);
   }
   j["slices"] = slices;
@@ -85,6 +166,17 @@ std::string Trajectory::to_json() const {
     sw.push_back({{"name", e.name}, {"frame", e.frame}, {"parent", e.parent}, {"slice", e.slice}});
   }
   j["switches"] = sw;
+  j["actions"] = actions;
+  nlohmann::json bs = nlohmann::json::array();
+  for (const Body& b : bodies) {
+    nlohmann::json shapes = nlohmann::json::array();
+    for (const geometry::RasterItem& item : b.shapes) shapes.push_back(posed_shape_json(item));
+    bs.push_back({{"frame", b.frame}, {"kind", b.kind}, {"shapes", shapes}});
+  }
+  j["bodies"] = bs;
+  nlohmann::json goals = nlohmann::json::array();
+  for (const geometry::RasterItem& item : goal) goals.push_back(posed_shape_json(item));
+  j["goal"] = goals;
   return j.dump(1);
 }
 

@@ -1,5 +1,7 @@
 // A solved path as data: per slice the active joint values, the world poses of the objects and
-// the TCP positions, plus the switches (name, frame, new parent, slice). Writes JSON atomically
+// the TCP positions, plus the switches (name, frame, new parent, slice); for the 3-D viewer
+// (viewer/page.h) also every frame that carries shapes with its shapes and per slice its world
+// pose, the goal as posed shapes and the action of each phase. Writes JSON atomically
 // (core::AtomicFile) and renders a contact sheet: top-down height images of the scene at the key
 // slices (the switches and the end) side by side, with every gripper's TCP path drawn as a line,
 // as an 8-bit grayscale PNG.
@@ -32,6 +34,20 @@ struct Trajectory {
     int slice = 0;
   };
   std::vector<SwitchEvent> switches;
+  // Every frame with shapes (robot links, objects, static frames such as the table): its kind
+  // ("robot", "object" or "static") and its convex shapes (compounds flattened into their parts,
+  // named "<shape>/<part>") posed in the frame; body_poses[slice][body] is the frame's world pose.
+  struct Body {
+    std::string frame;
+    std::string kind;
+    std::vector<geometry::RasterItem> shapes;
+  };
+  std::vector<Body> bodies;
+  std::vector<std::vector<Eigen::Isometry3d>> body_poses;
+  // Set by the caller, empty otherwise: the goal as posed shapes in world coordinates
+  // (planning::Domain::goal_shapes) and the action of each phase ("(grasp left b1 m1)").
+  std::vector<geometry::RasterItem> goal;
+  std::vector<std::string> actions;
   bool feasible = false;
   double cost = 0.0;
   double max_violation = 0.0;

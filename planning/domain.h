@@ -78,6 +78,10 @@ class Domain {
   // (learning/scene_images.h). Default: throws core::Error.
   virtual learning::SceneImages scene_images(const PlanningScene& scene, const logic::Task& task,
                                              const learning::ImageSettings& settings) const;
+  // The goal as posed shapes in world coordinates (at the world's home configuration), for the 3-D
+  // viewer (viewer/page.h): e.g. a goal region as a thin box on its surface, or the target at its
+  // goal pose. Default: none.
+  virtual std::vector<geometry::RasterItem> goal_shapes(const PlanningScene& scene) const;
   // The planner configuration shipped with the domain (YAML text; domains/<name>/planner.yaml).
   virtual const std::string& default_planner_config() const = 0;
   virtual std::string default_planner_config_source() const = 0;  // "domains/<name>/planner.yaml"

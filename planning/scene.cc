@@ -45,6 +45,8 @@ learning::SceneImages Domain::scene_images(const PlanningScene&, const logic::Ta
   throw core::Error("domain '" + name() + "' has no image encoder");
 }
 
+std::vector<geometry::RasterItem> Domain::goal_shapes(const PlanningScene&) const { return {}; }
+
 motion::Region parse_region(const core::ConfigNode& r, const motion::MotionWorld& world) {
   r.require_only_keys({"surface", "center", "half"});
   motion::Region region;

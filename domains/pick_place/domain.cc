@@ -173,6 +173,14 @@ class PickPlaceDomain final : public planning::Domain {
     return why.str();
   }
 
+  // The goal region as a 1 mm thin box on its surface.
+  std::vector<geometry::RasterItem> goal_shapes(const planning::PlanningScene& scene) const override {
+    const Goal& goal = scene.domain_data<Goal>();
+    geometry::KinematicTree tree = scene.world.world.tree;
+    tree.forward(scene.world.world.home);
+    return {region_item(goal.region, scene.regions.at(goal.region), tree)};
+  }
+
   static SamplerOptions sampler_options(const planning::SampleOptions& request) {
     SamplerOptions options;
     options.objects = request.objects;

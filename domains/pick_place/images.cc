@@ -8,9 +8,6 @@
 
 namespace dvr::domains::pick_place {
 
-namespace {
-
-// A thin box standing for a region in the mask pass (it never enters the depth pass).
 geometry::RasterItem region_item(const std::string& name, const motion::Region& region,
                                  const geometry::KinematicTree& tree) {
   geometry::RasterItem item;
@@ -21,8 +18,6 @@ geometry::RasterItem region_item(const std::string& name, const motion::Region& 
   item.pose = tree.pose(tree.frame_index(region.surface)) * local;
   return item;
 }
-
-}  // namespace
 
 learning::SceneImages render_scene_images(const planning::PlanningScene& scene, const logic::Task& task,
                                           const learning::ImageSettings& settings) {

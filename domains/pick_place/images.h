@@ -13,6 +13,11 @@
 
 namespace dvr::domains::pick_place {
 
+// A region as a 1 mm thin box on its surface (at the surface frame's pose in `tree`'s last
+// forward()): the region masks of the images and the goal the 3-D viewer shows.
+geometry::RasterItem region_item(const std::string& name, const motion::Region& region,
+                                 const geometry::KinematicTree& tree);
+
 learning::SceneImages render_scene_images(const planning::PlanningScene& scene, const logic::Task& task,
                                           const learning::ImageSettings& settings);
 

@@ -218,6 +218,14 @@ class PushingDomain final : public planning::Domain {
     return render_scene_images(scene, task, settings, d.tool.tool, d.target, d.goal);
   }
 
+  // The target at its goal pose.
+  std::vector<geometry::RasterItem> goal_shapes(const planning::PlanningScene& scene) const override {
+    const SceneData& d = scene.domain_data<SceneData>();
+    geometry::KinematicTree tree = scene.world.world.tree;
+    tree.forward(scene.world.world.home);
+    return target_at_goal(tree, scene.world.table, d.target, d.goal);
+  }
+
   const std::string& default_planner_config() const override { return *embedded_file("planner.yaml"); }
   std::string default_planner_config_source() const override { return "domains/pushing/planner.yaml"; }
 };

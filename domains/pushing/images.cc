@@ -9,6 +9,21 @@
 
 namespace dvr::domains::pushing {
 
+std::vector<geometry::RasterItem> target_at_goal(const geometry::KinematicTree& tree, const std::string& table,
+                                                const std::string& target, const Eigen::Vector3d& goal) {
+  const Eigen::Isometry3d table_pose = tree.pose(tree.frame_index(table));
+  const int ti = tree.frame_index(target);
+  const Eigen::Isometry3d start = tree.pose(ti);
+  const Eigen::Matrix3d rel = table_pose.linear().transpose() * start.linear();
+  Eigen::Isometry3d at_goal = Eigen::Isometry3d::Identity();
+  at_goal.translation() = table_pose * Eigen::Vector3d(goal.x(), goal.y(), (table_pose.inverse() * start.translation()).z());
+  at_goal.linear() = table_pose.linear() * Eigen::AngleAxisd(goal.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                     Eigen::AngleAxisd(-std::atan2(rel(1, 0), rel(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix() * rel;
+  std::vector<geometry::RasterItem> items;
+  for (const geometry::AttachedShape& s : tree.frame(ti).shapes) items.push_back({target, s.shape, at_goal * s.pose});
+  return items;
+}
+
 learning::SceneImages render_scene_images(const planning::PlanningScene& scene, const logic::Task& task,
                                           const learning::ImageSettings& settings, const std::string& tool,
                                           const std::string& target, const Eigen::Vector3d& goal) {
@@ -16,7 +31,6 @@ learning::SceneImages render_scene_images(const planning::PlanningScene& scene, 
   geometry::KinematicTree tree = scene.world.world.tree;
   tree.forward(scene.world.world.home);
   const geometry::RasterConfig rc = motion::table_raster_config(scene.world, settings.resolution);
-  const Eigen::Isometry3d table_pose = tree.pose(tree.frame_index(scene.world.table));
   const geometry::Rasterizer raster(rc);
 
   // One item per shape of every object; the tool's parts count as the tool.
@@ -78,16 +92,8 @@ learning::SceneImages render_scene_images(const planning::PlanningScene& scene, 
     }
     return compose(mask_of(image, items_of.at(t.object_name(args.at(0)))), zeros);
   };
-  // The target's footprint at the goal pose (table frame x, y, yaw; its start height).
-  const int ti = tree.frame_index(target);
-  const Eigen::Isometry3d start = tree.pose(ti);
-  const Eigen::Matrix3d rel = table_pose.linear().transpose() * start.linear();
-  Eigen::Isometry3d at_goal = Eigen::Isometry3d::Identity();
-  at_goal.translation() = table_pose * Eigen::Vector3d(goal.x(), goal.y(), (table_pose.inverse() * start.translation()).z());
-  at_goal.linear() = table_pose.linear() * Eigen::AngleAxisd(goal.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                     Eigen::AngleAxisd(-std::atan2(rel(1, 0), rel(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix() * rel;
-  std::vector<geometry::RasterItem> ghost;
-  for (const geometry::AttachedShape& s : tree.frame(ti).shapes) ghost.push_back({target, s.shape, at_goal * s.pose});
+  // The target's footprint at the goal pose.
+  const std::vector<geometry::RasterItem> ghost = target_at_goal(tree, scene.world.table, target, goal);
   std::vector<std::size_t> all(ghost.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   return learning::build_scene_images(task, settings, render_action,

@@ -17,6 +17,11 @@
 
 namespace dvr::domains::pushing {
 
+// The target's shapes at the goal pose (table frame x, y, yaw; its start height and tilt), from
+// `tree`'s last forward() (the start): the goal image's footprint and the 3-D viewer's goal.
+std::vector<geometry::RasterItem> target_at_goal(const geometry::KinematicTree& tree, const std::string& table,
+                                                const std::string& target, const Eigen::Vector3d& goal);
+
 learning::SceneImages render_scene_images(const planning::PlanningScene& scene, const logic::Task& task,
                                           const learning::ImageSettings& settings, const std::string& tool,
                                           const std::string& target, const Eigen::Vector3d& goal);
