@@ -3,7 +3,8 @@ project(dvr VERSION 0.1.0 LANGUAGES CXX)
 
 # Task and motion planning in the logic-geometric programming style.
 # Modules (dependencies point downward): apps -> domains -> planning -> learning -> logic,
-# motion -> solvers -> geometry -> core (logic and motion do not know each other). Each module is one static library with explicit sources.
+# motion -> solvers -> geometry -> core (logic and motion do not know each other); apps -> viewer
+# -> core (the 3-D plan viewer page, which reads the trajectory JSON that motion writes). Each module is one static library with explicit sources.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -50,6 +51,7 @@ add_subdirectory(logic)
 add_subdirectory(learning)
 add_subdirectory(planning)
 add_subdirectory(domains)
+add_subdirectory(viewer)
 add_subdirectory(apps)
 include(DvrInstall)
 

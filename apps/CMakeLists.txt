@@ -6,7 +6,7 @@ if(DVR_WITH_MPI)
   target_link_libraries(dvr PRIVATE MPI::MPI_CXX)
   set_source_files_properties(mpi_world.cc PROPERTIES COMPILE_DEFINITIONS "DVR_HAVE_MPI=1;OMPI_SKIP_MPICXX=1;MPICH_SKIP_MPICXX=1")
 endif()
-target_link_libraries(dvr PRIVATE dvr_planning dvr_learning dvr_motion dvr_kinematics dvr_solvers dvr_geometry dvr_core
+target_link_libraries(dvr PRIVATE dvr_viewer dvr_planning dvr_learning dvr_motion dvr_kinematics dvr_solvers dvr_geometry dvr_core
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 dvr_link_domains(dvr)
 dvr_target_settings(dvr)

@@ -80,7 +80,9 @@ int run(const MotionArgs& a, bool render) {
   for (int i = 0; i < n; ++i) std::cout << ' ' << scene.actions[static_cast<std::size_t>(i)].describe();
   std::cout << '\n' << r.summary() << '\n';
   if (!a.json.empty()) {
-    motion::make_trajectory(r, scene.world, scene.name).write_json(a.json);
+    motion::Trajectory t = motion::make_trajectory(r, scene.world, scene.name);
+    for (int i = 0; i < n; ++i) t.actions.push_back(scene.actions[static_cast<std::size_t>(i)].describe());
+    t.write_json(a.json);
     std::cout << "trajectory: " << a.json << '\n';
   }
   if (!a.png.empty()) {

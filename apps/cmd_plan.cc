@@ -1,7 +1,8 @@
 // `dvr plan SCENE.yaml`: plans a planning scene end to end (planning/planner.h) with the scene's
 // domain configuration or --config, prints the plan in PDDL syntax, its length, the NLPs solved
 // per bound level and the time split into NLPs and search, and writes the result JSON, the
-// trajectory JSON and a contact sheet on request. Exit 0 solved, 3 no feasible sequence up to the
+// trajectory JSON (with the actions and the goal's shapes), a contact sheet and the 3-D viewer
+// page (docs/viewer.md) on request. Exit 0 solved, 3 no feasible sequence up to the
 // maximum length, 4 time budget spent first, 130 interrupted, 2 bad input.
 #include <CLI/CLI.hpp>
 
@@ -18,6 +19,7 @@
 #include "motion/trajectory.h"
 #include "apps/model_predictor.h"
 #include "planning/planner.h"
+#include "viewer/page.h"
 
 namespace dvr::apps {
 namespace {
@@ -28,7 +30,7 @@ struct PlanArgs {
   std::string strategy;
   int max_length = 0;
   double time_budget = -1;
-  std::string json, trajectory, render;
+  std::string json, trajectory, render, view;
   std::string model;
   bool quiet = false;
 };
@@ -69,7 +71,8 @@ int run(const PlanArgs& a) {
   }
   if (a.max_length > 0) config.search.max_length = a.max_length;
   if (a.time_budget >= 0) config.search.time_budget = a.time_budget;
-  for (const std::string& out : {a.json, a.trajectory, a.render}) {
+  if (!a.view.empty()) viewer::require_available();  // before planning, not after
+  for (const std::string& out : {a.json, a.trajectory, a.render, a.view}) {
     if (!out.empty()) core::require_writable(out);
   }
   if (a.model.empty() && strategy_needs_model(config.search.strategy)) {
@@ -106,9 +109,18 @@ int run(const PlanArgs& a) {
     std::cout << "result: " << a.json << '\n';
   }
   if (r.solved && r.path) {
-    if (!a.trajectory.empty()) {
-      motion::make_trajectory(*r.path, scene.world, scene.name).write_json(a.trajectory);
-      std::cout << "trajectory: " << a.trajectory << '\n';
+    if (!a.trajectory.empty() || !a.view.empty()) {
+      motion::Trajectory t = motion::make_trajectory(*r.path, scene.world, scene.name);
+      t.actions = r.sequence;
+      t.goal = scene.domain->goal_shapes(scene);
+      if (!a.trajectory.empty()) {
+        t.write_json(a.trajectory);
+        std::cout << "trajectory: " << a.trajectory << '\n';
+      }
+      if (!a.view.empty()) {
+        viewer::write_page(t.to_json(), scene.name, a.view);
+        std::cout << "viewer: " << a.view << '\n';
+      }
     }
     if (!a.render.empty()) {
       motion::render_contact_sheet(*r.path, scene.world, a.render);
@@ -133,6 +145,7 @@ void add_plan(CLI::App& root, CommandContext& context) {
   plan->add_option("--json", args->json, "write the result as JSON");
   plan->add_option("--trajectory", args->trajectory, "write the solution's trajectory as JSON");
   plan->add_option("--render", args->render, "write a contact sheet PNG of the solution");
+  plan->add_option("--view", args->view, "write the 3-D viewer page (HTML) of the solution (docs/viewer.md)");
   plan->add_option("--model", args->model, "trained model (dvr train) for the learned strategies (guided, classifier, cost)")
       ->check(CLI::ExistingFile);
   plan->add_flag("--quiet", args->quiet, "no progress line");

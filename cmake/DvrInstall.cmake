@@ -7,7 +7,7 @@ include(CMakePackageConfigHelpers)
 # Headers keep their layer folders under include/dvr, so "solvers/solver.h" resolves against the
 # include directory every dvr:: target carries (P/include/dvr). Only the library layers; apps/,
 # tests/ and bench/ are not part of the package.
-foreach(layer core geometry solvers motion logic learning planning domains)
+foreach(layer core geometry solvers motion logic learning planning domains viewer)
   file(GLOB_RECURSE headers RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/${layer}/*.h)
   foreach(header ${headers})
     get_filename_component(dir ${header} DIRECTORY)
