@@ -32,6 +32,33 @@ install_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
+# Node.js and npm for the viewer's script (viewer/web, docs/viewer.md): the machine's own when it
+# has both, else Debian's.
+install_node() {
+  if command -v node >/dev/null && command -v npm >/dev/null; then
+    return
+  fi
+  echo "setup: installing nodejs and npm"
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends nodejs npm
+}
+
+# The viewer's npm packages (three.js, esbuild), exactly as viewer/web/package-lock.json pins
+# them; again only when the lock file changed since the last install. No install scripts run:
+# esbuild's JS API finds its platform binary package by itself.
+install_web() {
+  local web=viewer/web
+  if [ -f "$web/node_modules/.dvr-installed-lock" ] && cmp -s "$web/package-lock.json" "$web/node_modules/.dvr-installed-lock"; then
+    echo "setup: viewer npm packages present"
+    return
+  fi
+  echo "setup: installing the viewer's npm packages (npm ci in $web)"
+  (cd "$web" && npm ci --ignore-scripts --no-audit --no-fund --loglevel=error)
+  cp "$web/package-lock.json" "$web/node_modules/.dvr-installed-lock"
+}
+
 build() {
   local werror=OFF
   [ -n "${CI:-}" ] && werror=ON
@@ -42,17 +69,24 @@ build() {
 case "$mode" in
   build)
     install_packages
+    install_node
+    install_web
     build
     ;;
   run)
     install_packages
+    install_node
+    install_web
     build
     # The main job: plan the shipped handover scene (the left arm picks the box, hands it to
-    # the right arm, which places it on the goal) and write a picture of the plan.
-    "$build_dir/dvr" plan domains/pick_place/scenes/handover.yaml --render plan.png --json plan.json
+    # the right arm, which places it on the goal) and write a picture of the plan and the 3-D
+    # viewer page (open plan.html in a browser; docs/viewer.md).
+    "$build_dir/dvr" plan domains/pick_place/scenes/handover.yaml --render plan.png --json plan.json --view plan.html
     ;;
   test)
     install_packages
+    install_node
+    install_web
     build
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
     # dvr as a CMake package: install into a temporary prefix, build and run examples/extension
