@@ -170,9 +170,7 @@ bool available() { return assets::kAvailable; }
 
 void require_available() {
   if (!available()) {
-    throw core::NotAvailableError(
-        "dvr view (three.js was not installed when dvr was built: run npm ci in viewer/web, or bash scripts/setup.sh "
-        "build, and build again)");
+    throw core::NotAvailableError("dvr view (it needs three.js when dvr is built: npm ci in viewer/web, then build again)");
   }
 }
 

@@ -32,7 +32,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 // The default camera (docs/viewer.md): world coordinates (z up, the table top at z = 0.6 in the
 // shipped scenes), vertical field of view in degrees. A pinhole camera at `position` looking at
 // `target` with +z up; the canvas fills the window, so the aspect ratio is the window's.
-const CAMERA = { position: [0.0, -2.6, 2.1], target: [0.0, 0.05, 0.8], fov: 40 };
+const CAMERA = { position: [0.0, 2.5, 2.2], target: [0.0, -0.05, 0.75], fov: 40 };
 
 // Colours (docs/viewer.md). Objects: the i-th object frame with shapes, in the trajectory's
 // `bodies` order, gets OBJECT_COLOURS[i % 8], unlit, so that it shows exactly that colour.
