@@ -1,12 +1,13 @@
 // The 3-D plan viewer (`dvr view`, `dvr plan --view`; docs/viewer.md) in headless Chromium: the
-// handover plan's page is loaded at key times (plan.html#t=...), screenshot, and the box must
-// show its documented colour at the pixel where the documented default camera sees the
-// trajectory's box position, and not where the box is at the other key time; the goal region and
-// a robot base must show theirs, the page must name the current action and report no script
-// error. The expected pixels come from the trajectory file and a pinhole model of the camera
-// written here, not from the page's own projection. Also: `dvr view` writes the same page as
-// `dvr plan --view`, and bad input gives one line naming the file and the key.
-// Skipped (ctest reports it so) when no Chromium is installed (scripts/packages.txt has it).
+// handover plan's page is loaded at key times (plan.html#t=...: the start, the handover, the
+// end) and screenshot; b1 must show its documented colour at the pixels where the documented
+// default camera sees points of b1 at the pose the trajectory gives, and not where b1 is at the
+// other key times; the goal region and an arm's link must show theirs, and the page must name
+// the current action and report no script error. The expected pixels come from the trajectory
+// file and a pinhole model of the camera written here, not from the page's own projection.
+// Also: `dvr view` writes the same page as `dvr plan --view`, and bad input gives one line
+// naming the file and the key. Skipped (ctest reports it so) when no Chromium is installed
+// (scripts/packages.txt has it).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -249,7 +250,7 @@ TEST_F(ViewCli, ObjectsAppearWhereTheTrajectoryPutsThemInHeadlessChromium) {
                   const int lo = std::min({p[0], p[1], p[2]}), hi = std::max({p[0], p[1], p[2]});
                   return hi - lo < 30 && lo > 60 && !near_colour(p, kBackground, 8);
                 }), 0.6)
-          << "robot base at " << base.transpose() << ", colour " << c[0] << " " << c[1] << " " << c[2];
+          << "left arm's link1 at " << base.transpose() << ", colour " << c[0] << " " << c[1] << " " << c[2];
     }
     const std::string dom = run_chromium(chromium, url, "--dump-dom");
     EXPECT_NE(dom.find("data-dvr-state=\"ready\""), std::string::npos) << dom.substr(0, 2000);
