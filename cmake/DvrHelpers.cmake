@@ -31,20 +31,14 @@ function(dvr_library name)
   install(TARGETS ${name} EXPORT dvrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-# dvr_test(NAME SOURCES ... DEPS ... [REPORT_SKIPS]): one GoogleTest executable registered with
-# ctest. REPORT_SKIPS: a test that calls GTEST_SKIP counts as skipped in ctest's summary (by
-# default it counts as passed).
+# dvr_test(NAME SOURCES ... DEPS ...): one GoogleTest executable registered with ctest.
 function(dvr_test name)
-  cmake_parse_arguments(ARG "REPORT_SKIPS" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} dvr_testing GTest::gtest GTest::gtest_main)
   dvr_target_settings(${name})
-  set(skip "")
-  if(ARG_REPORT_SKIPS)
-    set(skip SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
-  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES ENVIRONMENT "DVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${skip}
+                       PROPERTIES ENVIRONMENT "DVR_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -13,9 +13,10 @@ dvr_cli_test(dvr_apps_plan_cli_tests cmd_plan_test.cc)
 dvr_cli_test(dvr_apps_scenes_cli_tests cmd_scenes_test.cc)
 dvr_cli_test(dvr_apps_eval_cli_tests cmd_eval_test.cc)
 dvr_cli_test(dvr_apps_datagen_cli_tests cmd_datagen_test.cc dvr_learning)
-# The viewer in headless Chromium (scripts/packages.txt installs chromium; without it the test is
-# reported as skipped); DVR_VIEWER_AVAILABLE: this build embedded the viewer's script.
-dvr_cli_test(dvr_apps_view_cli_tests cmd_view_test.cc dvr_geometry Eigen3::Eigen REPORT_SKIPS)
+# The viewer in headless Chromium (scripts/packages.txt installs chromium; without it the test
+# calls GTEST_SKIP, which gtest_discover_tests reports to ctest as skipped); DVR_VIEWER_AVAILABLE:
+# this build embedded the viewer's script.
+dvr_cli_test(dvr_apps_view_cli_tests cmd_view_test.cc dvr_geometry Eigen3::Eigen)
 target_compile_definitions(dvr_apps_view_cli_tests PRIVATE DVR_VIEWER_AVAILABLE=$<BOOL:${DVR_VIEWER_AVAILABLE}>)
 if(DVR_WITH_MPI AND MPIEXEC_EXECUTABLE)
   # --oversubscribe: two ranks on any machine; --allow-run-as-root: CI runs as root; shared
