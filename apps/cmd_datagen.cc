@@ -200,7 +200,7 @@ void add_datagen(CLI::App& root, CommandContext& context) {
   gen->add_option("--objects", a->objects, "objects per scene")->check(CLI::Range(1, 8));
   gen->add_option("--shapes", a->shapes, "comma-separated shapes (domain default when empty)");
   gen->add_option("--max-length", a->max_length, "longest sequence labelled")->check(CLI::Range(1, 12));
-  gen->add_option("--scene-budget", a->scene_budget, "seconds per scene (0: none)")->check(CLI::Range(0.0, 1e7));
+  gen->add_option("--scene-budget", a->scene_budget, "CPU seconds per scene (0: none)")->check(CLI::Range(0.0, 1e7));
   gen->add_option("--jobs", a->jobs, "worker processes")
       ->check(CLI::Range(1, 256))
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);

@@ -34,7 +34,10 @@ learning::EvaluatedSequence record(const std::vector<logic::ActionId>& actions, 
 learning::SceneRecord label_scene(const PlanningScene& scene, const PlannerConfig& config, const LabelOptions& options,
                                   std::uint64_t id, std::vector<float> parameters, LabelStats* stats) {
   core::Stopwatch watch;
-  const core::Deadline deadline(options.time_budget > 0 ? options.time_budget : 0.0);
+  // CPU seconds of this (single-threaded) labelling, so that a loaded machine labels as far as
+  // an idle one (a wall-clock budget cut 80 % of the scenes short when 4-5 processes shared 2
+  // cores).
+  const core::Deadline deadline(options.time_budget > 0 ? options.time_budget : 0.0, core::TimeBase::kThreadCpu);
   learning::SceneRecord out;
   out.id = id;
   out.parameters = std::move(parameters);

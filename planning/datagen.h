@@ -19,7 +19,7 @@ namespace dvr::planning {
 
 struct LabelOptions {
   int max_length = 6;
-  double time_budget = 600;  // seconds per scene (0: none); the scene is recorded as far as it got
+  double time_budget = 600;  // CPU seconds per scene (0: none); the scene is recorded as far as it got
   bool exhaustive = false;   // see the header comment
 };
 
