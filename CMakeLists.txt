@@ -24,6 +24,22 @@ option(DVR_WITH_CERES "Build the Ceres augmented-Lagrangian backend" ON)
 option(DVR_WITH_KDL "Build the Orocos KDL comparison benchmark" ON)
 option(DVR_WITH_TORCH "Build the learned predictor and training with libtorch" ON)
 option(DVR_WITH_MPI "Build dvr datagen's MPI mode (mpirun) when MPI is found" ON)
+option(DVR_FUZZ "Build the libFuzzer harnesses of fuzz/ instead of dvr (clang only, docs/fuzzing.md)" OFF)
+
+# The fuzz build is a build directory of its own (scripts/fuzz.sh: build-fuzz, CC=clang
+# CXX=clang++): every dvr library instrumented for libFuzzer with AddressSanitizer and UBSan, the
+# harnesses, and nothing else (no dvr binary, tests, benchmarks, torch plugin or MPI).
+if(DVR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DVR_FUZZ=ON needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  if(DVR_SANITIZE)
+    message(FATAL_ERROR "DVR_FUZZ=ON brings its own sanitizers: leave DVR_SANITIZE off")
+  endif()
+  foreach(unused DVR_BUILD_TESTS DVR_BUILD_BENCH DVR_WITH_TORCH DVR_WITH_MPI)
+    set(${unused} OFF)
+  endforeach()
+endif()
 
 # Use ccache when the machine has it (developer speed only; never required).
 find_program(DVR_CCACHE ccache)
@@ -50,8 +66,12 @@ add_subdirectory(logic)
 add_subdirectory(learning)
 add_subdirectory(planning)
 add_subdirectory(domains)
-add_subdirectory(apps)
-include(DvrInstall)
+if(DVR_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(apps)
+  include(DvrInstall)
+endif()
 
 if(DVR_BUILD_TESTS)
   enable_testing()

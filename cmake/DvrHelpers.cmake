@@ -8,6 +8,12 @@ function(dvr_target_settings target)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(DVR_FUZZ)
+    # Coverage for libFuzzer, ASan and UBSan, every UBSan report fatal (fuzz/CMakeLists.txt).
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                           -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
 endfunction()
 
 # dvr_library(NAME [EXPORT_NAME E] SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...): one static

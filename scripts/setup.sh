@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine (run as root from the repository root):
 #   bash scripts/setup.sh run    install missing packages, build, run the main job
-#   bash scripts/setup.sh test   install missing packages, build, run the whole test suite and
-#                                the package check (scripts/check_package.sh)
+#   bash scripts/setup.sh test   install missing packages, build, run the whole test suite, the
+#                                package check (scripts/check_package.sh) and the fuzz smoke run
+#                                (scripts/fuzz.sh: every parser's libFuzzer harness a few seconds)
 #   bash scripts/setup.sh build  install missing packages and build only
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), CI (warnings are
 # errors when set).
@@ -58,6 +59,10 @@ case "$mode" in
     # dvr as a CMake package: install into a temporary prefix, build and run examples/extension
     # against it (docs/extending.md, "Using dvr from another project").
     JOBS="$jobs" bash scripts/check_package.sh "$build_dir"
+    # Every parser's libFuzzer harness a few seconds on its seed corpus, in a clang build of its
+    # own (build-fuzz/; docs/fuzzing.md). Fails on any crash, hang or sanitizer report.
+    JOBS="$jobs" bash scripts/fuzz.sh build
+    bash scripts/fuzz.sh smoke
     ;;
   *)
     echo "usage: bash scripts/setup.sh run|test|build" >&2
