@@ -48,6 +48,16 @@ bool parse_double(const std::string& text, double* out) {
 
 }  // namespace
 
+// The text of a map key. YAML allows any node as a key ("{[a, b]: 1}", "? {a: 1}"), dvr files use
+// scalars only: yaml-cpp's own conversion would throw its bad-conversion exception here.
+std::string ConfigNode::key_text(const YAML::Node& key) const {
+  if (key.IsScalar()) return key.Scalar();
+  if (key.IsNull()) return "null";  // "~: 1", "null: 1" (as yaml-cpp spells it)
+  const YAML::Mark m = key.Mark();
+  throw InputError({file_, m.is_null() ? 0 : m.line + 1, 0, key_path_},
+                   expected_got("a plain key", describe(key) + " as a key"));
+}
+
 ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string key_path)
     : node_(std::move(node)), file_(std::move(file)), key_path_(std::move(key_path)) {
   if (node_.IsDefined()) mark_ = node_.Mark();
@@ -125,7 +135,7 @@ std::vector<ConfigNode> ConfigNode::items() const {
 std::vector<std::string> ConfigNode::keys() const {
   if (!node_.IsMap()) fail(expected_got("a map", describe(node_)));
   std::vector<std::string> out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) out.push_back(key_text(kv.first));
   return out;
 }
 
@@ -137,7 +147,7 @@ void ConfigNode::require_only_keys(const std::set<std::string>& allowed) const {
       std::string path = key_path_.empty() ? key : key_path_ + "." + key;
       YAML::Mark m;
       for (const auto& kv : node_) {
-        if (kv.first.as<std::string>() == key) m = kv.first.Mark();
+        if (key_text(kv.first) == key) m = kv.first.Mark();
       }
       throw InputError({file_, m.is_null() ? 0 : m.line + 1, 0, path},
                        "unknown key (expected one of: " + known + ")");

@@ -66,6 +66,8 @@ class ConfigNode {
   std::string scalar_text() const;  // the raw text of a scalar ("" otherwise)
 
  private:
+  std::string key_text(const YAML::Node& key) const;
+
   YAML::Node node_;
   std::string file_;
   std::string key_path_;

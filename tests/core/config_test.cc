@@ -65,6 +65,20 @@ TEST(ConfigNode, IntegerRejectsFractionsAndOverflow) {
   EXPECT_EQ(root.get<long>("b"), 99999999999L);
 }
 
+// Found by fuzzing (fuzz/fuzz_solver_plan, fuzz/fuzz_world): a map whose key is itself a sequence
+// or a map made keys() and require_only_keys() leak yaml-cpp's bad-conversion exception.
+TEST(ConfigNode, NonScalarKeysAreInputErrors) {
+  auto root = parse("id: ipopt\n[ipopt, lsqp]: 1\n");
+  EXPECT_EQ(error_of([&] { root.keys(); }), "solver.yaml:2: expected a plain key, got a sequence as a key");
+  EXPECT_EQ(error_of([&] { root.require_only_keys({"id"}); }),
+            "solver.yaml:2: expected a plain key, got a sequence as a key");
+  auto nested = parse("shape:\n  type: box\n  {size: 1}: 2\n");
+  EXPECT_EQ(error_of([&] { nested["shape"].require_only_keys({"type", "size"}); }),
+            "solver.yaml:3: shape: expected a plain key, got a map as a key");
+  // A null key keeps its YAML spelling.
+  EXPECT_EQ(parse("~: 1\n").keys(), std::vector<std::string>{"null"});
+}
+
 TEST(ConfigNode, MissingFileIsAnInputError) {
   EXPECT_EQ(error_of([] { ConfigNode::load_file("/nonexistent/dir/x.yaml"); }),
             "/nonexistent/dir/x.yaml: cannot open file");

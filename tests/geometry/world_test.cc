@@ -133,6 +133,15 @@ TEST(WorldTest, ErrorsNameFileAndKey) {
   EXPECT_NE(e.find("frames[1].name"), std::string::npos) << e;
 }
 
+// Found by fuzzing (fuzz/fuzz_world): "{type: box,!size: [...]}" makes a tagged map the key of the
+// shape map; yaml-cpp's bad-conversion exception escaped instead of this one-line error.
+TEST(WorldTest, NonScalarKeyIsAnInputError) {
+  const std::string e = world_error(
+      "frames:\n  - name: t\n    shapes:\n      - shape: {type: box,!size: [2.3, 1.24, 0.1]}\n");
+  EXPECT_NE(e.find("bad.yaml:4"), std::string::npos) << e;
+  EXPECT_NE(e.find("frames[0].shapes[0].shape: expected a plain key, got a "), std::string::npos) << e;
+}
+
 TEST(WorldTest, ParseJointValues) {
   EXPECT_EQ(parse_joint_values("1, -2.5,3e-1"), Eigen::Vector3d(1, -2.5, 0.3));
   EXPECT_EQ(parse_joint_values("").size(), 0);

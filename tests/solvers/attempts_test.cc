@@ -219,6 +219,12 @@ TEST(ParsePlan, ErrorsNameFileLineAndKey) {
   expect_contains(e, "at least one solver attempt");
 }
 
+// Found by fuzzing (fuzz/fuzz_solver_plan): a sequence as a map key escaped as a yaml-cpp exception.
+TEST(ParsePlan, NonScalarKeyIsAnInputError) {
+  EXPECT_EQ(parse_error("[ipopt, ipopt, lsqp]: 1\n"), "plan.yaml:1: expected a plain key, got a sequence as a key");
+  EXPECT_EQ(parse_error("- {solver: ipopt, [a]: 1}\n"), "plan.yaml:1: [0]: expected a plain key, got a sequence as a key");
+}
+
 // Unknown and malformed backend options are errors at load time, on the option's own line.
 TEST(ParsePlan, BackendOptionsAreValidatedAtLoadTime) {
   if (solver_available("ipopt")) {
