@@ -158,6 +158,15 @@ class Validator {
     }
     if (links.empty()) fail(robot, "robot", "<robot> has no <link>");
     std::set<std::string> joints;
+    // The joints must form a tree over the links. urdfdom builds its link graph from shared
+    // pointers before it checks that: a joint cycle (a link that is its own ancestor) would leave
+    // a reference cycle behind, leaked on every rejected file.
+    struct ParentJoint {
+      std::string parent_link;
+      std::string joint;
+      const TiXmlElement* element;
+    };
+    std::map<std::string, ParentJoint> parent_of;  // by child link
     for (TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
       const std::string name = required_attribute(j, "name", "joint");
       const std::string key = "joint[" + name + "]";
@@ -172,13 +181,21 @@ class Validator {
       if (!kSupported.count(type)) {
         fail(j, key + "@type", "unknown joint type '" + type + "' (expected revolute, continuous, prismatic or fixed)");
       }
-      for (const char* end : {"parent", "child"}) {
+      std::string ends[2];
+      for (int i = 0; i < 2; ++i) {
+        const char* end = i == 0 ? "parent" : "child";
         const TiXmlElement* e = j->FirstChildElement(end);
         if (!e) fail(j, key + "." + end, std::string("joint '") + name + "' has no <" + end + ">");
         const std::string link = required_attribute(e, "link", key + "." + end);
         if (!links.count(link)) {
           fail(e, key + "." + end + "@link", std::string(end) + " link '" + link + "' of joint '" + name + "' is not defined");
         }
+        ends[i] = link;
+      }
+      const auto [other, inserted] = parent_of.insert({ends[1], ParentJoint{ends[0], name, j}});
+      if (!inserted) {
+        fail(j, key + ".child@link", "link '" + ends[1] + "' is already the child of joint '" + other->second.joint +
+                                         "' (a link has at most one parent joint)");
       }
       origin(j, key);
       if (const TiXmlElement* a = j->FirstChildElement("axis")) {
@@ -207,6 +224,18 @@ class Validator {
         numbers(m, "offset", 1, key + ".mimic", false);
       }
       out.joint_order.push_back(name);
+    }
+    for (const auto& [child, first] : parent_of) {
+      std::string link = first.parent_link;
+      for (std::size_t steps = 0; steps <= parent_of.size(); ++steps) {
+        if (link == child) {
+          fail(first.element, "joint[" + first.joint + "]",
+               "joints form a cycle through link '" + child + "' (expected a tree of links)");
+        }
+        const auto up = parent_of.find(link);
+        if (up == parent_of.end()) break;
+        link = up->second.parent_link;
+      }
     }
     return out;
   }

@@ -198,6 +198,26 @@ TEST(UrdfTest, StructuralErrors) {
   EXPECT_NE(roots.find("urdfdom rejected the file"), std::string::npos) << roots;
 }
 
+// Found by fuzzing (fuzz/fuzz_urdf, LeakSanitizer): a joint whose child is its own parent (or
+// any joint cycle) reached urdfdom, whose link graph then leaked a shared-pointer cycle. dvr's
+// validation pass rejects it first, with the joint's line.
+TEST(UrdfTest, JointCyclesAndSecondParentsAreRejectedBeforeUrdfdom) {
+  const std::string self = error_of(robot(std::string(kTwoLinks) +
+                                          "  <joint name=\"j\" type=\"fixed\">\n"
+                                          "    <parent link=\"a\"/><child link=\"a\"/>\n"
+                                          "  </joint>\n"));
+  EXPECT_EQ(self, "test.urdf:5:3: joint[j]: joints form a cycle through link 'a' (expected a tree of links)");
+  const std::string cycle = error_of(robot(std::string(kTwoLinks) +
+                                           "  <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+                                           "  <joint name=\"k\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint>\n"));
+  EXPECT_EQ(cycle, "test.urdf:6:3: joint[k]: joints form a cycle through link 'a' (expected a tree of links)");
+  const std::string two = error_of(robot(std::string(kTwoLinks) + "  <link name=\"c\"/>\n" +
+                                         "  <joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+                                         "  <joint name=\"k\" type=\"fixed\"><parent link=\"c\"/><child link=\"b\"/></joint>\n"));
+  EXPECT_EQ(two, "test.urdf:7:3: joint[k].child@link: link 'b' is already the child of joint 'j' (a link has at most one "
+                 "parent joint)");
+}
+
 TEST(UrdfTest, ErrorsInFilesNameTheFile) {
   const std::string path = testing::scratch_dir() + "/broken.urdf";
   core::write_file_atomically(path, robot(std::string(kTwoLinks) +
