@@ -61,25 +61,34 @@ void write_described_file(const std::string& path, FuzzedDataProvider& in) {
       string_attribute(attributes, "a" + std::to_string(i), in.ConsumeRandomLengthString(8));
     }
   }
-  (void)groups;
   for (const char* name : kArrays) {
     if (in.ConsumeIntegralInRange(0, 15) == 0) continue;  // missing array
     const int rank = in.ConsumeIntegralInRange(0, 15) == 0 ? 2 : 1;
-    const hsize_t n = in.ConsumeIntegralInRange<hsize_t>(0, 12);
+    // Rarely an extent far beyond the file's size: a chunked array whose chunks were never
+    // written (HDF5 reads them as fill values).
+    const bool huge = in.ConsumeIntegralInRange(0, 31) == 0;
+    const hsize_t n = huge ? in.ConsumeIntegralInRange<hsize_t>(1, hsize_t{1} << 40) : in.ConsumeIntegralInRange<hsize_t>(0, 12);
     const hsize_t dims[2] = {n, 1};
-    H5::DataSpace space(rank, dims);
+    const hsize_t max_dims[2] = {H5S_UNLIMITED, H5S_UNLIMITED};
+    H5::DataSpace space(rank, dims, huge ? max_dims : nullptr);
+    H5::DSetCreatPropList plist;
+    if (huge) {
+      const hsize_t chunk[2] = {1024, 1};
+      plist.setChunk(rank, chunk);
+    }
     const bool as_float = in.ConsumeBool();
-    const hsize_t total = n;
+    const hsize_t total = huge ? 0 : n;
     if (as_float) {
       std::vector<double> values(total);
       for (double& v : values) v = in.ConsumeBool() ? in.ConsumeIntegralInRange(-2, 8) : in.ConsumeFloatingPoint<double>();
-      H5::DataSet ds = file.createDataSet(name, H5::PredType::IEEE_F64LE, space);
+      H5::DataSet ds = file.createDataSet(name, H5::PredType::IEEE_F64LE, space, plist);
       if (total > 0) ds.write(values.data(), H5::PredType::NATIVE_DOUBLE);
     } else {
       std::vector<std::uint64_t> values(total);
       for (std::uint64_t& v : values) v = element(in);
       const bool narrow = in.ConsumeBool();
-      H5::DataSet ds = file.createDataSet(name, narrow ? H5::PredType::STD_I8LE : H5::PredType::STD_U64LE, space);
+      H5::DataSet ds =
+          file.createDataSet(name, narrow ? H5::PredType::STD_I8LE : H5::PredType::STD_U64LE, space, plist);
       if (total > 0) {
         if (narrow) {
           std::vector<std::int8_t> bytes(values.begin(), values.end());

@@ -58,13 +58,16 @@ seed() {
   printf '%b' "$3" > "$out/seeds/$1/$2"
 }
 
-# yaml_dict FILES...: the keys of the files plus YAML punctuation, as a libFuzzer dictionary.
+# yaml_dict HARNESS FILES...: the keys of the files plus YAML punctuation, as the harness's
+# libFuzzer dictionary.
 yaml_dict() {
+  local harness="$1"
+  shift
   {
     printf '"%s"\n' ': ' '- ' '{' '}' '[' ']' ', ' '&a ' '*a' '!!str ' '!!int ' '|' '>' '---' '...' '~' 'null' \
-      'true' 'false' '.inf' '-.inf' '.nan' '0x' '1e308' '-1' '"' "'" '#'
+      'true' 'false' '.inf' '-.inf' '.nan' '0x' '1e308' '-1' '\"' "'" '#'
     grep -ohE '[A-Za-z_][A-Za-z0-9_]*:' "$@" | sort -u | sed 's/.*/"&"/'
-  } > "$out/dict/$2.dict.tmp"
+  } > "$out/dict/$harness.dict"
 }
 
 seeds() {
@@ -106,8 +109,7 @@ seeds() {
   cp fuzz/dict/problem_file.dict "$out/dict/expression.dict"
   local h
   for h in world motion_scene planning_scene planner_config bound_options learning_config solver_plan; do
-    yaml_dict "$out/seeds/$h"/* motion/configs/bounds.yaml "$h"
-    mv "$out/dict/$h.dict.tmp" "$out/dict/$h.dict"
+    yaml_dict "$h" "$out/seeds/$h"/* motion/configs/bounds.yaml
   done
   {
     grep -ohE '<[a-z_]+|</[a-z_]+>|[a-z_]+="' "$out"/seeds/urdf/* | sort -u | sed 's/"/\\"/g; s/.*/"&"/'
@@ -125,6 +127,7 @@ fuzz() {
   mkdir -p "$out/corpus/$h" "$out/findings/$h"
   local dict=()
   [ -f "$out/dict/$h.dict" ] && dict=(-dict="$out/dict/$h.dict")
+  LSAN_OPTIONS="suppressions=$(pwd)/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}" \
   "$bin" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -artifact_prefix="$out/findings/$h/" \
     -print_final_stats=1 "${dict[@]}" "$@" "$out/corpus/$h" "$out/seeds/$h"
 }
