@@ -123,10 +123,15 @@ Container decode(const std::string& path, const std::string& expected_kind) {
       NamedArray a;
       a.name = t.at("name").get<std::string>();
       a.shape = t.at("shape").get<std::vector<std::int64_t>>();
+      // The element count, checked against the payload dimension by dimension: the product of
+      // the shape could overflow 64 bits and wrap to a small number.
+      const std::uint64_t max_count = payload_size / sizeof(float);
       std::uint64_t count = 1;
       for (auto d : a.shape) {
         if (d < 0) fail("negative dimension in " + a.name);
-        count *= static_cast<std::uint64_t>(d);
+        const auto n = static_cast<std::uint64_t>(d);
+        if (n != 0 && count > max_count / n) fail("tensor " + a.name + " out of bounds");
+        count *= n;
       }
       const auto offset = t.at("offset").get<std::uint64_t>();
       if (offset > payload_size || count * sizeof(float) > payload_size - offset) fail("tensor " + a.name + " out of bounds");

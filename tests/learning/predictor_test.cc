@@ -232,5 +232,30 @@ TEST(LearningModelFile, TruncatedForeignCorruptAndCheckpointFilesAreRejected) {
   EXPECT_THROW(net.set_parameters(read_checkpoint(dir + "/mixed.ckpt").parameters, "mixed.ckpt"), core::InputError);
 }
 
+// Found by fuzzing (fuzz/fuzz_model_file): a tensor shape whose element count times 4 bytes wraps
+// around 64 bits passed the bounds check and the reader asked for 2^62 floats (std::length_error
+// instead of the one-line error); a product that wraps to 0 was accepted with no weights. No
+// libtorch needed.
+TEST(LearningModelFile, TensorShapesBeyondThePayloadAreRejected) {
+  const std::string dir = dvr::testing::scratch_dir();
+  for (const std::vector<std::int64_t>& shape : {std::vector<std::int64_t>{std::int64_t{1} << 62},
+                                                 std::vector<std::int64_t>{std::int64_t{1} << 62, 4},
+                                                 std::vector<std::int64_t>{3, 2}}) {
+    Checkpoint k;
+    k.config = testing::small_model(4);
+    k.parameters = {{"w", shape, {1, 2, 3, 4, 5}}};  // 5 floats of payload
+    k.optimizer_state = "x";
+    const std::string path = dir + "/wide.ckpt";
+    write_checkpoint(path, k);
+    try {
+      read_checkpoint(path);
+      ADD_FAILURE() << "shape of " << shape.size() << " dimensions was accepted";
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                path + ": tensor w out of bounds (expected a dvr checkpoint file, see docs/datasets.md)");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dvr::learning
