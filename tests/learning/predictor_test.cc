@@ -232,7 +232,7 @@ TEST(LearningModelFile, TruncatedForeignCorruptAndCheckpointFilesAreRejected) {
   EXPECT_THROW(net.set_parameters(read_checkpoint(dir + "/mixed.ckpt").parameters, "mixed.ckpt"), core::InputError);
 }
 
-// Found by fuzzing (fuzz/fuzz_model_file): a tensor shape whose element count times 4 bytes wraps
+// Found while writing fuzz/fuzz_model_file (reproduced through the harness): a tensor shape whose element count times 4 bytes wraps
 // around 64 bits passed the bounds check and the reader asked for 2^62 floats (std::length_error
 // instead of the one-line error); a product that wraps to 0 was accepted with no weights. No
 // libtorch needed.
