@@ -206,6 +206,7 @@ void write_hdf5(const std::string& name, const Dataset& dataset) {
 
 struct Reader {
   const std::string& path;
+  std::uintmax_t file_size;
 
   [[noreturn]] void fail(const std::string& key, const std::string& message) const {
     throw core::InputError({path, 0, 0, key}, message);
@@ -223,6 +224,14 @@ struct Reader {
     const bool want_float = std::is_floating_point<T>::value;
     if ((want_float && cls != H5T_FLOAT) || (!want_float && cls != H5T_INTEGER)) {
       fail(name, std::string("expected ") + (want_float ? "a floating-point" : "an integer") + " array");
+    }
+    // dvr writes every element (no compression), so an array cannot hold more elements than the
+    // file has bytes for; a larger extent (chunks never written read as fill values in HDF5) is a
+    // corrupt file, not a reason to allocate terabytes.
+    const std::size_t element_size = std::max<std::size_t>(ds.getDataType().getSize(), 1);
+    if (n > file_size / element_size) {
+      fail(name, std::to_string(n) + " elements of " + std::to_string(element_size) + " bytes do not fit in the file (" +
+                     std::to_string(file_size) + " bytes; expected a dvr dataset, see docs/datasets.md)");
     }
     std::vector<T> out(n);
     try {
@@ -296,7 +305,10 @@ Dataset read_dataset(const std::string& path) {
   if (!has_hdf5_signature(path)) {
     throw core::InputError({path, 0, 0, ""}, "not an HDF5 file (expected a dvr dataset, see docs/datasets.md)");
   }
-  const Reader r{path};
+  std::error_code size_error;
+  const std::uintmax_t file_size = std::filesystem::file_size(path, size_error);
+  if (size_error) throw core::InputError({path, 0, 0, ""}, "cannot open file (" + size_error.message() + ")");
+  const Reader r{path, file_size};
   Dataset d;
   try {
     H5::H5File file(path, H5F_ACC_RDONLY);

@@ -7,7 +7,8 @@ dvr_test(dvr_learning_tests
     config_test.cc
     predictor_test.cc
     training_test.cc
-  DEPS dvr_learning dvr_domains nlohmann_json::nlohmann_json)
+  DEPS dvr_learning dvr_domains dvr_hdf5 nlohmann_json::nlohmann_json)
+# (dvr_hdf5: dataset_test.cc writes a corrupt file with the HDF5 API itself.)
 
 dvr_test(dvr_learning_cli_tests
   SOURCES cmd_model_test.cc

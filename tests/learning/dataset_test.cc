@@ -2,6 +2,7 @@
 // truncated, foreign and corrupt files. No libtorch needed.
 #include "learning/dataset.h"
 
+#include <H5Cpp.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -179,6 +180,24 @@ TEST(LearningDataset, TruncatedForeignAndCorruptFilesGiveOneLineErrors) {
   const std::string bad_header = dir + "/bad_header.h5";
   core::write_file_atomically(bad_header, header, true);
   expect_input_error(bad_header, "truncated or corrupt HDF5");
+}
+
+// Found while writing fuzz/fuzz_dataset (its described files with a huge unwritten extent): an
+// array whose extent is far beyond the file (chunks never written, read as fill values) made the
+// reader allocate the whole extent, 8 TiB here (std::bad_alloc instead of the one-line error).
+TEST(LearningDataset, ArrayExtentBeyondTheFileIsRejectedBeforeAllocating) {
+  const std::string path = dvr::testing::scratch_dir() + "/huge_extent.h5";
+  write_dataset(path, sample_dataset());
+  {
+    H5::H5File file(path, H5F_ACC_RDWR);
+    H5::DataSet seconds = file.openDataSet("/prefixes/seconds");
+    const hsize_t extent = hsize_t{1} << 40;
+    seconds.extend(&extent);
+  }
+  const auto size = std::filesystem::file_size(path);
+  EXPECT_EQ(expect_input_error(path, "/prefixes/seconds"),
+            path + ": /prefixes/seconds: 1099511627776 elements of 4 bytes do not fit in the file (" +
+                std::to_string(size) + " bytes; expected a dvr dataset, see docs/datasets.md)");
 }
 
 TEST(LearningDatasetChunks, FinishedChunksSurviveAndFinalizeMergesThem) {
