@@ -1,14 +1,18 @@
 // learning::read_dataset: HDF5 dataset files (docs/datasets.md). Two input forms, chosen by the
 // first byte:
-//   even: the rest is the file itself (HDF5's own parsing and dvr's reader on mutated files;
-//         the seeds are small files written by learning::write_dataset);
 //   odd:  the rest describes a well-formed HDF5 file with arbitrary contents (which attributes and
 //         arrays exist, their types, lengths and values), written here with the HDF5 C++ API, so
-//         that the fuzzer reaches dvr's consistency checks behind HDF5's checksums.
+//         that the fuzzer reaches dvr's consistency checks behind HDF5's checksums;
+//   even: the rest is the file itself (HDF5's own parsing and dvr's reader on mutated files; the
+//         seeds are small files written by learning::write_dataset). Only with the environment
+//         variable DVR_FUZZ_HDF5_RAW set: HDF5 1.10.8 itself hangs on some corrupt global heaps
+//         (docs/fuzzing.md, "Findings"), which dvr cannot guard against; otherwise such inputs
+//         are skipped.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <H5Cpp.h>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -108,7 +112,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   H5::Exception::dontPrint();
   std::string path;
+  static const bool raw_files = std::getenv("DVR_FUZZ_HDF5_RAW") != nullptr;
   if (data[0] % 2 == 0) {
+    if (!raw_files) return 0;
     path = dvr::fuzz::write_input(data + 1, size - 1, "dataset.h5");
   } else {
     path = dvr::fuzz::write_input(nullptr, 0, "dataset.h5");

@@ -154,6 +154,7 @@ smoke() {
     echo "fuzz smoke: findings in ${failed[*]}" >&2
     return 1
   fi
+  echo "fuzz smoke: no findings in $(harnesses "$@" | wc -l) harnesses"
 }
 
 long() {
