@@ -103,7 +103,13 @@ World world_from_config(const core::ConfigNode& root, const std::string& base_di
       } else {
         std::filesystem::path urdf = urdf_name;
         if (urdf.is_relative()) urdf = std::filesystem::path(base_dir) / urdf;
-        if (!std::filesystem::exists(urdf)) item["urdf"].fail("URDF file '" + urdf.string() + "' does not exist");
+        // The non-throwing overload: a path the system cannot even look up (a name too long, a
+        // folder without permission) is the user's input error too.
+        std::error_code lookup;
+        if (!std::filesystem::exists(urdf, lookup)) {
+          item["urdf"].fail("URDF file '" + urdf.string() + "' " +
+                            (lookup ? "cannot be looked up (" + lookup.message() + ")" : std::string("does not exist")));
+        }
         robot = at_node(item, [&] { return add_urdf_file(tree, urdf.string(), options); });
       }
       const int n = static_cast<int>(robot.coordinates.size());

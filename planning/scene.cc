@@ -74,7 +74,11 @@ PlanningScene planning_scene_from_config(const core::ConfigNode& root, const std
   if (world.is_scalar()) {
     std::filesystem::path p = world.as<std::string>();
     if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-    if (!std::filesystem::exists(p)) world.fail("world file '" + p.string() + "' does not exist");
+    std::error_code lookup;  // (the non-throwing overload, as for URDF paths in geometry/world.cc)
+    if (!std::filesystem::exists(p, lookup)) {
+      world.fail("world file '" + p.string() + "' " +
+                 (lookup ? "cannot be looked up (" + lookup.message() + ")" : std::string("does not exist")));
+    }
     w = geometry::load_world(p.string());
   } else {
     w = geometry::world_from_config(world, base_dir);

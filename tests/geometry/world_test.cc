@@ -142,6 +142,15 @@ TEST(WorldTest, NonScalarKeyIsAnInputError) {
   EXPECT_NE(e.find("frames[0].shapes[0].shape: expected a plain key, got a "), std::string::npos) << e;
 }
 
+// Found by fuzzing (fuzz/fuzz_motion_scene): a URDF path the system cannot look up (a name longer
+// than NAME_MAX) escaped as std::filesystem::filesystem_error.
+TEST(WorldTest, UrdfPathThatCannotBeLookedUpIsAnInputError) {
+  const std::string name(300, 'u');
+  const std::string e = world_error("robots:\n  - urdf: " + name + "\n");
+  EXPECT_EQ(e, testing::scratch_dir() + "/bad.yaml:2: robots[0].urdf: URDF file '" + testing::scratch_dir() + "/" + name +
+                   "' cannot be looked up (File name too long)");
+}
+
 TEST(WorldTest, ParseJointValues) {
   EXPECT_EQ(parse_joint_values("1, -2.5,3e-1"), Eigen::Vector3d(1, -2.5, 0.3));
   EXPECT_EQ(parse_joint_values("").size(), 0);

@@ -65,6 +65,15 @@ TEST(PlanningScene, ValidTextLoads) {
   EXPECT_NEAR(s.regions.at("goal").half.x(), 0.05, 1e-12);
 }
 
+// Found by fuzzing (fuzz/fuzz_motion_scene, through the same check in geometry/world.cc): a path
+// the system cannot look up (a name longer than NAME_MAX) made std::filesystem::exists throw its
+// filesystem_error instead of the one-line error.
+TEST(PlanningScene, WorldPathThatCannotBeLookedUpIsAnInputError) {
+  const std::string name(300, 'w');
+  EXPECT_EQ(load_error("name: s\ndomain: pick_place\nworld: " + name + "\n"),
+            "bad.yaml:3: world: world file './" + name + "' cannot be looked up (File name too long)");
+}
+
 TEST(PlanningScene, BadFilesNameFileLineAndKey) {
   // Unknown goal object: line 13 is the goal line.
   std::string e = load_error(scene_text("{object: b9, region: goal}"));
