@@ -136,7 +136,8 @@ Container decode(const std::string& path, const std::string& expected_kind) {
       const auto offset = t.at("offset").get<std::uint64_t>();
       if (offset > payload_size || count * sizeof(float) > payload_size - offset) fail("tensor " + a.name + " out of bounds");
       a.values.resize(count);
-      std::memcpy(a.values.data(), bytes.data() + payload + offset, count * sizeof(float));
+      // (memcpy with the null data() of an empty vector is undefined even for 0 bytes.)
+      if (count > 0) std::memcpy(a.values.data(), bytes.data() + payload + offset, count * sizeof(float));
       c.tensors.push_back(std::move(a));
     }
     for (const auto& b : c.header.at("blobs")) {

@@ -257,5 +257,22 @@ TEST(LearningModelFile, TensorShapesBeyondThePayloadAreRejected) {
   }
 }
 
+// Found by fuzzing (fuzz/fuzz_model_file, UBSan): a tensor with a zero dimension was copied with
+// memcpy from the null data() of its empty vector. Reads back empty; the undefined behaviour
+// itself shows only in a sanitizer build (-DDVR_SANITIZE=ON, or the fuzz build).
+TEST(LearningModelFile, EmptyTensorsReadBackEmpty) {
+  Checkpoint k;
+  k.config = testing::small_model(4);
+  k.parameters = {{"empty", {0, 3}, {}}, {"w", {2}, {1.5f, -2}}};
+  k.optimizer_state = "x";
+  const std::string path = dvr::testing::scratch_dir() + "/empty_tensor.ckpt";
+  write_checkpoint(path, k);
+  const Checkpoint back = read_checkpoint(path);
+  ASSERT_EQ(back.parameters.size(), 2u);
+  EXPECT_EQ(back.parameters[0].shape, (std::vector<std::int64_t>{0, 3}));
+  EXPECT_TRUE(back.parameters[0].values.empty());
+  EXPECT_EQ(back.parameters[1].values, (std::vector<float>{1.5f, -2}));
+}
+
 }  // namespace
 }  // namespace dvr::learning
