@@ -147,8 +147,11 @@ TEST(WorldTest, NonScalarKeyIsAnInputError) {
 TEST(WorldTest, UrdfPathThatCannotBeLookedUpIsAnInputError) {
   const std::string name(300, 'u');
   const std::string e = world_error("robots:\n  - urdf: " + name + "\n");
-  EXPECT_EQ(e, testing::scratch_dir() + "/bad.yaml:2: robots[0].urdf: URDF file '" + testing::scratch_dir() + "/" + name +
-                   "' cannot be looked up (File name too long)");
+  // (world_error's folder is a fresh scratch folder: compare around it.)
+  EXPECT_NE(e.find("/bad.yaml:2: robots[0].urdf: URDF file '/"), std::string::npos) << e;
+  const std::string tail = "/" + name + "' cannot be looked up (File name too long)";
+  ASSERT_GE(e.size(), tail.size()) << e;
+  EXPECT_EQ(e.substr(e.size() - tail.size()), tail);
 }
 
 TEST(WorldTest, ParseJointValues) {
