@@ -218,6 +218,13 @@ std::vector<TestProblem> parse_problem_file(const std::string& json_text, const 
     root = json::parse(json_text);
   } catch (const json::parse_error& e) {
     rethrow_syntax_error(e, json_text, file_label);
+  } catch (const json::exception& e) {
+    // The parser's other error: out_of_range 406, a number that overflows a double ("1e400"),
+    // which carries no position. what() is "[json.exception.out_of_range.406] <reason>".
+    std::string reason = e.what();
+    const std::size_t bracket = reason.find("] ");
+    if (reason.rfind("[json.exception.", 0) == 0 && bracket != std::string::npos) reason = reason.substr(bracket + 2);
+    throw core::InputError({file_label, 0, 0, ""}, "invalid JSON: " + reason);
   }
   Reader reader(file_label);
   if (!root.is_object()) reader.fail("", core::expected_got("a JSON object with a \"problems\" array", describe(root)));

@@ -138,6 +138,17 @@ TEST(ProblemFileTest, ReportsJsonSyntaxErrorsWithLineAndColumn) {
   EXPECT_EQ(message.find('\n'), std::string::npos);
 }
 
+// Found by fuzzing (fuzz/fuzz_problem_file): a number that overflows a double made nlohmann's
+// parser throw out_of_range (406), which escaped instead of the one-line error.
+TEST(ProblemFileTest, NumberOverflowIsAnInputError) {
+  try {
+    parse_problem_file("{\"problems\": [{\"name\": \"p\", \"n\": 1e30810}]}", "big.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "big.json: invalid JSON: number overflow parsing '1e30810'");
+  }
+}
+
 TEST(ProblemFileTest, ReportsFieldErrorsWithTheirPath) {
   EXPECT_EQ(error_of(one_problem(R"("objective": "x[0]", "bounds": [[0, 1], [2, "a"]])")),
             "bad.json: problems[0].bounds[1][1]: expected a number, got the string \"a\" (problem P)");
