@@ -133,6 +133,27 @@ TEST(WorldTest, ErrorsNameFileAndKey) {
   EXPECT_NE(e.find("frames[1].name"), std::string::npos) << e;
 }
 
+// Found by fuzzing (fuzz/fuzz_world): "{type: box,!size: [...]}" makes a tagged map the key of the
+// shape map; yaml-cpp's bad-conversion exception escaped instead of this one-line error.
+TEST(WorldTest, NonScalarKeyIsAnInputError) {
+  const std::string e = world_error(
+      "frames:\n  - name: t\n    shapes:\n      - shape: {type: box,!size: [2.3, 1.24, 0.1]}\n");
+  EXPECT_NE(e.find("bad.yaml:4"), std::string::npos) << e;
+  EXPECT_NE(e.find("frames[0].shapes[0].shape: expected a plain key, got a "), std::string::npos) << e;
+}
+
+// Found by fuzzing (fuzz/fuzz_motion_scene): a URDF path the system cannot look up (a name longer
+// than NAME_MAX) escaped as std::filesystem::filesystem_error.
+TEST(WorldTest, UrdfPathThatCannotBeLookedUpIsAnInputError) {
+  const std::string name(300, 'u');
+  const std::string e = world_error("robots:\n  - urdf: " + name + "\n");
+  // (world_error's folder is a fresh scratch folder: compare around it.)
+  EXPECT_NE(e.find("/bad.yaml:2: robots[0].urdf: URDF file '/"), std::string::npos) << e;
+  const std::string tail = "/" + name + "' cannot be looked up (File name too long)";
+  ASSERT_GE(e.size(), tail.size()) << e;
+  EXPECT_EQ(e.substr(e.size() - tail.size()), tail);
+}
+
 TEST(WorldTest, ParseJointValues) {
   EXPECT_EQ(parse_joint_values("1, -2.5,3e-1"), Eigen::Vector3d(1, -2.5, 0.3));
   EXPECT_EQ(parse_joint_values("").size(), 0);

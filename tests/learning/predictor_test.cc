@@ -232,5 +232,47 @@ TEST(LearningModelFile, TruncatedForeignCorruptAndCheckpointFilesAreRejected) {
   EXPECT_THROW(net.set_parameters(read_checkpoint(dir + "/mixed.ckpt").parameters, "mixed.ckpt"), core::InputError);
 }
 
+// Found while writing fuzz/fuzz_model_file (reproduced through the harness): a tensor shape whose element count times 4 bytes wraps
+// around 64 bits passed the bounds check and the reader asked for 2^62 floats (std::length_error
+// instead of the one-line error); a product that wraps to 0 was accepted with no weights. No
+// libtorch needed.
+TEST(LearningModelFile, TensorShapesBeyondThePayloadAreRejected) {
+  const std::string dir = dvr::testing::scratch_dir();
+  for (const std::vector<std::int64_t>& shape : {std::vector<std::int64_t>{std::int64_t{1} << 62},
+                                                 std::vector<std::int64_t>{std::int64_t{1} << 62, 4},
+                                                 std::vector<std::int64_t>{3, 2}}) {
+    Checkpoint k;
+    k.config = testing::small_model(4);
+    k.parameters = {{"w", shape, {1, 2, 3, 4, 5}}};  // 5 floats of payload
+    k.optimizer_state = "x";
+    const std::string path = dir + "/wide.ckpt";
+    write_checkpoint(path, k);
+    try {
+      read_checkpoint(path);
+      ADD_FAILURE() << "shape of " << shape.size() << " dimensions was accepted";
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                path + ": tensor w out of bounds (expected a dvr checkpoint file, see docs/datasets.md)");
+    }
+  }
+}
+
+// Found by fuzzing (fuzz/fuzz_model_file, UBSan): a tensor with a zero dimension was copied with
+// memcpy from the null data() of its empty vector. Reads back empty; the undefined behaviour
+// itself shows only in a sanitizer build (-DDVR_SANITIZE=ON, or the fuzz build).
+TEST(LearningModelFile, EmptyTensorsReadBackEmpty) {
+  Checkpoint k;
+  k.config = testing::small_model(4);
+  k.parameters = {{"empty", {0, 3}, {}}, {"w", {2}, {1.5f, -2}}};
+  k.optimizer_state = "x";
+  const std::string path = dvr::testing::scratch_dir() + "/empty_tensor.ckpt";
+  write_checkpoint(path, k);
+  const Checkpoint back = read_checkpoint(path);
+  ASSERT_EQ(back.parameters.size(), 2u);
+  EXPECT_EQ(back.parameters[0].shape, (std::vector<std::int64_t>{0, 3}));
+  EXPECT_TRUE(back.parameters[0].values.empty());
+  EXPECT_EQ(back.parameters[1].values, (std::vector<float>{1.5f, -2}));
+}
+
 }  // namespace
 }  // namespace dvr::learning
