@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "domains/pick_place/domain.h"
+#include "planning/datagen.h"
 #include "motion/trajectory.h"
 #include "tests/testing/test_paths.h"
 
@@ -138,6 +139,24 @@ TEST(PlannerConfig, BadFilesNameTheKey) {
   e = error("search: {strategy: bfs, max_length: 4}\nplanner: 1\n");
   EXPECT_NE(e.find("planner"), std::string::npos) << e;
   EXPECT_EQ(error("search: {strategy: bfs, max_length: 4}\n"), "");
+}
+
+// The labelling's budget counts CPU seconds (planning/datagen.h): a budget of 1 us has run out
+// before the first node is labelled, whatever the machine's load; without a budget the same
+// scene labels its prefixes and says the budget was not spent.
+TEST(LabelScene, CpuBudgetStopsTheLabellingAndSaysSo) {
+  const PlanningScene s = scene("handover");
+  const PlannerConfig c = config(s, "bfs");
+  LabelOptions o;
+  o.max_length = 2;
+  o.time_budget = 1e-6;
+  LabelStats spent;
+  EXPECT_TRUE(label_scene(s, c, o, 0, {}, &spent).sequences.empty());
+  EXPECT_TRUE(spent.budget_spent);
+  o.time_budget = 0;
+  LabelStats full;
+  EXPECT_FALSE(label_scene(s, c, o, 0, {}, &full).sequences.empty());
+  EXPECT_FALSE(full.budget_spent);
 }
 
 }  // namespace
