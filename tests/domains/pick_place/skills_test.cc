@@ -266,6 +266,23 @@ TEST(PickPlaceSkillsTest, EveryTopGraspModeClosesAlongItsSignedAxisAndCentresAcr
 // An object wider than the gripper opens (14 cm > 7 cm) across the closing axis of modes 3, 4
 // (1, 2 for the turned box): the constant row ".width" is violated by exactly 14 - 7 = 7 cm at
 // the pose bound, decided without a solve; the other modes have no such row.
+// The pose bound of `seq` refuses without a solve (0 iterations), and the row `label` is among
+// its violations with the value `excess`.
+void expect_refused_by_constant_row(const planning::PlanningScene& scene, const logic::Task& task,
+                                    const std::vector<logic::ActionId>& seq, const std::string& label, double excess) {
+  const motion::SpecBuilder build = [&](int n) { return scene.domain->spec(scene, task, seq, n); };
+  const motion::BoundResult r = motion::solve_pose_bound(build, 2, shipped_options(scene));
+  EXPECT_FALSE(r.feasible) << label;
+  EXPECT_EQ(r.solver.iterations, 0) << r.summary();
+  bool found = false;
+  for (const solvers::Violation& v : r.violations) {
+    if (v.label.find(label) == std::string::npos) continue;
+    found = true;
+    EXPECT_NEAR(v.value, excess, 1e-12) << v.label;
+  }
+  EXPECT_TRUE(found) << r.summary();
+}
+
 TEST(PickPlaceSkillsTest, WidthRowOfATooWideObjectIsItsExcessWidth) {
   REQUIRE_IPOPT();
   for (const bool turned : {false, true}) {
@@ -284,17 +301,7 @@ TEST(PickPlaceSkillsTest, WidthRowOfATooWideObjectIsItsExcessWidth) {
       for (const motion::Objective& o : spec.objectives) rows += o.name == label ? 1 : 0;
       EXPECT_EQ(rows, too_wide ? 1 : 0) << (turned ? "turned " : "") << m;
       if (!too_wide) continue;
-      const motion::SpecBuilder build = [&](int n) { return scene.domain->spec(scene, task, seq, n); };
-      const motion::BoundResult r = motion::solve_pose_bound(build, 2, shipped_options(scene));
-      EXPECT_FALSE(r.feasible) << m;
-      EXPECT_EQ(r.solver.iterations, 0) << r.summary();
-      bool found = false;
-      for (const solvers::Violation& v : r.violations) {
-        if (v.label.find(label) == std::string::npos) continue;
-        found = true;
-        EXPECT_NEAR(v.value, 0.07, 1e-12) << v.label;
-      }
-      EXPECT_TRUE(found) << r.summary();
+      expect_refused_by_constant_row(scene, task, seq, label, 0.07);
     }
   }
 }
@@ -513,17 +520,7 @@ TEST(PickPlaceSkillsTest, SideHandoverWidthRowIsTheExcessAcrossTheClosingAxis) {
     EXPECT_EQ(rows, too_wide ? 1 : 0) << m;
     EXPECT_EQ(others, 0) << m;
     if (!too_wide) continue;
-    const motion::SpecBuilder build = [&](int n) { return scene.domain->spec(scene, task, seq, n); };
-    const motion::BoundResult r = motion::solve_pose_bound(build, 2, shipped_options(scene));
-    EXPECT_FALSE(r.feasible) << m;
-    EXPECT_EQ(r.solver.iterations, 0) << r.summary();
-    bool found = false;
-    for (const solvers::Violation& v : r.violations) {
-      if (v.label.find(label) == std::string::npos) continue;
-      found = true;
-      EXPECT_NEAR(v.value, 0.02, 1e-12) << v.label;
-    }
-    EXPECT_TRUE(found) << r.summary();
+    expect_refused_by_constant_row(scene, task, seq, label, 0.02);
   }
 }
 
