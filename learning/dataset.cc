@@ -502,13 +502,28 @@ std::vector<std::string> DatasetChunks::chunk_files() const {
 
 std::vector<std::uint64_t> DatasetChunks::finished_scene_ids() const {
   std::vector<std::uint64_t> ids;
+  std::map<std::string, ChunkIds> seen;
   for (const auto& path : chunk_files()) {
-    const Dataset d = read_dataset(path);
-    if (d.domain != domain_) {
-      throw core::InputError({path, 0, 0, "domain"}, core::expected_got("'" + domain_ + "'", "'" + d.domain + "'"));
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(path, ec);
+    const auto mtime = fs::last_write_time(path, ec).time_since_epoch().count();
+    const auto known = read_ids_.find(path);
+    ChunkIds entry;
+    if (!ec && known != read_ids_.end() && known->second.size == size && known->second.mtime == mtime) {
+      entry = std::move(known->second);
+    } else {
+      const Dataset d = read_dataset(path);
+      if (d.domain != domain_) {
+        throw core::InputError({path, 0, 0, "domain"}, core::expected_got("'" + domain_ + "'", "'" + d.domain + "'"));
+      }
+      entry.size = ec ? 0 : size;
+      entry.mtime = ec ? 0 : static_cast<std::int64_t>(mtime);
+      for (const auto& s : d.scenes) entry.ids.push_back(s.id);
     }
-    for (const auto& s : d.scenes) ids.push_back(s.id);
+    ids.insert(ids.end(), entry.ids.begin(), entry.ids.end());
+    seen.emplace(path, std::move(entry));
   }
+  read_ids_ = std::move(seen);  // removed chunks (compaction) drop out
   std::sort(ids.begin(), ids.end());
   return ids;
 }

@@ -84,7 +84,9 @@ class DatasetChunks {
   DatasetChunks(std::string directory, std::string domain);
 
   const std::string& directory() const { return directory_; }
-  // Ids of the scenes in the finished chunks present now.
+  // Ids of the scenes in the finished chunks present now. A chunk file is read once: chunks are
+  // renamed into place complete and never rewritten, so its ids are kept by path, size and
+  // modification time (a progress poll then costs a folder listing, not a read of every chunk).
   std::vector<std::uint64_t> finished_scene_ids() const;
   // Writes the scenes (non-empty, ids not yet finished) as one chunk file; returns its path.
   std::string write_chunk(const std::vector<SceneRecord>& scenes,
@@ -100,8 +102,14 @@ class DatasetChunks {
   std::size_t compact() const;
 
  private:
+  struct ChunkIds {
+    std::uintmax_t size = 0;
+    std::int64_t mtime = 0;
+    std::vector<std::uint64_t> ids;
+  };
   std::string directory_;
   std::string domain_;
+  mutable std::map<std::string, ChunkIds> read_ids_;  // by chunk path
 };
 
 }  // namespace dvr::learning

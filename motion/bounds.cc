@@ -199,11 +199,16 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
   const std::vector<double>& x = out.solver.x.empty() ? x0 : out.solver.x;
   const Timing& timing = problem->timing();
   for (int p = 0; p < timing.phases; ++p) out.keys.push_back(problem->joints(x, timing.slice(p + 1.0)));
+  // Only a sequence bound starts a path, so only it keeps every slice and the moving switches'
+  // values over their intervals (interpolated_guess reads them).
+  const bool starts_path = level == BoundLevel::kSequence;
   out.key_slices_per_phase = timing.steps_per_phase;
-  for (int t = 0; t < timing.num_slices(); ++t) out.key_slices.push_back(problem->joints(x, t));
+  if (starts_path) {
+    for (int t = 0; t < timing.num_slices(); ++t) out.key_slices.push_back(problem->joints(x, t));
+  }
   for (int i = 0; i < problem->num_switches(); ++i) {
     out.switch_values[i] = problem->switch_values(x, i);
-    if (!problem->switch_spec(i).moving || problem->switch_variable(i, 0) < 0) continue;
+    if (!starts_path || !problem->switch_spec(i).moving || problem->switch_variable(i, 0) < 0) continue;
     std::vector<std::pair<double, Eigen::VectorXd>>& k = out.switch_keys[i];
     for (int t = problem->switch_slice(i); t <= problem->switch_last_slice(i); ++t) {
       k.emplace_back(timing.time_of_slice(t), problem->switch_values_at(x, i, t));

@@ -224,5 +224,31 @@ TEST(LearningDatasetChunks, FinishedChunksSurviveAndFinalizeMergesThem) {
   EXPECT_THROW(DatasetChunks(dir, "pushing").finished_scene_ids(), core::InputError);
 }
 
+// finished_scene_ids keeps what it read per chunk file; a file that changes or goes away must not
+// leave its old ids behind.
+TEST(LearningDatasetChunks, FinishedIdsFollowChunksThatAreReplacedOrRemoved) {
+  const std::string dir = dvr::testing::scratch_dir() + "/ids.h5.chunks";
+  const Dataset d = sample_dataset();  // scene ids 3, 11 and 5
+  DatasetChunks chunks(dir, "pick_place");
+  const std::string first = chunks.write_chunk({d.scenes[0]});
+  const std::string second = chunks.write_chunk({d.scenes[1]});
+  const std::uint64_t a = d.scenes[0].id, b = d.scenes[1].id, c = d.scenes[2].id;
+  EXPECT_EQ(chunks.finished_scene_ids(), (std::vector<std::uint64_t>{a, b}));
+  // The same path now holds another scene (and a different size): its ids are read again.
+  Dataset other;
+  other.domain = "pick_place";
+  other.scenes = {d.scenes[2], d.scenes[0]};
+  write_dataset(first, other);
+  std::vector<std::uint64_t> expected{a, b, c};
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(chunks.finished_scene_ids(), expected);
+  std::filesystem::remove(second);
+  expected = {a, c};
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(chunks.finished_scene_ids(), expected);
+  chunks.compact();  // one chunk: nothing to join
+  EXPECT_EQ(chunks.finished_scene_ids(), expected);
+}
+
 }  // namespace
 }  // namespace dvr::learning
