@@ -1,7 +1,11 @@
 # The `dvr` executable: main.cc dispatches to the verbs, one apps/cmd_*.cc file each (found by
 # name, each registers itself with DVR_REGISTER_COMMAND).
 file(GLOB DVR_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
-add_executable(dvr main.cc worker_pool.cc mpi_world.cc model_predictor.cc ${DVR_COMMAND_SOURCES})
+# `dvr eval` writes its plotting script (matplotlib) next to the report and runs it.
+dvr_embed_files(${CMAKE_CURRENT_BINARY_DIR}/app_files.cc NAMESPACE dvr::apps FUNCTION embedded_app_file
+                FILES ${CMAKE_CURRENT_SOURCE_DIR}/plot_eval.py)
+add_executable(dvr main.cc worker_pool.cc mpi_world.cc model_predictor.cc ${CMAKE_CURRENT_BINARY_DIR}/app_files.cc
+               ${DVR_COMMAND_SOURCES})
 if(DVR_WITH_MPI)
   target_link_libraries(dvr PRIVATE MPI::MPI_CXX)
   set_source_files_properties(mpi_world.cc PROPERTIES COMPILE_DEFINITIONS "DVR_HAVE_MPI=1;OMPI_SKIP_MPICXX=1;MPICH_SKIP_MPICXX=1")

@@ -2,17 +2,20 @@
 // (planning/eval.h). Jobs (scene x strategy) run in --jobs worker processes (this binary started
 // again with --worker), each record written atomically as it finishes, so a killed eval resumes
 // where it stopped (apps/worker_pool.h); --shard i/K splits the scenes over machines (copy the runs/ folders
-// together and run again with --report-only to merge).
+// together and run again with --report-only to merge); under mpirun every rank is a worker and
+// rank 0 writes the report. The report's figures come from plot_eval.py (embedded, written next
+// to the report and run with python3 and matplotlib).
 #include <CLI/CLI.hpp>
 
-
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "apps/command.h"
 #include "apps/model_predictor.h"
+#include "apps/mpi_world.h"
 #include "apps/worker_pool.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -21,6 +24,7 @@
 #include "planning/eval.h"
 
 namespace dvr::apps {
+const std::string* embedded_app_file(const std::string& name);  // app_files.cc (CMake: dvr_embed_files)
 namespace {
 
 struct EvalArgs {
@@ -28,6 +32,8 @@ struct EvalArgs {
   std::string strategies = "multibound";
   std::string shapes;
   std::string shard = "0/1";
+  std::string objects = "2";
+  bool plots = true;
   int jobs = 1;
   int worker = -1;  // internal: this process is worker `worker` of `jobs`
   bool report_only = false;
@@ -67,11 +73,85 @@ int run_worker(const EvalArgs& a) {
   return core::interrupt_requested() ? 130 : 0;
 }
 
+// "N" or "LOW..HIGH" (validate_eval_options checks the range).
+void parse_objects(const std::string& text, planning::EvalOptions& o) {
+  int low = 0, high = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d..%d%c", &low, &high, &tail) == 2) {
+    o.sample.objects = low;
+    o.objects_high = high;
+  } else if (std::sscanf(text.c_str(), "%d%c", &low, &tail) == 1) {
+    o.sample.objects = low;
+    o.objects_high = 0;
+  } else {
+    throw core::InputError({"", 0, 0, "--objects"}, core::expected_got("N or LOW..HIGH", "'" + text + "'"));
+  }
+}
+
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Writes OUT/plot_eval.py and runs it on the report. The figures are an addition to report.json:
+// without python3 or matplotlib the report stands and one line says why there are no figures.
+void make_plots(const std::string& out_dir) {
+  const std::string script = (std::filesystem::path(out_dir) / "plot_eval.py").string();
+  core::write_file_atomically(script, *embedded_app_file("plot_eval.py"));
+  // Debian's python3 is the one scripts/setup.sh gives matplotlib; DVR_PYTHON names another.
+  const char* chosen = std::getenv("DVR_PYTHON");
+  const std::string python = chosen != nullptr && *chosen != '\0'                ? chosen
+                             : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
+                                                                            : "python3";
+  const std::string command = shell_quoted(python) + " " + shell_quoted(script) + " " + shell_quoted(out_dir) + " 1>&2";
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    std::cerr << "dvr eval: no figures (python3 with matplotlib failed, exit status " << status
+              << "; scripts/setup.sh installs python3-matplotlib); run " << command << " to retry\n";
+  }
+}
+
+// report.json and summary.txt from the records under OUT/runs, then the figures.
+void write_report(const EvalArgs& a) {
+  const planning::EvalOptions& o = a.options;
+  const auto records = planning::read_run_records(o.out_dir);
+  core::write_file_atomically((std::filesystem::path(o.out_dir) / "report.json").string(), planning::report_json(records, o));
+  const std::string summary = planning::summarize_runs(records);
+  core::write_file_atomically((std::filesystem::path(o.out_dir) / "summary.txt").string(), summary);
+  if (a.plots) make_plots(o.out_dir);
+  std::cout << summary << "report: " << (std::filesystem::path(o.out_dir) / "report.json").string() << '\n';
+}
+
+// mpirun: every rank runs every size-th job; rank 0 writes the report once all are done.
+int run_mpi(EvalArgs& a, const MpiWorld& world) {
+  if (a.jobs != 1) throw core::InputError({"", 0, 0, "--jobs"}, "under mpirun the ranks are the workers: leave --jobs at 1 (use -np)");
+  int code = 0;
+  try {
+    a.options.predictor = model_predictor(a.options.model);
+    EvalArgs w = a;
+    w.worker = world.rank();
+    w.jobs = world.size();
+    code = run_worker(w);
+  } catch (const std::exception& e) {
+    std::cerr << "dvr eval (rank " << world.rank() << "): " << e.what() << '\n';
+    world.abort(dynamic_cast<const core::InputError*>(&e) ? 2 : 1);
+  }
+  code = world.max_over_ranks(code);
+  if (code != 0) {
+    if (world.rank() == 0 && code == 130) std::cerr << "dvr eval: interrupted; run the same command again to continue\n";
+    return code;
+  }
+  if (world.rank() == 0) write_report(a);
+  return world.max_over_ranks(0);
+}
+
 int run(EvalArgs& a) {
   planning::EvalOptions& o = a.options;
   o.strategies = split(a.strategies);
   o.sample.shapes = split(a.shapes);
   parse_shard(a.shard, o);
+  parse_objects(a.objects, o);
   planning::validate_eval_options(o);
   for (const std::string& s : o.strategies) {
     if (o.model.empty() && strategy_needs_model(s)) {
@@ -86,6 +166,8 @@ int run(EvalArgs& a) {
   if (!o.model.empty() && !a.report_only) model_predictor(o.model);  // a bad model file fails before any worker starts
   std::filesystem::create_directories(std::filesystem::path(o.out_dir) / "runs");
   core::require_writable((std::filesystem::path(o.out_dir) / "report.json").string());
+  const MpiWorld world("mpirun");
+  if (world.active() && !a.report_only) return run_mpi(a, world);
   if (!a.report_only) {
     const auto jobs = planning::eval_jobs(o);
     const int code = run_worker_pool("eval", a.jobs, jobs.size(), [&] {
@@ -98,11 +180,7 @@ int run(EvalArgs& a) {
       return 130;
     }
   }
-  const auto records = planning::read_run_records(o.out_dir);
-  core::write_file_atomically((std::filesystem::path(o.out_dir) / "report.json").string(), planning::report_json(records, o));
-  const std::string summary = planning::summarize_runs(records);
-  core::write_file_atomically((std::filesystem::path(o.out_dir) / "summary.txt").string(), summary);
-  std::cout << summary << "report: " << (std::filesystem::path(o.out_dir) / "report.json").string() << '\n';
+  write_report(a);
   return 0;
 }
 
@@ -116,7 +194,7 @@ void add_eval(CLI::App& root, CommandContext& context) {
   eval->add_option("--strategies", a->strategies, "comma-separated strategies (multibound,bfs,...)");
   eval->add_option("--time-budget", a->options.time_budget, "seconds per scene and strategy (0: none)")
       ->check(CLI::Range(0.0, 1e7));
-  eval->add_option("--objects", a->options.sample.objects, "objects per scene")->check(CLI::Range(1, 8));
+  eval->add_option("--objects", a->objects, "objects per scene: N, or LOW..HIGH (scene i has LOW + i % (HIGH - LOW + 1))");
   eval->add_option("--shapes", a->shapes, "comma-separated shapes to sample (domain default when empty)");
   eval->add_option("--config", a->options.config, "planner configuration")->check(CLI::ExistingFile);
   eval->add_option("--model", a->options.model, "trained model (dvr train) for guided, classifier and cost")
@@ -126,7 +204,8 @@ void add_eval(CLI::App& root, CommandContext& context) {
       ->check(CLI::Range(1, 256))
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   eval->add_option("--shard", a->shard, "i/K: run the scenes with index % K == i (several machines)");
-  eval->add_flag("--report-only", a->report_only, "only rebuild report.json and summary.txt from runs/");
+  eval->add_flag("--report-only", a->report_only, "only rebuild report.json, summary.txt and the figures from runs/");
+  eval->add_flag("!--no-plots", a->plots, "skip the figures (plots/*.png through python3 and matplotlib)");
   eval->add_option("--worker", a->worker, "internal")->group("");
   eval->callback([a, &context] { context.exit_code = run(*a); });
 }

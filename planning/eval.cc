@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -39,6 +40,17 @@ void validate_eval_options(const EvalOptions& o) {
     throw core::InputError(option("--shard"), core::expected_got("i/K with 0 <= i < K", std::to_string(o.shard) + "/" + std::to_string(o.shards)));
   }
   if (o.out_dir.empty()) throw core::InputError(option("-o"), "expected an output folder");
+  const int high = std::max(o.objects_high, o.sample.objects);
+  if (o.sample.objects < 1 || high > 8 || (o.objects_high != 0 && o.objects_high < o.sample.objects)) {
+    throw core::InputError(option("--objects"),
+                           core::expected_got("N or LOW..HIGH with 1 <= LOW <= HIGH <= 8",
+                                              std::to_string(o.sample.objects) + ".." + std::to_string(high)));
+  }
+}
+
+int scene_objects(const EvalOptions& o, std::uint64_t index) {
+  const int low = o.sample.objects, high = std::max(o.objects_high, low);
+  return low + static_cast<int>(index % static_cast<std::uint64_t>(high - low + 1));
 }
 
 std::vector<EvalJob> eval_jobs(const EvalOptions& o) {
@@ -64,7 +76,10 @@ void run_eval_job(const EvalOptions& o, const EvalJob& job) {
   fs::create_directories(fs::path(o.out_dir) / "runs");
   const fs::path scene_file = scenes / (name + ".yaml");
   // Sampling is deterministic: a scene written by another job (or shard) is the same text.
-  const std::string text = domain->sample_scene(o.sample, o.seed, job.index, name).yaml;
+  SampleOptions sample = o.sample;
+  sample.objects = scene_objects(o, job.index);
+  const SampledScene sampled = domain->sample_scene(sample, o.seed, job.index, name);
+  const std::string& text = sampled.yaml;
   if (!fs::exists(scene_file)) core::write_file_atomically(scene_file.string(), text);
   const PlanningScene scene = planning_scene_from_string(text, scene_file.string(), scenes.string());
   PlannerConfig config = o.config.empty() ? default_planner_config(*scene.domain) : load_planner_config(o.config);
@@ -79,6 +94,12 @@ void run_eval_job(const EvalOptions& o, const EvalJob& job) {
   j["domain"] = o.domain;
   j["time_budget"] = o.time_budget;
   if (!o.model.empty()) j["model"] = o.model;
+  ordered_json tags = ordered_json::object();
+  for (const std::string& tag : sampled.tags) {
+    const auto eq = tag.find('=');
+    tags[tag.substr(0, eq)] = eq == std::string::npos ? "" : tag.substr(eq + 1);
+  }
+  j["tags"] = tags;
   core::write_file_atomically(run_record_path(o, job), j.dump(2) + "\n");
 }
 
@@ -109,6 +130,7 @@ std::vector<RunRecord> read_run_records(const std::string& out_dir) {
       }
       r.seconds = j.at("seconds").get<double>();
       r.cost = r.solved ? j.at("cost").get<double>() : 0.0;
+      if (j.contains("tags")) r.tags = j.at("tags").get<std::map<std::string, std::string>>();
       out.push_back(std::move(r));
     } catch (const nlohmann::json::exception& e) {
       throw core::InputError(core::InputLocation{f.string(), 0, 0, ""}, std::string("malformed run record: ") + e.what());
@@ -204,6 +226,25 @@ std::string summarize_runs(const std::vector<RunRecord>& records, const std::str
           << (level_nlps[l] ? fmt(1e3 * level_seconds[l] / static_cast<double>(level_nlps[l])) + " ms" : "-");
     }
     out << '\n';
+    // Generalisation: scenes of several sizes (eval --objects LOW..HIGH).
+    std::map<int, std::vector<const RunRecord*>> per_objects;
+    for (const auto& kv : runs) {
+      const auto tag = kv.second->tags.find("objects");
+      if (tag != kv.second->tags.end()) per_objects[std::atoi(tag->second.c_str())].push_back(kv.second);
+    }
+    if (per_objects.size() > 1) {
+      out << "  objects | scenes | solved | path NLPs | total time s   (median [q1, q3] of the solved)\n";
+      for (const auto& [objects, rs] : per_objects) {
+        std::vector<double> path, time;
+        for (const RunRecord* r : rs) {
+          if (!r->solved) continue;
+          path.push_back(static_cast<double>(r->nlps[2]));
+          time.push_back(r->seconds);
+        }
+        out << "  " << objects << " | " << rs.size() << " | " << path.size() << " | " << quart_text(path) << " | "
+            << quart_text(time) << '\n';
+      }
+    }
   }
   // Speedups over the reference on scenes where both found a plan of the same length.
   auto ref = m.find(reference);
@@ -233,7 +274,12 @@ std::string report_json(const std::vector<RunRecord>& records, const EvalOptions
   j["strategies"] = o.strategies;
   j["time_budget"] = o.time_budget;
   if (!o.model.empty()) j["model"] = o.model;
-  j["objects"] = o.sample.objects;
+  if (o.objects_high > o.sample.objects) {
+    j["objects"] = {o.sample.objects, o.objects_high};
+  } else {
+    j["objects"] = o.sample.objects;
+  }
+  if (!o.sample.shapes.empty()) j["shapes"] = o.sample.shapes;
   ordered_json runs = ordered_json::array();
   for (const RunRecord& r : records) {
     runs.push_back({{"scene", r.scene},
@@ -246,7 +292,8 @@ std::string report_json(const std::vector<RunRecord>& records, const EvalOptions
                     {"nlps", {{"pose", r.nlps[0]}, {"sequence", r.nlps[1]}, {"path", r.nlps[2]}}},
                     {"nlp_seconds", {{"pose", r.nlp_seconds[0]}, {"sequence", r.nlp_seconds[1]}, {"path", r.nlp_seconds[2]}}},
                     {"seconds", r.seconds},
-                    {"cost", r.solved ? ordered_json(r.cost) : ordered_json(nullptr)}});
+                    {"cost", r.solved ? ordered_json(r.cost) : ordered_json(nullptr)},
+                    {"tags", r.tags}});
   }
   j["runs"] = runs;
   j["summary"] = summarize_runs(records);

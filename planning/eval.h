@@ -27,7 +27,8 @@ struct EvalOptions {
   int scenes = 10;
   std::vector<std::string> strategies = {"multibound"};
   double time_budget = 60;  // seconds per (scene, strategy)
-  SampleOptions sample;
+  SampleOptions sample;     // sample.objects: the fewest objects per scene
+  int objects_high = 0;     // > sample.objects: scene `index` has sample.objects + index % (range size)
   std::string config;       // planner config file ("" = the domain's default)
   std::string model;        // model file of the learned strategies (recorded in each run)
   PredictorFactory predictor;  // from `model`; required by the strategies that ask a predictor
@@ -37,6 +38,8 @@ struct EvalOptions {
 
 // Throws core::InputError (naming the option) for values out of range or unknown names.
 void validate_eval_options(const EvalOptions& options);
+// Objects in scene `index` (the range sample.objects .. objects_high, cycled by index).
+int scene_objects(const EvalOptions& options, std::uint64_t index);
 // The jobs of this shard, scene-major.
 std::vector<EvalJob> eval_jobs(const EvalOptions& options);
 std::string run_record_path(const EvalOptions& options, const EvalJob& job);
@@ -53,6 +56,7 @@ struct RunRecord {
   long nlps[3] = {0, 0, 0};
   double nlp_seconds[3] = {0, 0, 0};
   double seconds = 0, cost = 0;
+  std::map<std::string, std::string> tags;  // the sampled scene's tags (objects, shapes, ...)
 };
 // Every record under OUT/runs (a malformed record is an InputError naming the file).
 std::vector<RunRecord> read_run_records(const std::string& out_dir);

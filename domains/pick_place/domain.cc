@@ -221,9 +221,12 @@ class PickPlaceDomain final : public planning::Domain {
     const std::string task = (b1.left && goal.left) || (b1.right && goal.right) ? "one arm"
                              : (b1.left || b1.right) && (goal.left || goal.right) ? "handover"
                                                                                    : "out of reach";
+    std::string shapes;
+    for (const ObjectParams& o : params.objects) shapes += (shapes.empty() ? "" : ",") + std::string(shape_name(o.shape));
     return {scene_yaml(params, name),
             {std::string("goal=") + (params.goal_occupied() ? "occupied" : "free"), "b1 reachable by=" + reach(b1),
-             "goal reachable by=" + reach(goal), "b1 to the goal (reach model)=" + task}};
+             "goal reachable by=" + reach(goal), "b1 to the goal (reach model)=" + task,
+             "objects=" + std::to_string(params.objects.size()), "shapes=" + shapes}};
   }
 
   const std::string& default_planner_config() const override { return *embedded_file("planner.yaml"); }

@@ -203,7 +203,11 @@ class PushingDomain final : public planning::Domain {
                                       const std::string& name) const override {
     const PushSceneParams p = sample_push_scene(sampler_options(request), seed, index);
     static const char* kShape[] = {"box", "triangle", "pentagon"};
-    return {push_scene_yaml(p, name), {std::string("o1=") + kShape[static_cast<int>(p.objects.front().shape)]}};
+    std::string shapes;
+    for (const PushObjectParams& o : p.objects) shapes += (shapes.empty() ? "" : ",") + std::string(kShape[static_cast<int>(o.shape)]);
+    return {push_scene_yaml(p, name),
+            {std::string("o1=") + kShape[static_cast<int>(p.objects.front().shape)],
+             "objects=" + std::to_string(p.objects.size()), "shapes=" + shapes}};
   }
 
   std::vector<double> sample_parameters(const planning::SampleOptions& request, std::uint64_t seed,

@@ -21,6 +21,7 @@ target_compile_definitions(dvr_apps_view_cli_tests PRIVATE DVR_VIEWER_AVAILABLE=
 if(DVR_WITH_MPI AND MPIEXEC_EXECUTABLE)
   # --oversubscribe: two ranks on any machine; --allow-run-as-root: CI runs as root; shared
   # memory only, without the single-copy mechanism that containers often forbid (ptrace).
-  target_compile_definitions(dvr_apps_datagen_cli_tests PRIVATE
-                             DVR_MPIRUN="${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --mca btl self,vader --mca btl_vader_single_copy_mechanism none")
+  set(DVR_TEST_MPIRUN "${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --mca btl self,vader --mca btl_vader_single_copy_mechanism none")
+  target_compile_definitions(dvr_apps_datagen_cli_tests PRIVATE DVR_MPIRUN="${DVR_TEST_MPIRUN}")
+  target_compile_definitions(dvr_apps_eval_cli_tests PRIVATE DVR_MPIRUN="${DVR_TEST_MPIRUN}")
 endif()
