@@ -7,7 +7,8 @@ dvr_test(dvr_learning_tests
     config_test.cc
     predictor_test.cc
     training_test.cc
-  DEPS dvr_learning dvr_domains dvr_hdf5 nlohmann_json::nlohmann_json)
+    guided_plan_test.cc
+  DEPS dvr_learning dvr_planning dvr_hdf5 nlohmann_json::nlohmann_json)
 # (dvr_hdf5: dataset_test.cc writes a corrupt file with the HDF5 API itself.)
 
 dvr_test(dvr_learning_cli_tests
@@ -15,3 +16,4 @@ dvr_test(dvr_learning_cli_tests
   DEPS dvr_learning nlohmann_json::nlohmann_json)
 target_compile_definitions(dvr_learning_cli_tests PRIVATE DVR_BINARY="$<TARGET_FILE:dvr>")
 add_dependencies(dvr_learning_cli_tests dvr)
+dvr_link_domains(dvr_learning_tests)

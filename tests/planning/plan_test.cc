@@ -10,10 +10,13 @@
 #include "domains/pick_place/domain.h"
 #include "planning/datagen.h"
 #include "motion/trajectory.h"
+#include "tests/planning/plan_checks.h"
 #include "tests/testing/test_paths.h"
 
 namespace dvr::planning {
 namespace {
+
+using testing::expect_on_goal;
 
 PlanningScene scene(const std::string& name) {
   return load_planning_scene(dvr::testing::source_dir() + "/domains/pick_place/scenes/" + name + ".yaml");
@@ -24,29 +27,6 @@ PlannerConfig config(const PlanningScene& s, const std::string& strategy) {
   c.search.strategy = strategy;
   c.search.time_budget = 0;  // none: the verdicts must not depend on the machine's speed
   return c;
-}
-
-// The target's final pose from the trajectory: inside the goal square (table coordinates, the
-// table frame is at z = 0.6 with identity rotation in every shipped scene), its bottom on the
-// table top and its z axis vertical.
-void expect_on_goal(const PlanningScene& s, const PlanResult& r) {
-  ASSERT_TRUE(r.solved);
-  ASSERT_NE(r.path, nullptr);
-  ASSERT_TRUE(r.path->feasible);
-  const auto& goal = s.domain_data<domains::pick_place::Goal>();
-  const motion::Region& region = s.regions.at(goal.region);
-  const motion::Trajectory t = motion::make_trajectory(*r.path, s.world, s.name);
-  std::size_t k = 0;
-  while (k < t.objects.size() && t.objects[k] != goal.object) ++k;
-  ASSERT_LT(k, t.objects.size());
-  const Eigen::Isometry3d& start = t.object_poses.front()[k];
-  const Eigen::Isometry3d& end = t.object_poses.back()[k];
-  const Eigen::Vector3d p = end.translation() - Eigen::Vector3d(0, 0, 0.6);
-  EXPECT_LE(std::abs(p.x() - region.center.x()), region.half.x() + 1e-3) << p.transpose();
-  EXPECT_LE(std::abs(p.y() - region.center.y()), region.half.y() + 1e-3) << p.transpose();
-  // Resting: the same height above the table as at the start (every object starts on the table).
-  EXPECT_NEAR(end.translation().z(), start.translation().z(), 1e-3);
-  EXPECT_GT(end.linear()(2, 2), std::cos(0.01));
 }
 
 struct Expected {
