@@ -153,11 +153,7 @@ int run(EvalArgs& a) {
   parse_shard(a.shard, o);
   parse_objects(a.objects, o);
   planning::validate_eval_options(o);
-  for (const std::string& s : o.strategies) {
-    if (o.model.empty() && strategy_needs_model(s)) {
-      throw core::InputError({"", 0, 0, "--model"}, "the " + s + " strategy needs --model MODEL");
-    }
-  }
+  for (const std::string& s : o.strategies) o.model = model_for(s, o.domain, o.model);
   if (a.worker >= 0) {
     tie_worker_to_parent();
     o.predictor = model_predictor(o.model);  // each worker process loads the model once

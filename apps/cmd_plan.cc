@@ -75,17 +75,15 @@ int run(const PlanArgs& a) {
   for (const std::string& out : {a.json, a.trajectory, a.render, a.view}) {
     if (!out.empty()) core::require_writable(out);
   }
-  if (a.model.empty() && strategy_needs_model(config.search.strategy)) {
-    throw core::InputError({"", 0, 0, "--model"}, "the " + config.search.strategy + " strategy needs --model MODEL");
-  }
-  const planning::PredictorFactory predictor = model_predictor(a.model);
+  const std::string model = model_for(config.search.strategy, scene.domain->name(), a.model);
+  const planning::PredictorFactory predictor = model_predictor(model);
   StatusLine status(!a.quiet);
   const planning::PlanResult r = planning::plan_scene(
       scene, config, predictor, [&](const planning::EvaluatorCounters& c, double s) { status.update(c, s); });
   status.finish();
 
   std::cout << "scene: " << scene.name << " (" << scene.domain->name() << "), strategy " << r.strategy
-            << ", max length " << config.search.max_length << '\n';
+            << ", max length " << config.search.max_length << (model.empty() ? "" : ", model " + model) << '\n';
   if (r.solved) {
     std::cout << "plan (" << r.length() << " actions, cost " << r.cost << "):\n";
     for (const std::string& s : r.sequence) std::cout << "  " << s << '\n';
@@ -99,7 +97,7 @@ int run(const PlanArgs& a) {
             << " (infeasible " << r.nlps.infeasible[0] << " / " << r.nlps.infeasible[1] << " / " << r.nlps.infeasible[2]
             << ")\n";
   std::printf("time: %.3f s total, %.3f s in NLPs, %.3f s search", r.seconds, r.nlp_seconds, r.seconds - r.nlp_seconds);
-  if (!a.model.empty()) {
+  if (!model.empty()) {
     std::printf(" (of which %.3f s rendering and encoding, %lld predictor steps)", r.predictor_seconds,
                 static_cast<long long>(r.search.counters.predictor_queries));
   }

@@ -13,19 +13,13 @@
 #include <sstream>
 
 #include "apps/command.h"
+#include "apps/shipped_data.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/stopwatch.h"
 #include "solvers/problem_file.h"
 #include "solvers/solver.h"
-
-#ifndef DVR_SOURCE_ROOT
-#define DVR_SOURCE_ROOT "."
-#endif
-#ifndef DVR_DATA_FROM_BIN
-#define DVR_DATA_FROM_BIN ""  // <prefix>/bin to <prefix>/share/dvr, e.g. "../share/dvr"
-#endif
 
 namespace dvr::apps {
 namespace {
@@ -43,22 +37,6 @@ struct CompareArgs {
   double time_limit = -1.0;
   bool no_sum_of_squares = false;
 };
-
-// A shipped data file: relative to the working directory if it exists there, else to the source
-// tree this binary was built from (so `dvr` works from any directory of a checkout), else to the
-// data folder of an installed dvr (<prefix>/share/dvr, found from this binary's own path).
-std::string shipped_path(const std::string& relative) {
-  if (std::filesystem::exists(relative)) return relative;
-  const std::string in_tree = std::string(DVR_SOURCE_ROOT) + "/" + relative;
-  if (std::filesystem::exists(in_tree)) return in_tree;
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec && *DVR_DATA_FROM_BIN) {
-    const std::string installed = (exe.parent_path() / DVR_DATA_FROM_BIN / relative).lexically_normal().string();
-    if (std::filesystem::exists(installed)) return installed;
-  }
-  return relative;
-}
 
 core::InputLocation option_location(const std::string& entry) { return core::InputLocation{"", 0, 0, "--option " + entry}; }
 

@@ -13,6 +13,14 @@ namespace dvr::apps {
 // settings. An empty path gives an empty factory.
 planning::PredictorFactory model_predictor(const std::string& path);
 
+// The domain's shipped model, models/<domain>.dvrm (apps/shipped_data.h: the working directory,
+// the checkout, an installed dvr's share/dvr), or "" when this build has none.
+std::string shipped_model(const std::string& domain);
+
+// The model a learned strategy uses: `requested` when given, else the domain's shipped model.
+// Throws a one-line core::InputError naming --model when the strategy needs one and none exists.
+std::string model_for(const std::string& strategy, const std::string& domain, const std::string& requested);
+
 // Whether a search strategy asks a predictor (the learned strategies and the classifier).
 bool strategy_needs_model(const std::string& strategy);
 

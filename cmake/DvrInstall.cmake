@@ -18,10 +18,11 @@ endforeach()
 # Data of the dvr binary: the shipped solver test problems are the default of `dvr solvers compare`
 # (looked up in P/share/dvr, apps/cmd_solvers.cc). Everything else it needs is embedded; the
 # scenes, worlds and configurations are installed as ready-made inputs
-# (`dvr plan P/share/dvr/domains/pick_place/scenes/handover.yaml`).
+# (`dvr plan P/share/dvr/domains/pick_place/scenes/handover.yaml`); the trained models in models/
+# are the learned strategies' default (apps/shipped_data.h).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/nlp DESTINATION ${DVR_INSTALL_DATADIR}/data FILES_MATCHING PATTERN "*.json")
 foreach(dir domains/assets domains/pick_place/scenes domains/pick_place/motion_scenes domains/pushing/scenes
-            motion/configs learning/configs)
+            motion/configs learning/configs models)
   if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/${dir})
     get_filename_component(parent ${dir} DIRECTORY)
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${DVR_INSTALL_DATADIR}/${parent})

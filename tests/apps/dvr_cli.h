@@ -28,10 +28,11 @@ inline std::string slurp(const std::string& path) {
   return s.str();
 }
 
-// `args` are passed to the shell as they are: quote paths with quoted().
-inline DvrRun run_dvr(const std::string& args) {
+// `args` are passed to the shell as they are: quote paths with quoted(). The command runs in
+// `dir` when given, else in a fresh scratch directory.
+inline DvrRun run_dvr(const std::string& args, const std::string& dir = "") {
   DvrRun r;
-  r.dir = scratch_dir();
+  r.dir = dir.empty() ? scratch_dir() : dir;
   const std::string out = r.dir + "/stdout", err = r.dir + "/stderr";
   const std::string command =
       "cd '" + r.dir + "' && '" DVR_BINARY "' " + args + " > '" + out + "' 2> '" + err + "' < /dev/null";

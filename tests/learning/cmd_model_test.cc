@@ -2,6 +2,8 @@
 // for a truncated file, and the one-line "not available" without libtorch.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
@@ -15,13 +17,13 @@ using dvr::testing::expect_one_line_error;
 using dvr::testing::quoted;
 using dvr::testing::run_dvr;
 
-std::string saved_model(const std::string& dir) {
+std::string saved_model(const std::string& dir, const std::string& name = "m.dvrm") {
   ModelConfig c;
   c.num_operator_keys = 10;
   c.image.resolution = 16;
   c.hidden_size = 24;
   Network net(c, 3);
-  const std::string path = dir + "/m.dvrm";
+  const std::string path = dir + "/" + name;
   save_model(path, net, {{"domain", "pick_place"}});
   return path;
 }
@@ -55,6 +57,26 @@ TEST(LearningModelInfoCli, RejectsATruncatedFileInOneLine) {
 TEST(LearningModelInfoCli, SaysSoWithoutLibtorch) {
   if (torch_available()) GTEST_SKIP() << "this build has libtorch";
   expect_one_line_error(run_dvr("model info whatever.dvrm"), "not available in this build");
+}
+
+// Without --model the learned strategies take the domain's shipped model, models/<domain>.dvrm
+// (here in the working directory, which is searched first); without one they refuse in one line.
+TEST(LearningShippedModelCli, LearnedStrategiesDefaultToModelsDomainDvrm) {
+  if (!torch_available()) GTEST_SKIP() << "libtorch not available in this build";
+  const std::string scene = quoted(dvr::testing::source_dir() + "/domains/pick_place/scenes/direct.yaml");
+  const std::string empty = dvr::testing::scratch_dir();
+  const auto none = run_dvr("plan " + scene + " --strategy guided", empty);
+  if (!std::filesystem::exists(dvr::testing::source_dir() + "/models/pick_place.dvrm")) {
+    expect_one_line_error(none, "--model");
+  }
+  const std::string dir = dvr::testing::scratch_dir();
+  std::filesystem::create_directories(dir + "/models");
+  saved_model(dir + "/models", "pick_place.dvrm");
+  const auto r = run_dvr("plan " + scene + " --strategy guided --time-budget 0", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("strategy guided, max length"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", model models/pick_place.dvrm\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("predictor steps"), std::string::npos) << r.out;
 }
 
 }  // namespace
