@@ -6,6 +6,7 @@
 // rank 0 writes the report. The report's figures come from plot_eval.py (embedded, written next
 // to the report and run with python3 and matplotlib).
 #include <CLI/CLI.hpp>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -107,7 +108,8 @@ void make_plots(const std::string& out_dir) {
   const std::string command = shell_quoted(python) + " " + shell_quoted(script) + " " + shell_quoted(out_dir) + " 1>&2";
   const int status = std::system(command.c_str());
   if (status != 0) {
-    std::cerr << "dvr eval: no figures (python3 with matplotlib failed, exit status " << status
+    std::cerr << "dvr eval: no figures (python3 with matplotlib failed, exit status "
+              << (WIFEXITED(status) ? WEXITSTATUS(status) : status)
               << "; scripts/setup.sh installs python3-matplotlib); run " << command << " to retry\n";
   }
 }
@@ -159,11 +161,11 @@ int run(EvalArgs& a) {
     o.predictor = model_predictor(o.model);  // each worker process loads the model once
     return run_worker(a);
   }
-  if (!o.model.empty() && !a.report_only) model_predictor(o.model);  // a bad model file fails before any worker starts
   std::filesystem::create_directories(std::filesystem::path(o.out_dir) / "runs");
   core::require_writable((std::filesystem::path(o.out_dir) / "report.json").string());
   const MpiWorld world("mpirun");
-  if (world.active() && !a.report_only) return run_mpi(a, world);
+  if (world.active() && !a.report_only) return run_mpi(a, world);  // every rank loads the model there
+  if (!o.model.empty() && !a.report_only) model_predictor(o.model);  // a bad model file fails before any worker starts
   if (!a.report_only) {
     const auto jobs = planning::eval_jobs(o);
     const int code = run_worker_pool("eval", a.jobs, jobs.size(), [&] {

@@ -118,6 +118,23 @@ MUTANTS = [
      "  if (size[b] > kMaxGraspWidth) {\n    spec.add(tag + \".width\", constant(tag + \".width\", size[b] - kMaxGraspWidth)",
      "  if (size[a] > kMaxGraspWidth) {\n    spec.add(tag + \".width\", constant(tag + \".width\", size[a] - kMaxGraspWidth)",
      [("pick_place_skills_test", "PickPlaceSkillsTest.SideHandoverWidthRowIsTheExcessAcrossTheClosingAxis")]),
+    # --- the evaluation and datagen additions of issue 13
+    ("chunk_ids_cache_stale", "learning/dataset.cc",
+     "if (!ec && known != read_ids_.end() && known->second.size == size && known->second.mtime == mtime) {",
+     "if (known != read_ids_.end()) {",
+     [("dvr_learning_tests", "LearningDatasetChunks.FinishedIdsFollowChunksThatAreReplacedOrRemoved")]),
+    ("eval_objects_cycle_shifted", "planning/eval.cc",
+     "return low + static_cast<int>(index % static_cast<std::uint64_t>(high - low + 1));",
+     "return low + static_cast<int>((index + 1) % static_cast<std::uint64_t>(high - low + 1));",
+     [("dvr_apps_eval_cli_tests", "EvalCli.ObjectRangeCyclesTheSceneSizes")]),
+    ("eval_plot_path_nlps_wrong_level", "apps/plot_eval.py",
+     'path = per_length(runs, strategies, lambda r: r["nlps"]["path"])',
+     'path = per_length(runs, strategies, lambda r: r["nlps"]["sequence"])',
+     [("dvr_apps_eval_cli_tests", "EvalCli.ReportMatchesSeparatePlansAndResumes")]),
+    ("shipped_model_never_found", "apps/model_predictor.cc",
+     'return std::filesystem::exists(path) ? path : "";',
+     'return std::filesystem::exists(path + ".x") ? path : "";',
+     [("dvr_learning_cli_tests", "LearningShippedModelCli.LearnedStrategiesDefaultToModelsDomainDvrm")]),
 ]
 
 def log_path(name):
