@@ -5,6 +5,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "core/error.h"
@@ -55,10 +57,18 @@ void write_file_atomically(const std::string& path, const std::string& content, 
 }
 
 std::string read_file(const std::string& path) {
+  // A directory opens as a stream on Linux and fails only when read (libstdc++ then throws
+  // std::ios_base::failure from the stream buffer): refuse it by name first.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError({path, 0, 0, ""}, "is a directory, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, 0, ""}, "cannot open file");
   std::ostringstream buf;
-  buf << in.rdbuf();
+  try {
+    buf << in.rdbuf();
+  } catch (const std::ios_base::failure& e) {
+    throw InputError({path, 0, 0, ""}, std::string("read error (") + e.what() + ")");
+  }
   if (in.bad()) throw InputError({path, 0, 0, ""}, "read error");
   return buf.str();
 }

@@ -1,5 +1,7 @@
 #include "core/config.h"
 
+#include "core/atomic_file.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -63,12 +65,7 @@ ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string key_path)
   if (node_.IsDefined()) mark_ = node_.Mark();
 }
 
-ConfigNode ConfigNode::load_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, 0, ""}, "cannot open file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return load_string(text, path);
-}
+ConfigNode ConfigNode::load_file(const std::string& path) { return load_string(read_file(path), path); }
 
 ConfigNode ConfigNode::load_string(const std::string& text, const std::string& source_name) {
   try {

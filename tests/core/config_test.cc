@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "core/atomic_file.h"
+
 namespace dvr::core {
 namespace {
 
@@ -82,6 +86,14 @@ TEST(ConfigNode, NonScalarKeysAreInputErrors) {
 TEST(ConfigNode, MissingFileIsAnInputError) {
   EXPECT_EQ(error_of([] { ConfigNode::load_file("/nonexistent/dir/x.yaml"); }),
             "/nonexistent/dir/x.yaml: cannot open file");
+}
+
+// Fuzz finding (planning_scene, `world: .`): a directory opens as a stream and used to fail only
+// when read, with a std::ios_base::failure that escaped every loader. Now a one-line InputError.
+TEST(ConfigNode, ADirectoryIsAnInputErrorNotAStreamFailure) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  EXPECT_EQ(error_of([&] { ConfigNode::load_file(dir); }), dir + ": is a directory, expected a file");
+  EXPECT_THROW(read_file(dir), InputError);
 }
 
 }  // namespace
