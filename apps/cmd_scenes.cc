@@ -113,8 +113,8 @@ void run_sample(const SampleArgs& args, CommandContext& context) {
       ++written;
     }
     for (const std::string& tag : scene.tags) {
-      const auto eq = tag.find('=');
-      ++tally[tag.substr(0, eq)][tag.substr(eq + 1)];
+      const auto [key, value] = planning::split_tag(tag);
+      ++tally[key][value];
     }
     progress.advance();
   }

@@ -8,6 +8,7 @@
 
 #include "learning/model_file.h"
 #include "learning/predictor.h"
+#include "logic/search.h"
 
 namespace dvr::apps {
 
@@ -36,7 +37,10 @@ std::string model_for(const std::string& strategy, const std::string& domain, co
 }
 
 bool strategy_needs_model(const std::string& strategy) {
-  return strategy == "guided" || strategy == "classifier" || strategy == "cost";
+  logic::SearchOptions options;
+  options.strategy = strategy;
+  options.max_length = 1;  // any valid options: the answer is the strategy's alone
+  return logic::make_search_strategy(options, {"", 0, 0, "--strategy"})->needs_predictor();
 }
 
 }  // namespace dvr::apps

@@ -1,12 +1,12 @@
 #include "core/config.h"
 
-#include "core/atomic_file.h"
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+
+#include "core/atomic_file.h"
 
 namespace dvr::core {
 namespace {

@@ -30,6 +30,7 @@ class GuidedSearch : public SearchStrategy {
  public:
   GuidedSearch(const SearchOptions& options, bool by_cost) : options_(options), by_cost_(by_cost) {}
   std::string name() const override { return by_cost_ ? "cost" : "guided"; }
+  bool needs_predictor() const override { return true; }
 
   SearchResult search(const SearchInputs& inputs) override {
     SearchRun run(name(), inputs, options_, true, by_cost_ ? PredictionKind::kCost : PredictionKind::kFeasibility);

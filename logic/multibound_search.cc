@@ -28,6 +28,7 @@ class MultiboundSearch : public SearchStrategy {
  public:
   MultiboundSearch(const SearchOptions& options, bool classifier) : options_(options), classifier_(classifier) {}
   std::string name() const override { return classifier_ ? "classifier" : "multibound"; }
+  bool needs_predictor() const override { return classifier_; }
 
   SearchResult search(const SearchInputs& inputs) override {
     SearchRun run(name(), inputs, options_, classifier_);

@@ -117,6 +117,9 @@ class SearchStrategy {
  public:
   virtual ~SearchStrategy() = default;
   virtual std::string name() const = 0;
+  // True when search() needs SearchInputs::predictor (a learned model): callers such as dvr plan
+  // then load the domain's shipped model when none is named.
+  virtual bool needs_predictor() const { return false; }
   // Throws core::Error when a required input (e.g. the predictor) is missing or of the wrong kind.
   virtual SearchResult search(const SearchInputs& inputs) = 0;
 };

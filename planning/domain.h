@@ -9,6 +9,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/config.h"
@@ -35,6 +36,10 @@ struct SampledScene {
   std::string yaml;
   std::vector<std::string> tags;
 };
+
+// A tag's key and value: "goal=occupied" -> {"goal", "occupied"}; a tag without '=' is a key with
+// an empty value.
+std::pair<std::string, std::string> split_tag(const std::string& tag);
 
 // The name of sampled scene `index` of `seed`: "s<seed>_<index, 6 digits>".
 std::string sampled_scene_name(std::uint64_t seed, std::uint64_t index);

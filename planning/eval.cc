@@ -96,8 +96,8 @@ void run_eval_job(const EvalOptions& o, const EvalJob& job) {
   if (!o.model.empty()) j["model"] = o.model;
   ordered_json tags = ordered_json::object();
   for (const std::string& tag : sampled.tags) {
-    const auto eq = tag.find('=');
-    tags[tag.substr(0, eq)] = eq == std::string::npos ? "" : tag.substr(eq + 1);
+    const auto [key, value] = split_tag(tag);
+    tags[key] = value;
   }
   j["tags"] = tags;
   core::write_file_atomically(run_record_path(o, job), j.dump(2) + "\n");

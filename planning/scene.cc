@@ -22,6 +22,12 @@ std::shared_ptr<const Domain> find_domain(const std::string& name, const core::I
   return d;
 }
 
+std::pair<std::string, std::string> split_tag(const std::string& tag) {
+  const auto eq = tag.find('=');
+  if (eq == std::string::npos) return {tag, ""};
+  return {tag.substr(0, eq), tag.substr(eq + 1)};
+}
+
 std::string sampled_scene_name(std::uint64_t seed, std::uint64_t index) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "s%llu_%06llu", static_cast<unsigned long long>(seed),
@@ -80,6 +86,9 @@ PlanningScene planning_scene_from_config(const core::ConfigNode& root, const std
     if (!std::filesystem::exists(p, lookup)) {
       world.fail("world file '" + p.string() + "' " +
                  (lookup ? "cannot be looked up (" + lookup.message() + ")" : std::string("does not exist")));
+    }
+    if (std::filesystem::is_directory(p, lookup)) {
+      world.fail("world file '" + p.string() + "' is a directory, expected a world YAML file");
     }
     w = geometry::load_world(p.string());
   } else {

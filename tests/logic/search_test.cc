@@ -65,6 +65,27 @@ TEST(SearchRegistry, ListsTheBuiltInStrategies) {
   EXPECT_THROW(make_search_strategy(options_for("dfs", 3)), core::InputError);
 }
 
+// needs_predictor() (what dvr plan reads to load a shipped model) says the truth: a strategy that
+// claims it runs without a predictor does, and one that claims it needs one refuses to search without.
+TEST(SearchRegistry, NeedsPredictorIsTrueExactlyForTheStrategiesThatAskOne) {
+  const Task& task = pick_place(2);
+  std::vector<std::string> needing;
+  for (const std::string& name : search_strategies().names()) {
+    auto strategy = make_search_strategy(options_for(name, 3));
+    FakeEvaluator evaluator({});
+    SearchInputs inputs{&task, &evaluator, nullptr};
+    bool refused = false;
+    try {
+      strategy->search(inputs);
+    } catch (const core::Error& e) {
+      refused = std::string(e.what()).find("needs a predictor") != std::string::npos;
+    }
+    EXPECT_EQ(strategy->needs_predictor(), refused) << name;
+    if (strategy->needs_predictor()) needing.push_back(name);
+  }
+  EXPECT_EQ(needing, (std::vector<std::string>{"classifier", "cost", "guided"}));
+}
+
 TEST(SearchOptionsConfig, ReadsAllKeysAndRejectsBadOnesWithTheirLine) {
   auto config = core::ConfigNode::load_string(
       "search:\n  strategy: guided\n  max_length: 4\n  threshold: 0.8\n  discount: 0.25\n  threshold_mode: fixed\n", "s.yaml");

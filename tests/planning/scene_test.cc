@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 #include "core/error.h"
 #include "domains/pick_place/domain.h"
@@ -74,6 +75,11 @@ TEST(PlanningScene, WorldPathThatCannotBeLookedUpIsAnInputError) {
             "bad.yaml:3: world: world file './" + name + "' cannot be looked up (File name too long)");
 }
 
+TEST(PlanningScene, WorldPathThatIsADirectoryNamesTheSceneFileAndKey) {
+  EXPECT_EQ(load_error("name: s\ndomain: pick_place\nworld: .\n"),
+            "bad.yaml:3: world: world file './.' is a directory, expected a world YAML file");
+}
+
 TEST(PlanningScene, BadFilesNameFileLineAndKey) {
   // Unknown goal object: line 13 is the goal line.
   std::string e = load_error(scene_text("{object: b9, region: goal}"));
@@ -119,6 +125,15 @@ TEST(PlanningScene, TableRegionIsTheTopLessTheMargin) {
   EXPECT_NEAR(r.center.norm(), 0.0, 1e-12);
   EXPECT_NEAR(r.half.x(), 1.15 - 0.05, 1e-12);
   EXPECT_NEAR(r.half.y(), 0.62 - 0.05, 1e-12);
+}
+
+TEST(SampledSceneTags, SplitAtTheFirstEqualsSign) {
+  EXPECT_EQ(split_tag("goal=occupied"), (std::pair<std::string, std::string>{"goal", "occupied"}));
+  EXPECT_EQ(split_tag("shapes=box,cylinder"),
+            (std::pair<std::string, std::string>{"shapes", "box,cylinder"}));
+  EXPECT_EQ(split_tag("a=b=c"), (std::pair<std::string, std::string>{"a", "b=c"}));
+  EXPECT_EQ(split_tag("flag"), (std::pair<std::string, std::string>{"flag", ""}));
+  EXPECT_EQ(split_tag("key="), (std::pair<std::string, std::string>{"key", ""}));
 }
 
 }  // namespace
