@@ -16,7 +16,7 @@ class BfsSearch : public SearchStrategy {
   std::string name() const override { return "bfs"; }
 
   SearchResult search(const SearchInputs& inputs) override {
-    SearchRun run(name(), inputs, options_, false);
+    SearchRun run(name(), inputs, options_, needs_predictor());
     Tree& tree = run.tree();
     if (run.root_is_goal()) {
       run.add_solution(tree.root());

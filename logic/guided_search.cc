@@ -33,7 +33,7 @@ class GuidedSearch : public SearchStrategy {
   bool needs_predictor() const override { return true; }
 
   SearchResult search(const SearchInputs& inputs) override {
-    SearchRun run(name(), inputs, options_, true, by_cost_ ? PredictionKind::kCost : PredictionKind::kFeasibility);
+    SearchRun run(name(), inputs, options_, needs_predictor(), by_cost_ ? PredictionKind::kCost : PredictionKind::kFeasibility);
     Tree& tree = run.tree();
     // Scores are "higher is better": the probability, or minus the predicted cost.
     const double initial = by_cost_ ? -options_.cost_threshold : options_.threshold;

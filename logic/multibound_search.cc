@@ -31,7 +31,7 @@ class MultiboundSearch : public SearchStrategy {
   bool needs_predictor() const override { return classifier_; }
 
   SearchResult search(const SearchInputs& inputs) override {
-    SearchRun run(name(), inputs, options_, classifier_);
+    SearchRun run(name(), inputs, options_, needs_predictor());
     Tree& tree = run.tree();
     if (run.root_is_goal()) {
       run.add_solution(tree.root());

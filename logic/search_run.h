@@ -14,8 +14,8 @@ namespace dvr::logic {
 
 class SearchRun {
  public:
-  // Throws core::Error when inputs lack a task or an evaluator, or (needs_predictor) a predictor
-  // of `kind`.
+  // Throws core::Error when inputs lack a task or an evaluator, or (needs_predictor: pass the
+  // strategy's needs_predictor()) a predictor of `kind`.
   SearchRun(const std::string& strategy, const SearchInputs& inputs, const SearchOptions& options,
             bool needs_predictor, PredictionKind kind = PredictionKind::kFeasibility);
 
