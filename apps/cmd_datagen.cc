@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "learning/dataset.h"
+#include "learning/dataset_summary.h"
 #include "planning/datagen.h"
 
 namespace dvr::apps {
@@ -207,8 +208,9 @@ void add_datagen(CLI::App& root, CommandContext& context) {
   gen->add_option("--worker", a->worker, "internal")->group("");
   CLI::App* merge = gen->add_subcommand("merge", "merge dataset files of one domain");
   CLI::App* compact = gen->add_subcommand("compact", "join the finished chunks of DATA.h5.chunks/ into one chunk file");
-  gen->callback([a, merge, compact, &context] {
-    if (merge->parsed() || compact->parsed()) return;
+  CLI::App* stats = gen->add_subcommand("stats", "path-feasible fractions per length and NLP seconds of dataset files");
+  gen->callback([a, merge, compact, stats, &context] {
+    if (merge->parsed() || compact->parsed() || stats->parsed()) return;
     if (a->output.empty()) throw option_error("-o", "expected an output file (DATA.h5)");
     context.exit_code = run(*a);
   });
@@ -221,6 +223,30 @@ void add_datagen(CLI::App& root, CommandContext& context) {
     const std::size_t before = chunks.chunk_files().size();
     chunks.compact();
     std::cout << "compacted " << before << " chunk files into " << chunks.chunk_files().size() << ": " << dir << '\n';
+    context.exit_code = 0;
+  });
+  stats->add_option("inputs", a->merge_inputs, "dataset files (or DATA.h5 whose chunks DATA.h5.chunks/ hold a run in progress)")
+      ->required();
+  stats->callback([a, &context] {
+    std::vector<learning::Dataset> parts;
+    std::vector<std::string> sources;
+    for (const std::string& input : a->merge_inputs) {
+      const std::string dir = input + ".chunks";
+      if (std::filesystem::is_regular_file(input)) {
+        parts.push_back(learning::read_dataset(input));
+        sources.push_back(input);
+      } else if (std::filesystem::is_directory(dir)) {
+        for (const std::string& chunk : learning::DatasetChunks(dir, "").chunk_files()) {
+          parts.push_back(learning::read_dataset(chunk));
+          sources.push_back(chunk);
+        }
+      } else {
+        throw option_error("inputs", "no dataset file " + input + " and no chunk folder " + dir);
+      }
+    }
+    const learning::Dataset all = learning::merge_datasets(parts, sources);
+    std::cout << "domain " << all.domain << '\n';
+    learning::print_summary(std::cout, learning::summarize_dataset(all));
     context.exit_code = 0;
   });
   merge->add_option("inputs", a->merge_inputs, "dataset files")->required()->check(CLI::ExistingFile);

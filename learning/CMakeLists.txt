@@ -18,6 +18,7 @@ dvr_library(dvr_learning
     network.cc
     predictor.cc
     dataset.cc
+    dataset_summary.cc
     model_file.cc
     training.cc
     loss_plot.cc

@@ -501,31 +501,53 @@ std::vector<std::string> DatasetChunks::chunk_files() const {
 }
 
 std::vector<std::uint64_t> DatasetChunks::finished_scene_ids() const {
-  std::vector<std::uint64_t> ids;
-  std::map<std::string, ChunkIds> seen;
-  for (const auto& path : chunk_files()) {
-    std::error_code ec;
-    const std::uintmax_t size = fs::file_size(path, ec);
-    const auto mtime = fs::last_write_time(path, ec).time_since_epoch().count();
-    const auto known = read_ids_.find(path);
-    ChunkIds entry;
-    if (!ec && known != read_ids_.end() && known->second.size == size && known->second.mtime == mtime) {
-      entry = std::move(known->second);
-    } else {
-      const Dataset d = read_dataset(path);
-      if (d.domain != domain_) {
-        throw core::InputError({path, 0, 0, "domain"}, core::expected_got("'" + domain_ + "'", "'" + d.domain + "'"));
+  // A compaction running beside this process (dvr datagen compact) writes its superset chunk
+  // before it removes the chunks it joined, so when a listed chunk has vanished before it could
+  // be read, a new listing holds its scenes: scan again. (A run killed by a removed chunk lost its
+  // workers before; skipping the chunk instead would make its scenes look unfinished.)
+  for (int attempt = 0;; ++attempt) {
+    std::vector<std::uint64_t> ids;
+    std::map<std::string, ChunkIds> seen;
+    bool vanished = false;
+    for (const auto& path : chunk_files()) {
+      std::error_code ec;
+      const std::uintmax_t size = fs::file_size(path, ec);
+      const auto mtime = fs::last_write_time(path, ec).time_since_epoch().count();
+      if (ec && !fs::exists(path) && attempt < 10) {
+        vanished = true;
+        break;
       }
-      entry.size = ec ? 0 : size;
-      entry.mtime = ec ? 0 : static_cast<std::int64_t>(mtime);
-      for (const auto& s : d.scenes) entry.ids.push_back(s.id);
+      const auto known = read_ids_.find(path);
+      ChunkIds entry;
+      if (!ec && known != read_ids_.end() && known->second.size == size && known->second.mtime == mtime) {
+        entry = known->second;
+      } else {
+        Dataset d;
+        try {
+          d = read_dataset(path);
+        } catch (const core::InputError&) {
+          if (!fs::exists(path) && attempt < 10) {
+            vanished = true;
+            break;
+          }
+          throw;
+        }
+        if (d.domain != domain_) {
+          throw core::InputError({path, 0, 0, "domain"}, core::expected_got("'" + domain_ + "'", "'" + d.domain + "'"));
+        }
+        entry.size = ec ? 0 : size;
+        entry.mtime = ec ? 0 : static_cast<std::int64_t>(mtime);
+        for (const auto& sc : d.scenes) entry.ids.push_back(sc.id);
+      }
+      ids.insert(ids.end(), entry.ids.begin(), entry.ids.end());
+      seen.emplace(path, std::move(entry));
     }
-    ids.insert(ids.end(), entry.ids.begin(), entry.ids.end());
-    seen.emplace(path, std::move(entry));
+    if (vanished) continue;
+    read_ids_ = std::move(seen);  // removed chunks (compaction) drop out
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    return ids;
   }
-  read_ids_ = std::move(seen);  // removed chunks (compaction) drop out
-  std::sort(ids.begin(), ids.end());
-  return ids;
 }
 
 std::string DatasetChunks::write_chunk(const std::vector<SceneRecord>& scenes,

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/stopwatch.h"
+#include "solvers/assembly.h"
 
 namespace dvr::motion {
 
@@ -184,6 +185,20 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
     out.solver.max_violation = 0.0;
     for (const solvers::Violation& v : fixed) out.solver.max_violation = std::max(out.solver.max_violation, std::abs(v.value));
     out.solver.violations = std::move(fixed);
+  }
+  // Frictionless face contacts (ContactSpec::normal_force_only): the solver's forces are normal
+  // to the tolerance of the tangential rows only; their projection onto the normal replaces them
+  // when the shared re-check at the projected point (solvers::finalize_result: violation, and a
+  // success's first-order check) is no worse. The projection moves the other rows by at most the
+  // tangential part it removes.
+  if (!out.solver.x.empty()) {
+    std::vector<double> projected = out.solver.x;
+    if (problem->project_normal_forces(projected)) {
+      solvers::ProgramAssembly assembly(problem->program());
+      solvers::Result checked = out.solver;
+      solvers::finalize_result(assembly, projected, so, checked);
+      if (checked.max_violation <= std::max(out.solver.max_violation, feasibility_tolerance)) out.solver = std::move(checked);
+    }
   }
   // Feasibility is the existence of a point within the tolerance: a backend stopped by its
   // iteration or time limit at such a point (e.g. Ipopt's keep_feasible_iterate), or stopped as

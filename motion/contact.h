@@ -64,6 +64,10 @@ struct ContactSpec {
   std::string a, b;             // frame names
   double from = 0.0, to = -1.0; // phase times
   std::optional<ContactFace> face;  // in B's frame coordinates
+  // A frictionless face contact: the skill adds the tangential rows (contact_tangential), and a
+  // solved path's forces are projected onto the face normal (PathProblem::project_normal_forces)
+  // before its verdict is checked. Needs `face`.
+  bool normal_force_only = false;
 };
 
 // The single shape of a frame as a CollisionShape (the first when there are several). Throws

@@ -452,6 +452,27 @@ Eigen::Matrix<double, 6, 1> PathProblem::contact_values(const std::vector<double
   return v;
 }
 
+bool PathProblem::project_normal_forces(std::vector<double>& x) const {
+  bool any = false;
+  KinematicTree tree;
+  Eigen::VectorXd q;
+  for (int c = 0; c < num_contacts(); ++c) {
+    const ContactSpec& spec = spec_.contacts[static_cast<std::size_t>(c)];
+    if (!spec.normal_force_only || !spec.face) continue;
+    const int b = spec_.frame(spec.b);
+    for (int t = contact_first_slice(c); t <= contact_last_slice(c); ++t) {
+      slice_kinematics(x, t, tree, q);
+      const Eigen::Vector3d n = tree.pose(b).linear() * spec.face->normal;
+      Eigen::Vector3d f;
+      for (int d = 0; d < 3; ++d) f[d] = x[static_cast<std::size_t>(contact_variable(c, t, 3 + d))];
+      const Eigen::Vector3d projected = n.dot(f) * n;
+      for (int d = 0; d < 3; ++d) x[static_cast<std::size_t>(contact_variable(c, t, 3 + d))] = projected[d];
+      any = true;
+    }
+  }
+  return any;
+}
+
 int PathProblem::mode_of_slice(int t) const {
   int m = 0;
   for (const SwitchInfo& sw : switches_) {

@@ -179,6 +179,13 @@ class PathProblem {
   int contact_variable(int c, int t, int d) const;
   // PoA (rows 0-2) and force (rows 3-5) of contact c at slice t under x (zero outside the interval).
   Eigen::Matrix<double, 6, 1> contact_values(const std::vector<double>& x, int c, int t) const;
+  // Replaces the force of every ContactSpec::normal_force_only contact, at every slice of its
+  // interval, by its component along the face normal at that slice (the face's normal turned by
+  // B's pose under x): f <- (n . f) n. The tangential rows only hold to the feasibility
+  // tolerance (1e-3 N against forces of about 0.1 N); afterwards they are zero up to rounding,
+  // and the other rows move by at most the tangential part removed. Returns whether a contact
+  // was projected. The caller checks the projected point again (motion/bounds.cc).
+  bool project_normal_forces(std::vector<double>& x) const;
 
   // Initial guess: every free slice at the start configuration (or `keys` interpolated, see
   // below), switch blocks at their Switch::initial or no-jump values.

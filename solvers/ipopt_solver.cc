@@ -96,6 +96,7 @@ const std::map<std::string, OptionType>& known_options() {
       {"constr_viol_tol", OptionType::kDouble},
       {"derivative_test", OptionType::kString},
       {"derivative_test_tol", OptionType::kDouble},
+      {"derivative_test_perturbation", OptionType::kDouble},
       {"derivative_test_print_all", OptionType::kString},
       {"diverging_iterates_tol", OptionType::kDouble},
       {"dual_inf_tol", OptionType::kDouble},

@@ -7,9 +7,12 @@
 //   push_bench SCENE.yaml --sequence "(grasp hook);(push hook_shaft box box_f4);(final box)"
 //              [--sequence ...] [--backends domain,ceres/auglag] [--repeat N] [--trace]
 //              [--config PLANNER.yaml] [--log-level debug]
+//   push_bench SCENE.yaml --list-actions      (the grounded actions, one per line, in id order)
 // --trace solves each sequence's bounds again directly and prints the path's violated rows and,
 // per slice, the pushed object's pose (x, y, yaw) and the summed contact force (the object is
-// the argument of the sequence's last action).
+// the argument of the sequence's last action); then, at the solved path, every evaluator's
+// analytic Jacobian and the objective's gradient against central differences (steps 1e-4, 1e-6,
+// 1e-8), with the evaluators that differ most.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -30,6 +33,7 @@
 #include "planning/evaluator.h"
 #include "planning/planner.h"
 #include "planning/scene.h"
+#include "solvers/assembly.h"
 
 using namespace dvr;
 
@@ -72,6 +76,80 @@ void print_trace(const motion::BoundResult& r, const std::string& object) {
   }
 }
 
+
+// Central differences (step h) of every evaluator's rows against its analytic Jacobian at x, and
+// the spread of two evaluations at the same point: the evaluators with the largest mismatch.
+void check_derivatives(const motion::PathProblem& p, const std::vector<double>& x, double h) {
+  struct Worst {
+    double error;
+    std::string name;
+    int row, var;
+    double analytic, numeric;
+  };
+  std::vector<Worst> worst;
+  double max_repeat = 0.0;
+  for (const auto& e : p.program().evaluators()) {
+    const std::vector<int>& vars = e->variables();
+    std::vector<double> xl(vars.size());
+    for (std::size_t i = 0; i < vars.size(); ++i) xl[i] = x[static_cast<std::size_t>(vars[i])];
+    const auto sparsity = e->jacobian_sparsity();
+    const int m = e->num_rows();
+    std::vector<double> rows(static_cast<std::size_t>(m)), again(rows), plus(rows), minus(rows), jac(sparsity.size());
+    e->evaluate(xl.data(), rows.data(), jac.data());
+    e->evaluate(xl.data(), again.data(), nullptr);
+    for (int r = 0; r < m; ++r) max_repeat = std::max(max_repeat, std::abs(rows[r] - again[r]));
+    std::vector<double> dense(static_cast<std::size_t>(m) * vars.size(), 0.0);
+    for (std::size_t k = 0; k < sparsity.size(); ++k) dense[sparsity[k].first * vars.size() + sparsity[k].second] = jac[k];
+    Worst w{0.0, e->name(), 0, 0, 0.0, 0.0};
+    for (std::size_t v = 0; v < vars.size(); ++v) {
+      const double x0 = xl[v];
+      xl[v] = x0 + h;
+      e->evaluate(xl.data(), plus.data(), nullptr);
+      xl[v] = x0 - h;
+      e->evaluate(xl.data(), minus.data(), nullptr);
+      xl[v] = x0;
+      for (int r = 0; r < m; ++r) {
+        const double fd = (plus[r] - minus[r]) / (2 * h), a = dense[r * vars.size() + v];
+        const double err = std::abs(fd - a) / std::max(1.0, std::abs(a));
+        if (err > w.error) w = Worst{err, e->row_label(r), r, static_cast<int>(v), a, fd};
+      }
+    }
+    e->evaluate(xl.data(), rows.data(), nullptr);
+    worst.push_back(w);
+  }
+  std::sort(worst.begin(), worst.end(), [](const Worst& a, const Worst& b) { return a.error > b.error; });
+  // The assembled objective's gradient against central differences of the objective.
+  solvers::ProgramAssembly assembly(p.program());
+  const int n = p.program().num_variables();
+  std::vector<double> g(static_cast<std::size_t>(n)), xp = x;
+  assembly.evaluate(x.data(), true);
+  assembly.gradient(g.data());
+  double gworst = 0.0;
+  int gvar = -1;
+  double ga = 0.0, gf = 0.0;
+  for (int v = 0; v < n; ++v) {
+    const double x0 = xp[static_cast<std::size_t>(v)];
+    xp[static_cast<std::size_t>(v)] = x0 + h;
+    assembly.evaluate(xp.data(), false);
+    const double fp = assembly.objective();
+    xp[static_cast<std::size_t>(v)] = x0 - h;
+    assembly.evaluate(xp.data(), false);
+    const double fm = assembly.objective();
+    xp[static_cast<std::size_t>(v)] = x0;
+    const double fd = (fp - fm) / (2 * h), err = std::abs(fd - g[static_cast<std::size_t>(v)]) / std::max(1.0, std::abs(g[static_cast<std::size_t>(v)]));
+    if (err > gworst) { gworst = err; gvar = v; ga = g[static_cast<std::size_t>(v)]; gf = fd; }
+  }
+  assembly.evaluate(x.data(), true);
+  std::printf("  objective gradient: worst var %d (%s) analytic %.6g fd %.6g rel %.3g\n", gvar,
+              gvar >= 0 ? p.program().variable(gvar).name.c_str() : "-", ga, gf, gworst);
+  std::printf("  derivative check (h %.0e): largest repeat spread %.3g; worst evaluators:\n", h, max_repeat);
+  for (std::size_t i = 0; i < std::min<std::size_t>(12, worst.size()); ++i) {
+    const Worst& w = worst[i];
+    std::printf("    %-60s var %3d  analytic %12.5g  fd %12.5g  rel %.3g\n", w.name.c_str(), w.var, w.analytic,
+                w.numeric, w.error);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,7 +162,9 @@ int main(int argc, char** argv) {
   std::string log_level = "warn";
   std::string config_file;
   app.add_option("scene", scene_file, "pushing scene file")->required()->check(CLI::ExistingFile);
-  app.add_option("--sequence", sequences, "actions separated by ';'")->required();
+  bool list_actions = false;
+  app.add_option("--sequence", sequences, "actions separated by ';'");
+  app.add_flag("--list-actions", list_actions, "print the grounded actions (id and name, one per line) and exit");
   app.add_option("--backends", backends, "comma-separated: domain (the planner config) or backend ids");
   app.add_option("--repeat", repeat, "solves per sequence and backend")->check(CLI::Range(1, 100));
   app.add_flag("--trace", trace, "print violated rows, the object's pose and the contact force per slice of each path");
@@ -97,6 +177,11 @@ int main(int argc, char** argv) {
     const logic::Task task = scene.domain->make_task(scene);
     std::map<std::string, logic::ActionId> by_name;
     for (logic::ActionId a = 0; a < static_cast<logic::ActionId>(task.num_actions()); ++a) by_name[task.action_name(a)] = a;
+    if (list_actions) {
+      for (logic::ActionId a = 0; a < static_cast<logic::ActionId>(task.num_actions()); ++a) std::printf("%s\n", task.action_name(a).c_str());
+      return 0;
+    }
+    if (sequences.empty()) throw core::InputError({"", 0, 0, "--sequence"}, "expected at least one sequence");
     std::vector<std::vector<logic::ActionId>> seqs;
     for (const std::string& s : sequences) {
       std::vector<logic::ActionId> seq;
@@ -136,7 +221,10 @@ int main(int argc, char** argv) {
             std::printf("  trace: sequence bound %s, path %s\n", key.feasible ? "feasible" : "infeasible",
                         path.feasible ? "feasible" : "infeasible");
             for (const solvers::Violation& v : path.violations) std::printf("  violated %s = %.4g\n", v.label.c_str(), v.value);
-            if (path.problem && !path.solver.x.empty()) print_trace(path, object);
+            if (path.problem && !path.solver.x.empty()) {
+              print_trace(path, object);
+              for (const double h : {1e-4, 1e-6, 1e-8}) check_derivatives(*path.problem, path.solver.x, h);
+            }
           }
           std::fflush(stdout);
         }

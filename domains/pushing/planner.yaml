@@ -15,6 +15,8 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
   # A push needs the path's slices: its key-level bounds (one slice per phase) only start the
   # path; they are not relaxations of it, so an infeasible sequence bound decides nothing.
   solve_infeasible_paths: true
+  # Cheaper path settings (Ipopt's L-BFGS Hessian, one attempt, shorter stall windows) are 2-7x
+  # faster and lose feasible pushes on sampled scenes: docs/benchmarks.md, "Pushing", third round.
   levels:
     pose: [ipopt]
     sequence:

@@ -93,6 +93,7 @@ void push(PathSpec& spec, const motion::MotionWorld& world, const std::string& p
   contact.from = from;
   contact.to = time;
   contact.face = f;
+  contact.normal_force_only = true;  // the tangential rows below; the solution is projected
   spec.contacts.push_back(contact);
   log.contacts[object].push_back(c);
   if (!log.first_push.count(object)) {

@@ -43,6 +43,20 @@ TEST(DatagenCli, KilledRunResumesToTheSameDatasetAndShardsMerge) {
   ASSERT_EQ(full.exit_code, 0) << full.out << full.err;
   const std::string expected = contents(dir + "/full.h5");
   EXPECT_EQ(learning::read_dataset(dir + "/full.h5").scenes.size(), 3u);
+  // `datagen stats` counts what the file holds (counted here from the records themselves).
+  std::size_t sequences = 0, feasible = 0;
+  for (const auto& s : learning::read_dataset(dir + "/full.h5").scenes) {
+    for (const auto& q : s.sequences) {
+      ++sequences;
+      feasible += q.feasibility() == learning::Verdict::kFeasible;
+    }
+  }
+  ASSERT_GT(sequences, 0u);
+  const std::string counted = "sequences " + std::to_string(sequences) + ": " + std::to_string(feasible) + " path-feasible";
+  const DvrRun stats = run_dvr("datagen stats " + quoted(dir + "/full.h5"));
+  ASSERT_EQ(stats.exit_code, 0) << stats.out << stats.err;
+  EXPECT_NE(stats.out.find("scenes 3 ("), std::string::npos) << stats.out;
+  EXPECT_NE(stats.out.find(counted), std::string::npos) << stats.out;
 
   // Start again elsewhere, kill -9 as soon as the first scene's chunk is written, run again.
   const std::string out = dir + "/killed.h5";
@@ -70,6 +84,13 @@ TEST(DatagenCli, KilledRunResumesToTheSameDatasetAndShardsMerge) {
   const std::string single = std::filesystem::directory_iterator(chunks)->path().string();
   std::filesystem::copy_file(single, chunks + "/chunk_00000000000000000010_00000000000000000010.h5");
   std::filesystem::remove(out);
+  // A run in progress (chunks, no output file yet): stats reads the chunks, the duplicate once.
+  const DvrRun partial = run_dvr("datagen stats " + quoted(out));
+  ASSERT_EQ(partial.exit_code, 0) << partial.out << partial.err;
+  EXPECT_NE(partial.out.find(counted), std::string::npos) << partial.out;
+  const DvrRun none = run_dvr("datagen stats " + quoted(dir + "/none.h5"));
+  EXPECT_EQ(none.exit_code, 2) << none.out << none.err;
+  EXPECT_EQ(std::count(none.err.begin(), none.err.end(), '\n'), 1) << none.err;
   const DvrRun again = run_dvr("datagen" + kArgs + " -o " + quoted(out));
   ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
   EXPECT_EQ(contents(out), expected);

@@ -4,6 +4,7 @@ dvr_test(dvr_learning_tests
   SOURCES
     targets_test.cc
     dataset_test.cc
+    dataset_summary_test.cc
     config_test.cc
     predictor_test.cc
     training_test.cc

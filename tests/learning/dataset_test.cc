@@ -5,6 +5,9 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -248,6 +251,59 @@ TEST(LearningDatasetChunks, FinishedIdsFollowChunksThatAreReplacedOrRemoved) {
   EXPECT_EQ(chunks.finished_scene_ids(), expected);
   chunks.compact();  // one chunk: nothing to join
   EXPECT_EQ(chunks.finished_scene_ids(), expected);
+}
+
+// A compaction beside a running datagen (dvr datagen compact while workers poll the folder):
+// chunks vanish between the poll's listing and its reads. Every poll must still see every
+// finished scene (the compaction writes its superset before removing anything) and must not
+// fail. (Before the poll scanned again, a vanished chunk made it throw "cannot open file" and the
+// run's workers exit.)
+TEST(LearningDatasetChunks, PollsDuringACompactionSeeEveryFinishedScene) {
+  const std::string dir = dvr::testing::scratch_dir() + "/race.h5.chunks";
+  const Dataset d = sample_dataset();
+  DatasetChunks writer(dir, "pick_place");
+  std::vector<std::uint64_t> written;
+  std::uint64_t next = 100;
+  for (int round = 0; round < 12; ++round) {
+    for (int k = 0; k < 15; ++k) {
+      SceneRecord scene = d.scenes[0];
+      scene.id = next++;
+      writer.write_chunk({scene});
+      written.push_back(scene.id);
+    }
+    // The compaction runs in a child process, as `dvr datagen compact` would (HDF5 here is not
+    // thread-safe, and the real race is between processes).
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      try {
+        DatasetChunks(dir, "pick_place").compact();
+      } catch (...) {
+        _exit(1);
+      }
+      _exit(0);
+    }
+    DatasetChunks poller(dir, "pick_place");
+    int polls = 0, status = 0;
+    std::string failure;
+    for (bool running = true; running && failure.empty(); ++polls) {
+      running = waitpid(child, &status, WNOHANG) == 0;
+      try {
+        const std::vector<std::uint64_t> ids = poller.finished_scene_ids();
+        if (ids != written) {
+          failure = "poll " + std::to_string(polls) + " saw " + std::to_string(ids.size()) + " of " +
+                    std::to_string(written.size()) + " scenes";
+        }
+      } catch (const core::Error& e) {
+        failure = e.what();
+      }
+    }
+    if (waitpid(child, &status, 0) == child) {
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    }
+    ASSERT_TRUE(failure.empty()) << "round " << round << ": " << failure;
+    EXPECT_EQ(writer.chunk_files().size(), 1u);
+  }
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 // The pushing domain end to end on the shipped scenes (domains/pushing/scenes): bfs finds the
 // hand-derived shortest length or reports that none exists; a solved push is checked from its
 // solution, independently of the NLP's rows: the PoA on the chosen face at every contact slice,
-// the force normal to it, the quasi-static equation recomputed from the object's poses and the
-// contact wrench with mass and inertia from the scene file's sizes, the object at rest while no
-// force acts, the final pose at the goal. Also: the sampler (determinism, parameter round trip,
+// the force normal to it (its tangential part below 1e-6 of the normal force), the quasi-static
+// equation recomputed from the object's poses and the contact wrench with mass and inertia from
+// the scene file's sizes, the object at rest while no force acts, the final pose at the goal. Also: the sampler (determinism, parameter round trip,
 // ranges), the scene-file errors, and the images.
 #include <cmath>
 #include <fstream>
@@ -102,9 +102,10 @@ void expect_physical_push(const PlanningScene& s, const PlanResult& r, const Fil
       const Eigen::Vector3d nw = poses[static_cast<std::size_t>(t)].linear() * Eigen::Vector3d(n.x(), n.y(), 0.0);
       const double fn = -f.dot(nw);
       EXPECT_GE(fn, -1e-6) << "pulls instead of pushing";
-      // The tangential rows hold to the feasibility tolerance (1e-3 N at tangential_scale 1);
-      // measured on this push: 2e-5 N at most (docs/benchmarks.md, "Pushing").
-      EXPECT_LE((f + fn * nw).norm(), 1e-3) << "tangential force, normal " << fn;
+      // Frictionless: the tangential part below 1e-6 of the normal force (the solved forces are
+      // projected onto the face normal and checked again, motion/bounds.cc; the tangential rows
+      // alone held it to 2e-5 N against normal forces up to 0.1 N).
+      EXPECT_LE((f + fn * nw).norm(), 1e-6 * std::abs(fn) + 1e-15) << "tangential force, normal " << fn;
       force[static_cast<std::size_t>(t)] += f;
       torque[static_cast<std::size_t>(t)] += (poa - poses[static_cast<std::size_t>(t)].translation()).cross(f);
     }
