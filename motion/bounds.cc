@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "core/stopwatch.h"
 #include "solvers/assembly.h"
 
@@ -197,7 +198,16 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
       solvers::ProgramAssembly assembly(problem->program());
       solvers::Result checked = out.solver;
       solvers::finalize_result(assembly, projected, so, checked);
-      if (checked.max_violation <= std::max(out.solver.max_violation, feasibility_tolerance)) out.solver = std::move(checked);
+      if (checked.max_violation <= std::max(out.solver.max_violation, feasibility_tolerance)) {
+        out.solver = std::move(checked);
+      } else if (core::logger().should_log(spdlog::level::debug)) {
+        const solvers::Violation* worst = nullptr;
+        for (const solvers::Violation& v : checked.violations) {
+          if (!worst || std::abs(v.value) > std::abs(worst->value)) worst = &v;
+        }
+        core::logger().debug("normal-force projection not kept: violation {:.3g} ({}), the solver's point {:.3g}",
+                             checked.max_violation, worst ? worst->label : "a bound", out.solver.max_violation);
+      }
     }
   }
   // Feasibility is the existence of a point within the tolerance: a backend stopped by its

@@ -35,11 +35,15 @@ PlannerConfig config(const PlanningScene& s, int max_length) {
   return c;
 }
 
-// The target, its goal and its box sizes, read from the scene file itself.
+// The target, its goal, and its shape's side faces, mass and vertical moment of inertia, read
+// from the scene file itself (density 500 kg/m^3, the model's default): a box (size) or a regular
+// prism (sides, circumradius R, height h: area n R^2 sin(2 pi / n) / 2, moment
+// m R^2 (1 + 2 cos^2(pi / n)) / 6 about its axis).
 struct FileGoal {
   std::string object;
   Eigen::Vector3d pose;
-  Eigen::Vector3d size;
+  double height = 0.0, mass = 0.0, iz = 0.0;
+  std::vector<geometry::SideFace> faces;
 };
 
 FileGoal read_goal(const std::string& path) {
@@ -48,27 +52,44 @@ FileGoal read_goal(const std::string& path) {
   g.object = root["goal"].get<std::string>("object");
   const std::vector<double> p = root["goal"]["pose"].as_vector<double>(3);
   g.pose = Eigen::Vector3d(p[0], p[1], p[2]);
+  constexpr double kDensity = 500.0;
   for (const core::ConfigNode& o : root["world"]["objects"].items()) {
     if (o.get<std::string>("name") != g.object) continue;
-    const std::vector<double> s = o["shapes"].items().front()["shape"]["size"].as_vector<double>(3);
-    g.size = Eigen::Vector3d(s[0], s[1], s[2]);
+    const core::ConfigNode shape = o["shapes"].items().front()["shape"];
+    if (shape.get<std::string>("type") == "box") {
+      const std::vector<double> v = shape["size"].as_vector<double>(3);
+      const Eigen::Vector3d size(v[0], v[1], v[2]);
+      g.height = size.z();
+      g.mass = kDensity * size.prod();
+      g.iz = g.mass * (size.x() * size.x() + size.y() * size.y()) / 12.0;
+      g.faces = geometry::make_box(size)->side_faces();
+    } else {
+      const int n = shape.get<int>("sides");
+      const double r = shape.get<double>("radius");
+      g.height = shape.get<double>("height");
+      g.mass = kDensity * 0.5 * n * r * r * std::sin(2.0 * M_PI / n) * g.height;
+      g.iz = g.mass * r * r * (1.0 + 2.0 * std::pow(std::cos(M_PI / n), 2)) / 6.0;
+      g.faces = geometry::make_regular_prism(n, r, g.height)->side_faces();
+    }
   }
   return g;
 }
 
 double yaw_of(const Eigen::Isometry3d& pose) { return std::atan2(pose.linear()(1, 0), pose.linear()(0, 0)); }
 
-// Checks a solved box push from the solution vector and the problem's declared contacts.
-void expect_physical_push(const PlanningScene& s, const PlanResult& r, const FileGoal& goal, double tau) {
+// Checks a solved push (box or regular prism) from the solution vector and the problem's declared
+// contacts.
+// `exact_normal`: the forces were projected onto the face normal (motion/bounds.cc keeps the
+// projection when the re-check passes): the tangential part below 1e-6 of the normal force and no
+// pull. Otherwise both hold to the rows' feasibility tolerance, 1e-3 N.
+void expect_physical_push(const PlanningScene& s, const PlanResult& r, const FileGoal& goal, double tau,
+                          bool exact_normal = true) {
   ASSERT_TRUE(r.solved);
   ASSERT_NE(r.path, nullptr);
   const motion::PathProblem& p = *r.path->problem;
   const std::vector<double>& x = r.path->solver.x;
   const int object = p.spec().frame(goal.object);
-  const Eigen::Vector3d& size = goal.size;
-  // Mass and vertical moment of a uniform box, density 500 kg/m^3 (the model's default).
-  const double mass = 500.0 * size.prod();
-  const double iz = mass * (size.x() * size.x() + size.y() * size.y()) / 12.0;
+  const double mass = goal.mass, iz = goal.iz;
   geometry::KinematicTree tree;
   Eigen::VectorXd q;
   std::vector<Eigen::Isometry3d> poses;
@@ -76,8 +97,7 @@ void expect_physical_push(const PlanningScene& s, const PlanResult& r, const Fil
     p.slice_kinematics(x, t, tree, q);
     poses.push_back(tree.pose(object));
   }
-  const geometry::ShapePtr box = geometry::make_box(size);
-  const std::vector<geometry::SideFace> faces = box->side_faces();
+  const std::vector<geometry::SideFace>& faces = goal.faces;
   ASSERT_GE(p.num_contacts(), 1);
   std::vector<Eigen::Vector3d> force(static_cast<std::size_t>(p.num_slices()), Eigen::Vector3d::Zero());
   std::vector<Eigen::Vector3d> torque = force;
@@ -97,15 +117,15 @@ void expect_physical_push(const PlanningScene& s, const PlanResult& r, const Fil
       const double along = e.dot(local.head<2>() - face.a);
       EXPECT_GE(along, -1e-3);
       EXPECT_LE(along, (face.b - face.a).norm() + 1e-3);
-      EXPECT_LE(std::abs(local.z()), 0.5 * size.z() + 1e-3);
+      EXPECT_LE(std::abs(local.z()), 0.5 * goal.height + 1e-3);
       // Normal force into the face: f = -|f_n| n_world, tangential part negligible.
       const Eigen::Vector3d nw = poses[static_cast<std::size_t>(t)].linear() * Eigen::Vector3d(n.x(), n.y(), 0.0);
       const double fn = -f.dot(nw);
-      EXPECT_GE(fn, -1e-6) << "pulls instead of pushing";
+      EXPECT_GE(fn, exact_normal ? -1e-12 : -1e-3) << "pulls instead of pushing";
       // Frictionless: the tangential part below 1e-6 of the normal force (the solved forces are
       // projected onto the face normal and checked again, motion/bounds.cc; the tangential rows
       // alone held it to 2e-5 N against normal forces up to 0.1 N).
-      EXPECT_LE((f + fn * nw).norm(), 1e-6 * std::abs(fn) + 1e-15) << "tangential force, normal " << fn;
+      EXPECT_LE((f + fn * nw).norm(), exact_normal ? 1e-6 * std::abs(fn) + 1e-15 : 1e-3) << "tangential force, normal " << fn;
       force[static_cast<std::size_t>(t)] += f;
       torque[static_cast<std::size_t>(t)] += (poa - poses[static_cast<std::size_t>(t)].translation()).cross(f);
     }
@@ -137,7 +157,7 @@ void expect_physical_push(const PlanningScene& s, const PlanResult& r, const Fil
   EXPECT_NEAR(end.translation().x(), goal.pose.x(), 1e-3);
   EXPECT_NEAR(end.translation().y(), goal.pose.y(), 1e-3);
   EXPECT_LE(std::abs(std::remainder(yaw_of(end) - goal.pose.z(), 2 * M_PI)), 1e-3);
-  EXPECT_NEAR(end.translation().z(), 0.6 + 0.5 * size.z(), 1e-6);
+  EXPECT_NEAR(end.translation().z(), 0.6 + 0.5 * goal.height, 1e-6);
 }
 
 TEST(PushingPlan, OnePushBringsTheBoxToTheGoalPhysically) {
@@ -172,6 +192,35 @@ TEST(PushingPlan, TheFarGoalNeedsTwoPushesAndTwoReachItPhysically) {
   r.task = task;
   r.path = evaluator.solved_path(two);
   expect_physical_push(s, r, read_goal(scene_path("box_two_push")), c.bounds.phase_duration / c.bounds.steps_per_phase);
+}
+
+// The prism scenes: no goal-reaching sequence is shorter than 3 actions (final needs a push, a
+// push needs the hook), and one push of a face looking at the arm brings each prism to its goal,
+// physically. The sequences are those bfs finds (docs/benchmarks.md, "Pushing").
+TEST(PushingPlan, OnePushBringsEachPrismToItsGoalPhysically) {
+  for (const auto& [name, push] : {std::pair<std::string, std::string>{"prism_one_push", "(push hook_shaft prism prism_f1)"},
+                                   {"pentagon_one_push", "(push hook_blade pentagon pentagon_f1)"}}) {
+    SCOPED_TRACE(name);
+    const PlanningScene s = load_planning_scene(scene_path(name));
+    const FileGoal goal = read_goal(scene_path(name));
+    EXPECT_EQ(plan_scene(s, config(s, 2)).status, "infeasible");  // no sequence of 2 actions
+    const PlannerConfig c = config(s, 3);
+    const auto task = std::make_shared<logic::Task>(s.domain->make_task(s));
+    SceneEvaluator evaluator(s, *task, c.bounds);
+    const std::vector<logic::ActionId> sequence = {task->find_action("(grasp hook)"), task->find_action(push),
+                                                   task->find_action("(final " + goal.object + ")")};
+    ASSERT_TRUE(evaluator.evaluate(*task, sequence, core::BoundLevel::kPath).feasible);
+    PlanResult r;
+    r.solved = true;
+    r.task = task;
+    r.path = evaluator.solved_path(sequence);
+    // Not projected here: the prism's small moment of inertia makes its turn rate sensitive to
+    // the tangential force the rows allow (up to 2e-4 N). The projection moved the quasi-static
+    // yaw row to 0.016 rad/s, beyond the tolerance (`--log-level debug` says so), so the re-check
+    // keeps the solver's point, whose forces are normal to the rows' tolerance only
+    // (docs/benchmarks.md, "Pushing").
+    expect_physical_push(s, r, goal, c.bounds.phase_duration / c.bounds.steps_per_phase, false);
+  }
 }
 
 TEST(PushingPlan, AGoalOutOfReachHasNoSolutionWithoutAPathNlp) {
