@@ -503,8 +503,8 @@ std::vector<std::string> DatasetChunks::chunk_files() const {
 std::vector<std::uint64_t> DatasetChunks::finished_scene_ids() const {
   // A compaction running beside this process (dvr datagen compact) writes its superset chunk
   // before it removes the chunks it joined, so when a listed chunk has vanished before it could
-  // be read, a new listing holds its scenes: scan again. (A run killed by a removed chunk lost its
-  // workers before; skipping the chunk instead would make its scenes look unfinished.)
+  // be read, a new listing holds its scenes: scan again. (Such a poll used to throw and end the
+  // run; skipping the chunk instead would make its scenes look unfinished.)
   for (int attempt = 0;; ++attempt) {
     std::vector<std::uint64_t> ids;
     std::map<std::string, ChunkIds> seen;
