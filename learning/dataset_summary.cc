@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <numeric>
 #include <string>
 
@@ -47,6 +48,20 @@ DatasetSummary summarize_dataset(const Dataset& dataset) {
     }
     s.scene_seconds.push_back(seconds);
     if (solved) ++s.scenes_with_solution;
+    const std::string id = std::to_string(scene.id);
+    const auto budget = dataset.attributes.find("budget_spent_" + id);
+    if (budget != dataset.attributes.end()) {
+      ++s.scenes_with_budget_record;
+      s.budget_spent += budget->second == "1";
+    }
+    const auto shortest = dataset.attributes.find("shortest_" + id);
+    if (shortest != dataset.attributes.end()) {
+      try {
+        ++s.shortest[std::stoi(shortest->second)];
+      } catch (const std::exception&) {
+        // a foreign attribute value: not counted
+      }
+    }
   }
   return s;
 }
@@ -74,6 +89,13 @@ void print_summary(std::ostream& out, const DatasetSummary& s) {
     std::snprintf(line, sizeof line, "%6zu  %9zu  %8zu  %6.1f %%  %15.1f %%  %22.3f  %10.3f\n", length, l.sequences,
                   l.feasible, fraction, share, median_of(l.path_seconds_feasible), median_of(l.path_seconds_infeasible));
     out << line;
+  }
+  if (s.scenes_with_budget_record > 0) {
+    out << "budget spent in " << s.budget_spent << " of " << s.scenes_with_budget_record << " scenes; shortest solution found:";
+    for (const auto& [length, count] : s.shortest) {
+      out << ' ' << (length == 0 ? std::string("none") : "length " + std::to_string(length)) << ' ' << count;
+    }
+    out << '\n';
   }
   if (!s.scene_seconds.empty()) {
     const double total = std::accumulate(s.scene_seconds.begin(), s.scene_seconds.end(), 0.0);

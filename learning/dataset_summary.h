@@ -26,6 +26,11 @@ struct DatasetSummary {
   std::size_t scenes_with_solution = 0;  // at least one path-feasible sequence
   std::map<std::size_t, LengthSummary> by_length;
   std::vector<double> scene_seconds;  // per scene: the seconds of all its recorded prefixes
+  // From dvr datagen's per-scene attributes (budget_spent_<id>, shortest_<id>), for the scenes
+  // that have them: how many stopped at the per-scene budget, and the shortest solution length
+  // found per scene (0: none).
+  std::size_t scenes_with_budget_record = 0, budget_spent = 0;
+  std::map<int, std::size_t> shortest;
   // Feasible sequences / recorded sequences (0 when empty).
   double feasible_fraction() const;
 };

@@ -39,6 +39,10 @@ Dataset hand_built() {
   b.sequences = {sequence(3, Verdict::kInfeasible, kSequence, 1.0f), sequence(4, Verdict::kUnknown, kNoLevel, 0.0f)};
   c.id = 3;
   d.scenes = {a, b, c};
+  // dvr datagen's per-scene attributes: scene 2 stopped at its budget; shortest solutions 3
+  // (scene 1) and none (scene 2); scene 3 has no record.
+  d.attributes = {{"budget_spent_1", "0"}, {"shortest_1", "3"}, {"budget_spent_2", "1"}, {"shortest_2", "0"},
+                  {"seed", "7"}};
   return d;
 }
 
@@ -67,6 +71,9 @@ TEST(LearningDatasetSummary, CountsFractionsAndSecondsMatchTheHandDerivedValues)
   // Every prefix's seconds: scene 1 (0.5 + 0.5 + 2) + (0.5 * 3 + 4) + (0.5 * 3 + 6) = 16;
   // scene 2 (0.5 * 2 + 1) + (0.5 * 3 + 0) = 3.5; scene 3 none.
   EXPECT_EQ(s.scene_seconds, std::vector<double>({16.0, 3.5, 0.0}));
+  EXPECT_EQ(s.scenes_with_budget_record, 2u);
+  EXPECT_EQ(s.budget_spent, 1u);
+  EXPECT_EQ(s.shortest, (std::map<int, std::size_t>{{0, 1}, {3, 1}}));
 }
 
 TEST(LearningDatasetSummary, MedianOfOddEvenAndEmpty) {
@@ -84,6 +91,8 @@ TEST(LearningDatasetSummary, PrintedTableHasTheTotalsAndOneLinePerLength) {
   // Length 3: 1 of 2 feasible (50 %), half of all feasible; median path seconds 2 and none.
   EXPECT_NE(text.find("     3          2         1    50.0 %             50.0 %                   2.000       0.000"),
             std::string::npos)
+      << text;
+  EXPECT_NE(text.find("budget spent in 1 of 2 scenes; shortest solution found: none 1 length 3 1"), std::string::npos)
       << text;
   EXPECT_NE(text.find("NLP seconds per scene: median 3.5, mean 6.5, max 16.0"), std::string::npos) << text;
 }
