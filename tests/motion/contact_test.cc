@@ -411,5 +411,49 @@ TEST_F(ContactTest, SolvedPushTouchesTheFaceWithANormalForce) {
   EXPECT_TRUE(p.collision_violations(r.x, 1e-4).empty());
 }
 
+// PathProblem::project_normal_forces: with the box turned by the joints (it rides on link1 from
+// the switch), every force of a normal-only face contact becomes (n . f) n with n the face normal
+// turned by the box's pose at that slice; the PoA and every other variable stay; a contact that
+// is not normal-only is left alone.
+TEST_F(ContactTest, NormalForceProjectionKeepsTheNormalComponentAtEverySlice) {
+  PathSpec s = spec;
+  s.contacts[0].face = face_x;
+  s.contacts[0].normal_force_only = true;
+  PathProblem p(s, kTiming);
+  const std::vector<double> x = perturbed(p, 7, near_face, 0.0);
+  std::vector<double> y = x;
+  ASSERT_TRUE(p.project_normal_forces(y));
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  for (int t = p.contact_first_slice(0); t <= p.contact_last_slice(0); ++t) {
+    SCOPED_TRACE("slice " + std::to_string(t));
+    p.slice_kinematics(x, t, tree, q);
+    const Eigen::Vector3d n = tree.pose(box).linear() * Eigen::Vector3d::UnitX();  // face_x's normal
+    const Eigen::Matrix<double, 6, 1> before = p.contact_values(x, 0, t), after = p.contact_values(y, 0, t);
+    const Eigen::Vector3d f = before.tail<3>(), g = after.tail<3>();
+    EXPECT_LT((g - n.dot(f) * n).norm(), 1e-12);
+    EXPECT_LT((g - g.dot(n) * n).norm(), 1e-12);  // no tangential part left
+    EXPECT_GT((f - f.dot(n) * n).norm(), 0.1);    // there was one (random forces of up to 2 N)
+    EXPECT_EQ(after.head<3>(), before.head<3>());
+  }
+  for (std::size_t v = 0; v < x.size(); ++v) {
+    bool force = false;
+    for (int t = p.contact_first_slice(0); t <= p.contact_last_slice(0); ++t) {
+      for (int d = 3; d < 6; ++d) force = force || p.contact_variable(0, t, d) == static_cast<int>(v);
+    }
+    if (!force) {
+      EXPECT_EQ(y[v], x[v]) << "variable " << v;
+    }
+  }
+  // Without the flag (or without a face) nothing is projected.
+  PathSpec plain = spec;
+  plain.contacts[0].face = face_x;
+  PathProblem unflagged(plain, kTiming);
+  std::vector<double> z = perturbed(unflagged, 7, near_face, 0.0);
+  const std::vector<double> z0 = z;
+  EXPECT_FALSE(unflagged.project_normal_forces(z));
+  EXPECT_EQ(z, z0);
+}
+
 }  // namespace
 }  // namespace dvr::motion
