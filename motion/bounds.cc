@@ -192,7 +192,7 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
   // when the shared re-check at the projected point (solvers::finalize_result: violation, and a
   // success's first-order check) is no worse. The projection moves the other rows by at most the
   // tangential part it removes.
-  if (!out.solver.x.empty()) {
+  if (!out.solver.x.empty() && problem->num_contacts() > 0) {
     std::vector<double> projected = out.solver.x;
     if (problem->project_normal_forces(projected)) {
       solvers::ProgramAssembly assembly(problem->program());

@@ -83,7 +83,7 @@ void check_derivatives(const motion::PathProblem& p, const std::vector<double>& 
   struct Worst {
     double error;
     std::string name;
-    int row, var;
+    int var;
     double analytic, numeric;
   };
   std::vector<Worst> worst;
@@ -100,7 +100,7 @@ void check_derivatives(const motion::PathProblem& p, const std::vector<double>& 
     for (int r = 0; r < m; ++r) max_repeat = std::max(max_repeat, std::abs(rows[r] - again[r]));
     std::vector<double> dense(static_cast<std::size_t>(m) * vars.size(), 0.0);
     for (std::size_t k = 0; k < sparsity.size(); ++k) dense[sparsity[k].first * vars.size() + sparsity[k].second] = jac[k];
-    Worst w{0.0, e->name(), 0, 0, 0.0, 0.0};
+    Worst w{0.0, e->name(), 0, 0.0, 0.0};
     for (std::size_t v = 0; v < vars.size(); ++v) {
       const double x0 = xl[v];
       xl[v] = x0 + h;
@@ -111,7 +111,7 @@ void check_derivatives(const motion::PathProblem& p, const std::vector<double>& 
       for (int r = 0; r < m; ++r) {
         const double fd = (plus[r] - minus[r]) / (2 * h), a = dense[r * vars.size() + v];
         const double err = std::abs(fd - a) / std::max(1.0, std::abs(a));
-        if (err > w.error) w = Worst{err, e->row_label(r), r, static_cast<int>(v), a, fd};
+        if (err > w.error) w = Worst{err, e->row_label(r), static_cast<int>(v), a, fd};
       }
     }
     e->evaluate(xl.data(), rows.data(), nullptr);
@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
   app.add_option("scene", scene_file, "pushing scene file")->required()->check(CLI::ExistingFile);
   bool list_actions = false;
   app.add_option("--sequence", sequences, "actions separated by ';'");
-  app.add_flag("--list-actions", list_actions, "print the grounded actions (id and name, one per line) and exit");
+  app.add_flag("--list-actions", list_actions, "print the grounded actions, one name per line in id order, and exit");
   app.add_option("--backends", backends, "comma-separated: domain (the planner config) or backend ids");
   app.add_option("--repeat", repeat, "solves per sequence and backend")->check(CLI::Range(1, 100));
   app.add_flag("--trace", trace, "print violated rows, the object's pose and the contact force per slice of each path");
