@@ -562,7 +562,7 @@ void PathProblem::add_objective(const Objective& o, int t_first, int t_last) {
       const int s = t - n + 1 + i;
       keys.emplace_back(s, s < 0 ? 0 : mode_of_slice(s));
     }
-    add_instance(name, o.feature, keys, o.type, o.scale, o.target, t);
+    add_instance(name, o.feature, keys, o.type, o.scale, o.target, t, o.curvature);
   }
 }
 

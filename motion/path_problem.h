@@ -58,6 +58,11 @@ struct Objective {
   // Slices skipped after slice(from) (none left: no rows), e.g. for a k-order difference of
   // contact variables, which are constants outside their contact's interval.
   int skip_slices = 0;
+  // Second derivatives of these rows for Newton-type backends when they are constraints and
+  // PathSpec::constraint_curvature is on. Off for rows whose Jacobian is not smooth where they
+  // are active (e.g. distances to a box at its edges), where finite differences of it give
+  // curvature spikes instead of curvature.
+  bool curvature = true;
   // Built by the path problem from its timing when `feature` is null (features whose rows
   // depend on tau, e.g. motion/quasi_static.h, in specs written before the timing is known).
   std::function<FeaturePtr(const Timing&)> timed_feature;

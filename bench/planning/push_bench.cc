@@ -8,6 +8,8 @@
 //              [--sequence ...] [--backends domain,ceres/auglag] [--repeat N] [--trace]
 //              [--config PLANNER.yaml] [--log-level debug]
 //   push_bench SCENE.yaml --list-actions      (the grounded actions, one per line, in id order)
+//   push_bench SCENE.yaml --all-sequences 4   (every goal-reaching sequence of at most 4 actions,
+//              depth first in action-id order, instead of --sequence)
 // --trace solves each sequence's bounds again directly and prints the path's violated rows and,
 // per slice, the pushed object's pose (x, y, yaw) and the summed contact force (the object is
 // the argument of the sequence's last action); then, at the solved path, every evaluator's
@@ -150,6 +152,26 @@ void check_derivatives(const motion::PathProblem& p, const std::vector<double>& 
   }
 }
 
+// Every sequence of at most max_length actions that reaches the goal for the first time at its
+// last action, depth first in action-id order.
+void goal_sequences(const logic::Task& task, const logic::Word* state, int max_length,
+                    std::vector<logic::ActionId>& prefix, std::vector<std::vector<logic::ActionId>>& out) {
+  if (static_cast<int>(prefix.size()) >= max_length) return;
+  std::vector<logic::ActionId> actions;
+  task.applicable_actions(state, actions);
+  std::vector<logic::Word> next(static_cast<std::size_t>(task.words()));
+  for (const logic::ActionId a : actions) {
+    task.apply(state, a, next.data());
+    prefix.push_back(a);
+    if (task.is_goal(next.data())) {
+      out.push_back(prefix);
+    } else {
+      goal_sequences(task, next.data(), max_length, prefix, out);
+    }
+    prefix.pop_back();
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -164,6 +186,10 @@ int main(int argc, char** argv) {
   app.add_option("scene", scene_file, "pushing scene file")->required()->check(CLI::ExistingFile);
   bool list_actions = false;
   app.add_option("--sequence", sequences, "actions separated by ';'");
+  int all_sequences = 0;
+  app.add_option("--all-sequences", all_sequences, "solve every goal-reaching sequence of at most this many actions")
+      ->check(CLI::Range(1, 6))
+      ->excludes("--sequence");
   app.add_flag("--list-actions", list_actions, "print the grounded actions, one name per line in id order, and exit");
   app.add_option("--backends", backends, "comma-separated: domain (the planner config) or backend ids");
   app.add_option("--repeat", repeat, "solves per sequence and backend")->check(CLI::Range(1, 100));
@@ -181,9 +207,20 @@ int main(int argc, char** argv) {
       for (logic::ActionId a = 0; a < static_cast<logic::ActionId>(task.num_actions()); ++a) std::printf("%s\n", task.action_name(a).c_str());
       return 0;
     }
-    if (sequences.empty()) throw core::InputError({"", 0, 0, "--sequence"}, "expected at least one sequence");
     std::vector<std::vector<logic::ActionId>> seqs;
-    for (const std::string& s : sequences) {
+    if (all_sequences > 0) {
+      std::vector<logic::ActionId> prefix;
+      if (!task.is_goal(task.initial_state())) goal_sequences(task, task.initial_state(), all_sequences, prefix, seqs);
+      for (const auto& seq : seqs) {
+        std::string name;
+        for (const logic::ActionId a : seq) name += (name.empty() ? "" : ";") + task.action_name(a);
+        sequences.push_back(name);
+      }
+      if (seqs.empty()) throw core::InputError({"", 0, 0, "--all-sequences"}, "no sequence reaches the goal");
+      std::printf("%zu sequences of at most %d actions\n", seqs.size(), all_sequences);
+    }
+    if (sequences.empty()) throw core::InputError({"", 0, 0, "--sequence"}, "expected at least one sequence");
+    for (const std::string& s : all_sequences > 0 ? std::vector<std::string>{} : sequences) {
       std::vector<logic::ActionId> seq;
       for (const std::string& a : split(s, ';')) {
         const auto it = by_name.find(a);

@@ -98,7 +98,7 @@ class PushingDomain final : public planning::Domain {
       const core::ConfigNode p = root["physics"];
       p.require_only_keys({"mu", "k", "density", "contact_start", "poa_tolerance", "face_margin", "touch_equality", "penetration",
                            "slide_from_phase_start", "force_weight", "force_acc_weight", "poa_acc_weight",
-                           "sliding_weight", "tangential_scale", "constraint_curvature", "collision_curvature",
+                           "sliding_weight", "tangential_scale", "constraint_curvature", "collision_curvature", "contact_curvature",
                            "max_speed", "max_turn_rate"});
       PushSettings& st = data->settings;
       for (auto [key, value] : {std::pair<const char*, double*>{"mu", &st.physics.mu}, {"k", &st.physics.k},
@@ -113,6 +113,7 @@ class PushingDomain final : public planning::Domain {
       if (p.has("slide_from_phase_start")) st.slide_from_phase_start = p.get<bool>("slide_from_phase_start");
       if (p.has("constraint_curvature")) st.constraint_curvature = p.get<bool>("constraint_curvature");
       if (p.has("collision_curvature")) st.collision_curvature = p.get<bool>("collision_curvature");
+      if (p.has("contact_curvature")) st.contact_curvature = p.get<bool>("contact_curvature");
       try {
         data->settings.validate();
       } catch (const core::InputError& e) {

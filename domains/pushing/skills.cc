@@ -121,12 +121,16 @@ void push(PathSpec& spec, const motion::MotionWorld& world, const std::string& p
   spec.add(tag + ".touch",
            motion::negative_distance(tag + ".touch", a, part_shape.shape, part_shape.pose, b, object_shape.shape,
                                      object_shape.pose),
-           from, time, s.touch_equality ? RowType::kEquality : RowType::kInequality, 1.0, allowance);
+           from, time, s.touch_equality ? RowType::kEquality : RowType::kInequality, 1.0, allowance)
+      .curvature = s.contact_curvature;
   Eigen::VectorXd tol(1);
   tol << s.poa_tolerance;
   const motion::FeaturePtr on_part = motion::contact_surface_distance(tag + ".on_part", c, part_shape);
-  spec.add(tag + ".on_part", on_part, from, time, RowType::kInequality, 1.0, tol);
-  if (!s.touch_equality) spec.add(tag + ".on_part_out", on_part, from, time, RowType::kInequality, -1.0, -tol);
+  spec.add(tag + ".on_part", on_part, from, time, RowType::kInequality, 1.0, tol).curvature = s.contact_curvature;
+  if (!s.touch_equality) {
+    spec.add(tag + ".on_part_out", on_part, from, time, RowType::kInequality, -1.0, -tol).curvature =
+        s.contact_curvature;
+  }
   const motion::FeaturePtr on_face = motion::contact_face(tag + ".on_face", c, b, f, s.face_margin);
   spec.add(tag + ".plane", motion::select_rows(on_face, {0}), from, time, RowType::kEquality);
   spec.add(tag + ".edges", motion::select_rows(on_face, {1, 2, 3, 4}), from, time, RowType::kInequality);

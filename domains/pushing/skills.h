@@ -52,6 +52,9 @@ struct PushSettings {
   // collision rows (CollisionSpec::curvature) for Ipopt.
   bool constraint_curvature = true;
   bool collision_curvature = true;
+  // ... and of a push's distance rows (touch, PoA on the part), which are not smooth at the
+  // shapes' edges (Objective::curvature).
+  bool contact_curvature = true;
   // Throws core::InputError naming the key for out-of-range values.
   void validate() const;
 };

@@ -1,6 +1,8 @@
 #include "motion/path_problem.h"
 
 #include <cstdlib>
+#include <map>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -170,6 +172,38 @@ TEST(PathProblemTest, ConstraintHessiansMatchFiniteDifferences) {
   for (std::uint64_t seed : {4u, 5u}) {
     EXPECT_TRUE(dvr::testing::derivatives_match_finite_differences(p.program(), random_point(p, seed), options));
   }
+}
+
+// Objective::curvature: an objective with it off gets no second derivatives (its evaluators
+// have no Hessian), while every other constraint keeps its own.
+TEST(PathProblemTest, ObjectiveCurvatureOffDropsOnlyItsHessians) {
+  const domains::pick_place::MotionScene scene = domains::pick_place::load_motion_scene(dvr::testing::source_dir() + "/domains/pick_place/motion_scenes/handover.yaml");
+  PathSpec spec = scene.spec(static_cast<int>(scene.actions.size()));
+  spec.collisions.enabled = false;
+  const Timing timing{static_cast<int>(scene.actions.size()), 2, 1.0, 2};
+  auto hessians = [&](const PathSpec& s) {
+    std::map<std::string, int> count;  // objective name -> evaluators with a Hessian
+    const PathProblem p(s, timing);
+    for (const auto& e : p.program().evaluators()) {
+      if (e->has_hessian()) ++count[e->name().substr(0, e->name().find('@'))];
+    }
+    return count;
+  };
+  const std::map<std::string, int> on = hessians(spec);
+  // The first nonlinear constraint objective (one with Hessians).
+  std::size_t chosen = spec.objectives.size();
+  for (std::size_t i = 0; i < spec.objectives.size() && chosen == spec.objectives.size(); ++i) {
+    if (on.count(spec.objectives[i].name)) chosen = i;
+  }
+  ASSERT_LT(chosen, spec.objectives.size());
+  const std::string name = spec.objectives[chosen].name;
+  spec.objectives[chosen].curvature = false;
+  std::map<std::string, int> off = hessians(spec);
+  EXPECT_EQ(off.count(name), 0u) << name;
+  std::map<std::string, int> expected = on;
+  expected.erase(name);
+  EXPECT_EQ(off, expected);
+  EXPECT_FALSE(expected.empty());
 }
 
 // The constraint Hessians reuse the Jacobian of the last evaluation when it was at the same
