@@ -9,7 +9,8 @@
 //              [--config PLANNER.yaml] [--log-level debug]
 //   push_bench SCENE.yaml --list-actions      (the grounded actions, one per line, in id order)
 //   push_bench SCENE.yaml --all-sequences 4   (every goal-reaching sequence of at most 4 actions,
-//              depth first in action-id order, instead of --sequence)
+//              depth first in action-id order, instead of --sequence; --list-sequences prints
+//              them and exits)
 // --trace solves each sequence's bounds again directly and prints the path's violated rows and,
 // per slice, the pushed object's pose (x, y, yaw) and the summed contact force (the object is
 // the argument of the sequence's last action); then, at the solved path, every evaluator's
@@ -184,12 +185,13 @@ int main(int argc, char** argv) {
   std::string log_level = "warn";
   std::string config_file;
   app.add_option("scene", scene_file, "pushing scene file")->required()->check(CLI::ExistingFile);
-  bool list_actions = false;
+  bool list_actions = false, list_sequences = false;
   app.add_option("--sequence", sequences, "actions separated by ';'");
   int all_sequences = 0;
   app.add_option("--all-sequences", all_sequences, "solve every goal-reaching sequence of at most this many actions")
       ->check(CLI::Range(1, 6))
       ->excludes("--sequence");
+  app.add_flag("--list-sequences", list_sequences, "print the sequences to solve, one per line, and exit");
   app.add_flag("--list-actions", list_actions, "print the grounded actions, one name per line in id order, and exit");
   app.add_option("--backends", backends, "comma-separated: domain (the planner config) or backend ids");
   app.add_option("--repeat", repeat, "solves per sequence and backend")->check(CLI::Range(1, 100));
@@ -220,6 +222,10 @@ int main(int argc, char** argv) {
       std::printf("%zu sequences of at most %d actions\n", seqs.size(), all_sequences);
     }
     if (sequences.empty()) throw core::InputError({"", 0, 0, "--sequence"}, "expected at least one sequence");
+    if (list_sequences) {
+      for (const std::string& s : sequences) std::printf("%s\n", s.c_str());
+      return 0;
+    }
     for (const std::string& s : all_sequences > 0 ? std::vector<std::string>{} : sequences) {
       std::vector<logic::ActionId> seq;
       for (const std::string& a : split(s, ';')) {
