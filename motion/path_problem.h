@@ -122,8 +122,9 @@ struct PathSpec {
   double control_scale = 1.0;            // scale of the k-order control cost rows (0: none)
   bool stop_at_end = true;               // zero velocity at the last slice (equality)
   // Second derivatives (finite differences of the analytic Jacobians) of the equality and
-  // inequality rows, collision rows excepted, for Newton-type backends (Ipopt's default Hessian
-  // is Gauss-Newton on the cost plus what evaluators supply). Off: Gauss-Newton only.
+  // inequality rows for Newton-type backends (Ipopt's default Hessian is Gauss-Newton on the cost
+  // plus what evaluators supply). Off: Gauss-Newton only, for every row. On, the collision rows
+  // also need CollisionSpec::curvature and an objective's rows its Objective::curvature.
   bool constraint_curvature = true;
   CollisionSpec collisions;
   // Contacts (motion/contact.h): per-slice PoA and force variables over each interval; inside it
