@@ -17,5 +17,6 @@ foreach(case "box_one_push;72" "prism_one_push;42" "pentagon_one_push;110")
   list(GET case 1 count)
   add_test(NAME PushBench.AllSequences.${scene}
            COMMAND push_bench ${PROJECT_SOURCE_DIR}/domains/pushing/scenes/${scene}.yaml --all-sequences 4 --list-sequences)
-  set_tests_properties(PushBench.AllSequences.${scene} PROPERTIES PASS_REGULAR_EXPRESSION "^${count} sequences of at most 4 actions\n")
+  set_tests_properties(PushBench.AllSequences.${scene} PROPERTIES PASS_REGULAR_EXPRESSION "^${count} sequences of at most 4 actions\n"
+                                                                FAIL_REGULAR_EXPRESSION "push_bench:")
 endforeach()

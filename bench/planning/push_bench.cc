@@ -209,24 +209,22 @@ int main(int argc, char** argv) {
       for (logic::ActionId a = 0; a < static_cast<logic::ActionId>(task.num_actions()); ++a) std::printf("%s\n", task.action_name(a).c_str());
       return 0;
     }
-    std::vector<std::vector<logic::ActionId>> seqs;
     if (all_sequences > 0) {
+      // Named like --sequence arguments, so that one parse below serves both.
+      std::vector<std::vector<logic::ActionId>> found;
       std::vector<logic::ActionId> prefix;
-      if (!task.is_goal(task.initial_state())) goal_sequences(task, task.initial_state(), all_sequences, prefix, seqs);
-      for (const auto& seq : seqs) {
+      if (!task.is_goal(task.initial_state())) goal_sequences(task, task.initial_state(), all_sequences, prefix, found);
+      if (found.empty()) throw core::InputError({"", 0, 0, "--all-sequences"}, "no sequence reaches the goal");
+      for (const auto& seq : found) {
         std::string name;
         for (const logic::ActionId a : seq) name += (name.empty() ? "" : ";") + task.action_name(a);
         sequences.push_back(name);
       }
-      if (seqs.empty()) throw core::InputError({"", 0, 0, "--all-sequences"}, "no sequence reaches the goal");
-      std::printf("%zu sequences of at most %d actions\n", seqs.size(), all_sequences);
+      std::printf("%zu sequences of at most %d actions\n", found.size(), all_sequences);
     }
     if (sequences.empty()) throw core::InputError({"", 0, 0, "--sequence"}, "expected at least one sequence");
-    if (list_sequences) {
-      for (const std::string& s : sequences) std::printf("%s\n", s.c_str());
-      return 0;
-    }
-    for (const std::string& s : all_sequences > 0 ? std::vector<std::string>{} : sequences) {
+    std::vector<std::vector<logic::ActionId>> seqs;
+    for (const std::string& s : sequences) {
       std::vector<logic::ActionId> seq;
       for (const std::string& a : split(s, ';')) {
         const auto it = by_name.find(a);
@@ -234,6 +232,10 @@ int main(int argc, char** argv) {
         seq.push_back(it->second);
       }
       seqs.push_back(seq);
+    }
+    if (list_sequences) {
+      for (const std::string& s : sequences) std::printf("%s\n", s.c_str());
+      return 0;
     }
     const planning::PlannerConfig config =
         config_file.empty() ? planning::default_planner_config(*scene.domain) : planning::load_planner_config(config_file);
