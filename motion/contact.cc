@@ -53,6 +53,7 @@ class ContactFeatureBase : public Feature {
   Eigen::Vector3d values(const SliceState& s, int offset) const {
     DVR_DEMAND(contact_index(contact_, 5) < s.num_contact_variables(),
                name_ << ": contact " << contact_ << " not declared (" << s.num_contact_variables() / 6 << " contacts)");
+    DVR_DEMAND(offset < 3 || s.forces_valid, name_ << ": forces read before ensure_forward()");
     return s.contact.segment<3>(contact_index(contact_, offset));
   }
 
@@ -70,6 +71,7 @@ class ContactVectorFeature final : public ContactFeatureBase {
   void dependencies(const SliceState&, int, int, std::vector<int>&) const override {}
   void evaluate_contacts(SliceState* const* states, double* y, Eigen::MatrixXd* const* J,
                          Eigen::MatrixXd* const* Jc) override {
+    if (offset_ != 0) states[0]->ensure_forward();  // a force along a normal follows B's pose
     const Eigen::Vector3d v = offset_ == 0 ? point(*states[0]) : force(*states[0]);
     for (int i = 0; i < 3; ++i) {
       y[i] = v[i];

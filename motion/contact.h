@@ -4,8 +4,9 @@
 // A contact is declared in PathSpec::contacts (ContactSpec: frames A and B, a phase interval,
 // optionally a planar face of B). For every slice t of its interval the path problem adds 6
 // decision variables (motion/path_problem.h contact_variable): the point of application (PoA) p
-// in world coordinates (m) and the force f (world, N) that A exerts on B. A state carries them in
-// SliceState::contact (6 per declared contact, motion/feature.h).
+// in world coordinates (m) and the force f (world, N) that A exerts on B; with
+// ContactSpec::force_along_normal 4 (p and the force's magnitude along the face's inward normal).
+// A state carries p and f in SliceState::contact (6 per declared contact, motion/feature.h).
 //
 // Features (c is the index of the contact in PathSpec::contacts; frames are world-tree indices;
 // shapes are CollisionShape, i.e. a frame, a prepared shape and its pose in the frame):
@@ -68,6 +69,13 @@ struct ContactSpec {
   // solved path's forces are projected onto the face normal (PathProblem::project_normal_forces)
   // before its verdict is checked. Needs `face`.
   bool normal_force_only = false;
+  // The force as one magnitude along the face's inward normal, f = lambda n_in with n_in =
+  // -(the face normal turned by B's pose) and lambda >= 0 a variable bound: one force variable
+  // per slice ("<contact>@<t>/lambda") instead of three, so the force is normal and pushes by
+  // construction (no tangential or push rows, no projection). Features still read f in
+  // SliceState::contact; the path problem carries the chain rule through lambda and B's rotation.
+  // Needs `face`.
+  bool force_along_normal = false;
 };
 
 // The single shape of a frame as a CollisionShape (the first when there are several). Throws

@@ -39,11 +39,33 @@ struct SliceState {
   bool forward_valid = false;
   long forward_count = 0;        // number of FK sweeps run (for tests and benchmarks)
 
+  // Contacts whose force is one magnitude along a direction fixed in a frame (ContactSpec::
+  // force_along_normal): f = lambda R_frame direction. The path problem loads lambda here and
+  // ensure_forward() writes f into `contact` after the FK it needs, so every feature reads a
+  // plain world force; the path problem applies the chain rule to lambda and to the frame's
+  // rotation (motion/path_problem.cc). normal_force_of: per contact, the index here or -1.
+  struct NormalForce {
+    int contact = 0;
+    int frame = -1;
+    Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // unit, in the frame's coordinates
+    double lambda = 0.0;                                    // N, >= 0 by the variable's bound
+  };
+  std::vector<NormalForce> normal_forces;
+  std::vector<int> normal_force_of;
+  bool forces_valid = true;      // the forces in `contact` match lambda and the current FK
+
   void ensure_forward() {
     if (!forward_valid) {
       tree.forward(q);
       forward_valid = true;
       ++forward_count;
+      forces_valid = normal_forces.empty();
+    }
+    if (!forces_valid) {
+      for (const NormalForce& n : normal_forces) {
+        contact.segment<3>(6 * n.contact + 3).noalias() = n.lambda * (tree.pose(n.frame).linear() * n.direction);
+      }
+      forces_valid = true;
     }
   }
   int num_coordinates() const { return static_cast<int>(q.size()); }

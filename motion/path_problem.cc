@@ -52,11 +52,15 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   struct Contribution {
     int entry, state, row, coordinate;
   };
+  // A force along a normal (SliceState::NormalForce `force` of state `state`) that the feature reads.
+  struct NormalRead {
+    int state, force;
+  };
 
   FeatureEvaluator(std::string name, RowType type, FeaturePtr feature, std::vector<SliceState*> states,
                    std::vector<std::vector<Source>> sources, std::vector<int> variables,
                    std::vector<solvers::SparsityEntry> sparsity, std::vector<Contribution> contributions, double scale,
-                   Eigen::VectorXd target, int label_slice, bool curvature)
+                   Eigen::VectorXd target, int label_slice, bool curvature, std::vector<NormalRead> normal_reads)
       : solvers::Evaluator(std::move(name), type, feature->dim(), std::move(variables)),
         feature_(std::move(feature)),
         states_(std::move(states)),
@@ -65,11 +69,19 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
         contributions_(std::move(contributions)),
         scale_(scale),
         target_(std::move(target)),
-        label_slice_(label_slice) {
+        label_slice_(label_slice),
+        normal_reads_(std::move(normal_reads)) {
     y_.setZero(feature_->dim());
+    int max_nq = 1;
     for (SliceState* s : states_) {
       jac_.emplace_back(Eigen::MatrixXd::Zero(feature_->dim(), s->num_coordinates()));
       jac_c_.emplace_back(Eigen::MatrixXd::Zero(feature_->dim(), s->num_contact_variables()));
+      max_nq = std::max(max_nq, s->num_coordinates());
+    }
+    if (!normal_reads_.empty()) {
+      jrot_.setZero(3, max_nq);
+      force_rows_.setZero(feature_->dim(), 3);
+      lambda_column_.setZero(feature_->dim());
     }
     for (Eigen::MatrixXd& m : jac_) jac_ptrs_.push_back(&m);
     for (Eigen::MatrixXd& m : jac_c_) jac_c_ptrs_.push_back(&m);
@@ -161,7 +173,14 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
     for (const Source& src : sources) {
       const double v = x[src.local];
       if (src.coordinate >= nq) {
-        s.contact[src.coordinate - nq] = v;
+        const int k = src.coordinate - nq;
+        const int n = k % 6 == 3 && !s.normal_forces.empty() ? s.normal_force_of[static_cast<std::size_t>(k / 6)] : -1;
+        if (n < 0) {
+          s.contact[k] = v;
+        } else if (s.normal_forces[static_cast<std::size_t>(n)].lambda != v) {
+          s.normal_forces[static_cast<std::size_t>(n)].lambda = v;  // the force follows in ensure_forward()
+          s.forces_valid = false;
+        }
       } else if (s.q[src.coordinate] != v) {
         s.q[src.coordinate] = v;
         changed = true;
@@ -184,6 +203,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
     const int d = feature_->dim();
     for (int r = 0; r < d; ++r) rows[r] = scale_ * (y_[r] - (target_.size() ? target_[r] : 0.0));
     if (!jacobian) return;
+    for (const NormalRead& nr : normal_reads_) chain_normal_force(nr);
     std::fill(jacobian, jacobian + sparsity_.size(), 0.0);
     for (const Contribution& c : contributions_) {
       const std::size_t i = static_cast<std::size_t>(c.state);
@@ -203,6 +223,29 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   }
 
  private:
+  // The feature's force columns G (d rows x 3) of a force f = lambda R n (R: the frame's rotation,
+  // n fixed in it, n_w = R n) become the lambda column G n_w and tree columns through the
+  // rotation: df = n_w dlambda + lambda (w x n_w) = n_w dlambda - lambda [n_w]x J_rot dq.
+  void chain_normal_force(const NormalRead& nr) const {
+    SliceState& s = *states_[static_cast<std::size_t>(nr.state)];
+    const SliceState::NormalForce& n = s.normal_forces[static_cast<std::size_t>(nr.force)];
+    s.ensure_forward();
+    Eigen::MatrixXd& jc = jac_c_[static_cast<std::size_t>(nr.state)];
+    const int col = contact_index(n.contact, 3);
+    const Eigen::Vector3d nw = s.tree.pose(n.frame).linear() * n.direction;
+    if (n.lambda != 0.0) {
+      Eigen::Matrix3d cross;
+      cross << 0.0, -nw.z(), nw.y(), nw.z(), 0.0, -nw.x(), -nw.y(), nw.x(), 0.0;
+      auto jr = jrot_.leftCols(s.num_coordinates());
+      s.tree.rotation_jacobian(n.frame, jr);
+      force_rows_.noalias() = jc.middleCols<3>(col) * (-n.lambda * cross);
+      jac_[static_cast<std::size_t>(nr.state)].noalias() += force_rows_ * jr;
+    }
+    lambda_column_.noalias() = jc.middleCols<3>(col) * nw;
+    jc.col(col) = lambda_column_;
+    jc.middleCols<2>(col + 1).setZero();
+  }
+
   FeaturePtr feature_;
   std::vector<SliceState*> states_;
   std::vector<std::vector<Source>> sources_;
@@ -211,6 +254,10 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   double scale_;
   Eigen::VectorXd target_;
   int label_slice_;
+  std::vector<NormalRead> normal_reads_;
+  mutable Eigen::MatrixXd jrot_;
+  mutable Eigen::Matrix<double, Eigen::Dynamic, 3> force_rows_;
+  mutable Eigen::VectorXd lambda_column_;
   mutable Eigen::VectorXd y_;
   mutable std::vector<Eigen::MatrixXd> jac_, jac_c_;  // tree and contact columns per state
   mutable std::vector<Eigen::MatrixXd*> jac_ptrs_, jac_c_ptrs_;
@@ -409,7 +456,13 @@ void PathProblem::build_variables() {
   for (ContactInfo& c : contacts_) {
     c.first_variable = program_.num_variables();
     for (int t = c.t_first; t <= c.t_last; ++t) {
-      for (int d = 0; d < 6; ++d) program_.add_variable(c.spec.name + "@" + std::to_string(t) + "/" + kContactNames[d]);
+      const std::string prefix = c.spec.name + "@" + std::to_string(t) + "/";
+      if (c.stride == 4) {
+        for (int d = 0; d < 3; ++d) program_.add_variable(prefix + kContactNames[d]);
+        program_.add_variable(prefix + "lambda", 0.0);  // the push: lambda >= 0
+        continue;
+      }
+      for (int d = 0; d < 6; ++d) program_.add_variable(prefix + kContactNames[d]);
     }
   }
 }
@@ -429,6 +482,12 @@ void PathProblem::build_contacts() {
       throw core::InputError({"", 0, 0, "contacts"}, c.spec.name + ": empty interval [" + std::to_string(c.spec.from) +
                                                          ", " + std::to_string(c.spec.to) + "]");
     }
+    if (c.spec.force_along_normal) {
+      if (!c.spec.face) {
+        throw core::InputError({"", 0, 0, "contacts"}, c.spec.name + ": a force along the normal needs a face");
+      }
+      c.stride = 4;
+    }
     c.t_first = timing_.slice(c.spec.from);
     c.t_last = c.spec.to < 0.0 ? num_slices() - 1 : timing_.slice(c.spec.to);
     if (!tree.frame(c.frame_a).shapes.empty()) c.shape_a = frame_shape(tree, c.frame_a);
@@ -439,8 +498,8 @@ void PathProblem::build_contacts() {
 
 int PathProblem::contact_variable(int c, int t, int d) const {
   const ContactInfo& info = contacts_[static_cast<std::size_t>(c)];
-  if (t < info.t_first || t > info.t_last) return -1;
-  return info.first_variable + 6 * (t - info.t_first) + d;
+  if (t < info.t_first || t > info.t_last || d >= info.stride) return -1;
+  return info.first_variable + info.stride * (t - info.t_first) + d;
 }
 
 Eigen::Matrix<double, 6, 1> PathProblem::contact_values(const std::vector<double>& x, int c, int t) const {
@@ -448,6 +507,13 @@ Eigen::Matrix<double, 6, 1> PathProblem::contact_values(const std::vector<double
   for (int d = 0; d < 6; ++d) {
     const int var = contact_variable(c, t, d);
     if (var >= 0) v[d] = x[static_cast<std::size_t>(var)];
+  }
+  const ContactInfo& info = contacts_[static_cast<std::size_t>(c)];
+  if (info.stride == 4 && v[3] != 0.0) {
+    KinematicTree tree;
+    Eigen::VectorXd q;
+    slice_kinematics(x, t, tree, q);
+    v.tail<3>() = v[3] * (tree.pose(info.frame_b).linear() * -info.spec.face->normal);
   }
   return v;
 }
@@ -458,7 +524,7 @@ bool PathProblem::project_normal_forces(std::vector<double>& x) const {
   Eigen::VectorXd q;
   for (int c = 0; c < num_contacts(); ++c) {
     const ContactSpec& spec = spec_.contacts[static_cast<std::size_t>(c)];
-    if (!spec.normal_force_only || !spec.face) continue;
+    if (!spec.normal_force_only || !spec.face || spec.force_along_normal) continue;  // exact already
     const int b = spec_.frame(spec.b);
     for (int t = contact_first_slice(c); t <= contact_last_slice(c); ++t) {
       slice_kinematics(x, t, tree, q);
@@ -545,6 +611,14 @@ SliceState& PathProblem::state(int slice, int mode) {
   for (int c = 0; c < s->q.size(); ++c) s->q[c] = constant_of(slice, mode, c);
   s->active = m.active;
   s->contact.setZero(6 * num_contacts());  // constants outside the contact intervals
+  s->normal_force_of.assign(static_cast<std::size_t>(num_contacts()), -1);
+  for (int c = 0; c < num_contacts(); ++c) {
+    const ContactInfo& info = contacts_[static_cast<std::size_t>(c)];
+    if (info.stride != 4) continue;
+    s->normal_force_of[static_cast<std::size_t>(c)] = static_cast<int>(s->normal_forces.size());
+    s->normal_forces.push_back({c, info.frame_b, -info.spec.face->normal, 0.0});
+  }
+  s->forces_valid = s->normal_forces.empty();
   s->slice = slice;
   s->mode = mode;
   SliceState& ref = *s;
@@ -603,15 +677,27 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
   std::vector<FeatureEvaluator::Contribution> contributions;
   std::map<std::pair<int, int>, int> entry_of;
   std::vector<int> deps, contact_deps;
+  std::set<std::pair<int, int>> normal_reads;  // (state, SliceState::normal_forces index)
   for (int r = 0; r < feature->dim(); ++r) {
     for (std::size_t i = 0; i < keys.size(); ++i) {
       deps.clear();
       feature->dependencies(*states[i], static_cast<int>(i), r, deps);
       contact_deps.clear();
       feature->contact_dependencies(*states[i], static_cast<int>(i), r, contact_deps);
+      const SliceState& st = *states[i];
       for (int k : contact_deps) {
         DVR_DEMAND(k >= 0 && k < ncv, name << " reads contact " << k / 6 << ", declared: " << num_contacts());
-        deps.push_back(states[i]->num_coordinates() + k);
+        const int n = k % 6 >= 3 ? st.normal_force_of[static_cast<std::size_t>(k / 6)] : -1;
+        if (n < 0) {
+          deps.push_back(st.num_coordinates() + k);
+          continue;
+        }
+        // A force along a normal: its lambda and the coordinates that turn B.
+        const int lambda = st.num_coordinates() + contact_index(k / 6, 3);
+        if (variable_of(keys[i].first, keys[i].second, lambda) < 0) continue;  // zero outside the interval
+        deps.push_back(lambda);
+        frame_dependencies(st.tree, contacts_[static_cast<std::size_t>(k / 6)].frame_b, deps);
+        normal_reads.emplace(static_cast<int>(i), n);
       }
       std::sort(deps.begin(), deps.end());
       deps.erase(std::unique(deps.begin(), deps.end()), deps.end());
@@ -627,10 +713,13 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
   }
   const bool constraint = type == RowType::kEquality || type == RowType::kInequality;
   const bool constant_rows = constraint && sparsity.empty();
+  std::vector<FeatureEvaluator::NormalRead> reads;
+  for (const auto& [state_index, force] : normal_reads) reads.push_back({state_index, force});
   solvers::Evaluator& e = program_.add(std::make_unique<FeatureEvaluator>(
       name + "@" + std::to_string(label_slice), type, feature, std::move(states), std::move(sources),
       std::move(variables), std::move(sparsity), std::move(contributions), scale, target, label_slice,
-      curvature && spec_.constraint_curvature && constraint));
+      curvature && spec_.constraint_curvature && constraint,
+      std::move(reads)));
   if (constant_rows) constant_evaluators_.push_back(&e);
 }
 

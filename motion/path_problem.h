@@ -8,8 +8,9 @@
 // coordinates of its new joint ("sw<i>/<coordinate>"), held constant over the whole mode (it is
 // one variable block, not a per-slice copy); then, for every declared contact c (PathSpec::
 // contacts, motion/contact.h) and every slice t of its interval, 6 contact variables
-// ("<contact>@<t>/px" .. "/fz": the PoA p in world coordinates and the force f of A on B),
-// unbounded. Contact slices of a FixedPrefix stay free (the prefix fixes joints only). Without
+// ("<contact>@<t>/px" .. "/fz": the PoA p in world coordinates and the force f of A on B; 4,
+// "/px" .. "/pz" and "/lambda" >= 0, for a ContactSpec::force_along_normal contact),
+// unbounded but for lambda. Contact slices of a FixedPrefix stay free (the prefix fixes joints only). Without
 // contacts the layout is exactly the joint and switch blocks. The k prefix slices -k .. -1 hold the start.
 // Coordinates that are neither active nor created by a switch (objects at rest, fingers) are
 // constants at the start value.
@@ -178,12 +179,14 @@ class PathProblem {
   int switch_dof(int i) const;
 
   // Contacts: number, slice interval of contact c, and the global variable of its value d (0-2:
-  // PoA, 3-5: force) at slice t (-1 outside the interval).
+  // PoA, 3-5: force; for a force along the normal 3 is lambda and 4-5 have none) at slice t (-1
+  // outside the interval).
   int num_contacts() const { return static_cast<int>(contacts_.size()); }
   int contact_first_slice(int c) const { return contacts_[static_cast<std::size_t>(c)].t_first; }
   int contact_last_slice(int c) const { return contacts_[static_cast<std::size_t>(c)].t_last; }
   int contact_variable(int c, int t, int d) const;
-  // PoA (rows 0-2) and force (rows 3-5) of contact c at slice t under x (zero outside the interval).
+  // PoA (rows 0-2) and force (rows 3-5, world; lambda n_in for a force along the normal) of
+  // contact c at slice t under x (zero outside the interval).
   Eigen::Matrix<double, 6, 1> contact_values(const std::vector<double>& x, int c, int t) const;
   // Replaces the force of every ContactSpec::normal_force_only contact, at every slice of its
   // interval, by its component along the face normal at that slice (the face's normal turned by
@@ -264,6 +267,7 @@ class PathProblem {
     int frame_a = -1, frame_b = -1;
     int t_first = 0, t_last = -1;
     int first_variable = -1;
+    int stride = 6;  // variables per slice: 4 for ContactSpec::force_along_normal (p, lambda)
     std::optional<CollisionShape> shape_a, shape_b;  // for the initial guess
   };
   struct StateSources;

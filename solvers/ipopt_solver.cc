@@ -760,14 +760,21 @@ class IpoptSolver : public Solver {
         break;
     }
     bool kept = false;
-    if (result.status != Status::kSuccess && result.status != Status::kSolverError && !tnlp->best_feasible().empty() &&
-        assembly.max_violation(tnlp->best_feasible().data()) <= options.feasibility_tolerance) {
+    // An iterate lies within Ipopt's relaxed bounds (bound_relax_factor, 1e-8 relative), up to
+    // that much outside the variable bounds; the kept point is moved onto them (Ipopt does the
+    // same for its final point, honor_original_bounds).
+    std::vector<double> best = tnlp->best_feasible();
+    for (std::size_t v = 0; v < best.size(); ++v) {
+      best[v] = std::min(std::max(best[v], assembly.lower_bounds()[v]), assembly.upper_bounds()[v]);
+    }
+    if (result.status != Status::kSuccess && result.status != Status::kSolverError && !best.empty() &&
+        assembly.max_violation(best.data()) <= options.feasibility_tolerance) {
       // A feasible point, not a certified optimum: the status stays a limit (kTimeLimit when the
       // clock stopped the run, else kIterationLimit), never kSuccess.
       if (result.status != Status::kTimeLimit) result.status = Status::kIterationLimit;
       result.message += "; stopped before convergence, best feasible iterate " +
                         std::to_string(tnlp->best_feasible_iteration()) + " returned";
-      finalize_result(assembly, tnlp->best_feasible(), options, result);
+      finalize_result(assembly, best, options, result);
       kept = true;
     }
     if (!kept) finalize_result(assembly, x, options, result);

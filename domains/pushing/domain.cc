@@ -99,7 +99,7 @@ class PushingDomain final : public planning::Domain {
       p.require_only_keys({"mu", "k", "density", "contact_start", "poa_tolerance", "face_margin", "touch_equality", "penetration",
                            "slide_from_phase_start", "force_weight", "force_acc_weight", "poa_acc_weight",
                            "sliding_weight", "tangential_scale", "constraint_curvature", "collision_curvature", "contact_curvature",
-                           "max_speed", "max_turn_rate"});
+                           "force_along_normal", "max_speed", "max_turn_rate"});
       PushSettings& st = data->settings;
       for (auto [key, value] : {std::pair<const char*, double*>{"mu", &st.physics.mu}, {"k", &st.physics.k},
                                 {"density", &st.physics.density}, {"contact_start", &st.contact_start},
@@ -114,6 +114,7 @@ class PushingDomain final : public planning::Domain {
       if (p.has("constraint_curvature")) st.constraint_curvature = p.get<bool>("constraint_curvature");
       if (p.has("collision_curvature")) st.collision_curvature = p.get<bool>("collision_curvature");
       if (p.has("contact_curvature")) st.contact_curvature = p.get<bool>("contact_curvature");
+      if (p.has("force_along_normal")) st.force_along_normal = p.get<bool>("force_along_normal");
       try {
         data->settings.validate();
       } catch (const core::InputError& e) {

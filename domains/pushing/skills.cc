@@ -93,7 +93,10 @@ void push(PathSpec& spec, const motion::MotionWorld& world, const std::string& p
   contact.from = from;
   contact.to = time;
   contact.face = f;
-  contact.normal_force_only = true;  // the tangential rows below; the solution is projected
+  // Normal forces: lambda along the face's inward normal, or three components with the
+  // tangential rows below and the solution projected (PushSettings::force_along_normal).
+  contact.force_along_normal = s.force_along_normal;
+  contact.normal_force_only = !s.force_along_normal;
   spec.contacts.push_back(contact);
   log.contacts[object].push_back(c);
   if (!log.first_push.count(object)) {
@@ -134,9 +137,11 @@ void push(PathSpec& spec, const motion::MotionWorld& world, const std::string& p
   const motion::FeaturePtr on_face = motion::contact_face(tag + ".on_face", c, b, f, s.face_margin);
   spec.add(tag + ".plane", motion::select_rows(on_face, {0}), from, time, RowType::kEquality);
   spec.add(tag + ".edges", motion::select_rows(on_face, {1, 2, 3, 4}), from, time, RowType::kInequality);
-  spec.add(tag + ".push", motion::contact_push(tag + ".push", c, object_shape, f), from, time, RowType::kInequality);
-  spec.add(tag + ".normal", motion::contact_tangential(tag + ".normal", c, object_shape, f), from, time,
-           RowType::kEquality, s.tangential_scale);
+  if (!s.force_along_normal) {
+    spec.add(tag + ".push", motion::contact_push(tag + ".push", c, object_shape, f), from, time, RowType::kInequality);
+    spec.add(tag + ".normal", motion::contact_tangential(tag + ".normal", c, object_shape, f), from, time,
+             RowType::kEquality, s.tangential_scale);
+  }
   if (s.force_weight > 0) {
     spec.add(tag + ".force", motion::contact_force(tag + ".force", c), from, time, RowType::kSumOfSquares,
              s.force_weight);

@@ -38,6 +38,11 @@ struct PushSettings {
   // Scale of the tangential-force rows: the feasibility tolerance on rows (1e-3) then bounds the
   // tangential force by 1e-3 / tangential_scale N.
   double tangential_scale = 1.0;
+  // The force as one magnitude lambda >= 0 along the face's inward normal
+  // (motion::ContactSpec::force_along_normal): normal and pushing by construction, with no
+  // tangential or push rows. Off: three force components, the tangential rows (to the rows'
+  // tolerance) and a projection of the solution onto the normal.
+  bool force_along_normal = true;
   // Speed limits of a pushed object while it slides (table axes, per slice): |vx|, |vy| <=
   // max_speed (m/s) and |wz| <= max_turn_rate (rad/s). The quasi-static model holds for slow
   // pushes only, and without a limit a large force moves the object between two slices by

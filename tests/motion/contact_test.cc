@@ -64,7 +64,8 @@ std::vector<double> perturbed(const PathProblem& p, std::uint64_t seed, const Ei
     const Eigen::Vector3d poa = tree.pose(box) * (local + noise);
     for (int d = 0; d < 3; ++d) {
       x[static_cast<std::size_t>(p.contact_variable(0, t, d))] = poa[d];
-      x[static_cast<std::size_t>(p.contact_variable(0, t, 3 + d))] = rng.uniform(-2.0, 2.0);
+      const int force = p.contact_variable(0, t, 3 + d);  // a force along the normal: lambda alone
+      if (force >= 0) x[static_cast<std::size_t>(force)] = rng.uniform(-2.0, 2.0);
     }
   }
   return x;
@@ -72,8 +73,13 @@ std::vector<double> perturbed(const PathProblem& p, std::uint64_t seed, const Ei
 
 // Every evaluator of a problem with `feature` over the contact interval against finite
 // differences (step and tolerances as for FCL-based features when `fcl`).
-void expect_fd(FeaturePtr feature, const Eigen::Vector3d& local, double poa_noise, bool fcl, bool moving_box = true) {
+void expect_fd(FeaturePtr feature, const Eigen::Vector3d& local, double poa_noise, bool fcl, bool moving_box = true,
+               const std::optional<ContactFace>& along_normal_of = std::nullopt) {
   PathSpec spec = contact_spec(moving_box);
+  if (along_normal_of) {
+    spec.contacts[0].face = along_normal_of;
+    spec.contacts[0].force_along_normal = true;
+  }
   spec.add("f", std::move(feature), 0.5, 1.0, RowType::kSumOfSquares);
   PathProblem p(spec, kTiming);
   dvr::testing::DerivativeCheckOptions o;
@@ -83,6 +89,19 @@ void expect_fd(FeaturePtr feature, const Eigen::Vector3d& local, double poa_nois
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     EXPECT_TRUE(dvr::testing::derivatives_match_finite_differences(p.program(), perturbed(p, seed, local, poa_noise), o));
   }
+}
+
+// The rows of the evaluator called `name` at x.
+std::vector<double> evaluator_rows(const PathProblem& p, const std::vector<double>& x, const std::string& name) {
+  for (const auto& e : p.program().evaluators()) {
+    if (e->name() != name) continue;
+    std::vector<double> local, rows(static_cast<std::size_t>(e->num_rows()));
+    for (int v : e->variables()) local.push_back(x[static_cast<std::size_t>(v)]);
+    e->evaluate(local.data(), rows.data(), nullptr);
+    return rows;
+  }
+  ADD_FAILURE() << "no evaluator " << name;
+  return {};
 }
 
 class ContactTest : public ::testing::Test {
@@ -322,17 +341,7 @@ TEST_F(ContactTest, NormalWithoutAFaceFollowsThePoaInAProblem) {
   s.add("tan", contact_tangential("tan", 0, box_shape), 0.5, 1.0, RowType::kEquality);
   PathProblem p(s, kTiming);
   std::vector<double> x = p.initial_guess();
-  auto rows_at = [&](const std::string& name) {
-    for (const auto& e : p.program().evaluators()) {
-      if (e->name() != name) continue;
-      std::vector<double> local, rows(static_cast<std::size_t>(e->num_rows()));
-      for (int v : e->variables()) local.push_back(x[static_cast<std::size_t>(v)]);
-      e->evaluate(local.data(), rows.data(), nullptr);
-      return rows;
-    }
-    ADD_FAILURE() << "no evaluator " << name;
-    return std::vector<double>{};
-  };
+  auto rows_at = [&](const std::string& name) { return evaluator_rows(p, x, name); };
   const Eigen::Vector3d center(0.4, 0.4, 0.0), f(-1.0, 0.3, 0.2);
   auto set = [&](const Eigen::Vector3d& poa) {
     for (int d = 0; d < 3; ++d) {
@@ -453,6 +462,67 @@ TEST_F(ContactTest, NormalForceProjectionKeepsTheNormalComponentAtEverySlice) {
   const std::vector<double> z0 = z;
   EXPECT_FALSE(unflagged.project_normal_forces(z));
   EXPECT_EQ(z, z0);
+}
+
+// ContactSpec::force_along_normal: 4 variables per slice (p, lambda >= 0), and the force every
+// feature reads is lambda times the face's inward normal turned by the box's pose at that slice
+// (the box rides on link1, so it turns with the joints): normal and pushing exactly.
+TEST_F(ContactTest, ForceAlongTheNormalIsLambdaTimesTheTurnedInwardNormal) {
+  PathSpec s = spec;
+  s.contacts[0].face = face_x;
+  s.contacts[0].force_along_normal = true;
+  s.add("f", contact_force("f", 0), 0.5, 1.0, RowType::kSumOfSquares);
+  s.add("tan", contact_tangential("tan", 0, box_shape, face_x), 0.5, 1.0, RowType::kEquality);
+  s.add("push", contact_push("push", 0, box_shape, face_x), 0.5, 1.0, RowType::kInequality);
+  PathSpec plain = spec;
+  plain.contacts.clear();
+  PathProblem p(s, kTiming), without(plain, kTiming);
+  const int n = without.program().num_variables();
+  ASSERT_EQ(p.program().num_variables(), n + 4 * 3);
+  EXPECT_EQ(p.contact_variable(0, 1, 3), n + 3);
+  EXPECT_EQ(p.contact_variable(0, 1, 4), -1);
+  EXPECT_EQ(p.contact_variable(0, 3, 2), n + 10);
+  EXPECT_EQ(p.program().variable(n + 7).name, "contact0@2/lambda");
+  EXPECT_EQ(p.program().variable(n + 7).lower, 0.0);
+  EXPECT_EQ(p.program().variable(n + 6).lower, -solvers::kInf);
+  std::vector<double> x = perturbed(p, 11, near_face, 0.0);
+  for (int t = p.contact_first_slice(0); t <= p.contact_last_slice(0); ++t) {
+    x[static_cast<std::size_t>(p.contact_variable(0, t, 3))] = 0.5 + 0.25 * t;
+  }
+  auto rows_of = [&](const std::string& name) { return evaluator_rows(p, x, name); };
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  for (int t = p.contact_first_slice(0); t <= p.contact_last_slice(0); ++t) {
+    SCOPED_TRACE("slice " + std::to_string(t));
+    p.slice_kinematics(x, t, tree, q);
+    const double lambda = x[static_cast<std::size_t>(p.contact_variable(0, t, 3))];
+    const Eigen::Vector3d inward = -(tree.pose(box).linear() * face_x.normal);
+    ASSERT_GT((inward + Eigen::Vector3d::UnitX()).norm(), 0.05);  // the joints turned the box
+    const Eigen::Vector3d f = p.contact_values(x, 0, t).tail<3>();
+    EXPECT_LT((f - lambda * inward).norm(), 1e-12);
+    const std::vector<double> fe = rows_of("f@" + std::to_string(t));  // what the features read
+    ASSERT_EQ(fe.size(), 3u);
+    EXPECT_LT((Eigen::Vector3d(fe[0], fe[1], fe[2]) - f).norm(), 1e-12);
+    const std::vector<double> tan = rows_of("tan@" + std::to_string(t));
+    EXPECT_LT(std::hypot(tan[0], tan[1]), 1e-12);
+    EXPECT_NEAR(rows_of("push@" + std::to_string(t))[0], -lambda, 1e-12);
+  }
+  // Nothing to project; a force along the normal needs a face.
+  std::vector<double> y = x;
+  EXPECT_FALSE(p.project_normal_forces(y));
+  PathSpec faceless = spec;
+  faceless.contacts[0].force_along_normal = true;
+  EXPECT_THROW(PathProblem(faceless, kTiming), core::InputError);
+}
+
+// The chain rule through lambda and the box's rotation (joints and the box's free switch block).
+TEST_F(ContactTest, ForceAlongTheNormalJacobians) {
+  const double tau = kTiming.tau();
+  expect_fd(contact_force("f", 0), near_face, 0.05, false, true, face_x);
+  expect_fd(difference(contact_force("f", 0), 2, tau), near_face, 0.05, false, true, face_x);
+  expect_fd(contact_push("push", 0, box_shape, face_x), near_face, 0.05, false, true, face_x);
+  // Point and force together in one feature (the lever arm of a torque-like row).
+  expect_fd(squared(contact_force("f", 0)), near_face, 0.05, false, true, face_x);
 }
 
 }  // namespace

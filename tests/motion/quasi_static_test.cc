@@ -192,9 +192,9 @@ TEST_F(QuasiStaticTest, RowsEqualTheHandComputedTwistMinusTheScaledWrench) {
   EXPECT_NEAR(rows_at(p, x0, t).norm(), 0.0, 1e-12);
 }
 
-TEST_F(QuasiStaticTest, JacobiansMatchFiniteDifferences) {
-  spec.add("qs", quasi_static("qs", box, {0}, body, constants, kTiming.tau()), 0.5, 1.0, RowType::kSumOfSquares);
-  PathProblem p(spec, kTiming);
+// The program's Jacobians against finite differences at three random points (every variable
+// moved by up to 0.3; a force along the normal's lambda drawn from [0.5, 3]).
+void expect_fd_at_random_points(const PathProblem& p) {
   dvr::testing::DerivativeCheckOptions o;
   o.step = 1e-6;
   o.absolute_tolerance = 1e-5;
@@ -203,8 +203,29 @@ TEST_F(QuasiStaticTest, JacobiansMatchFiniteDifferences) {
     core::Rng rng(seed);
     std::vector<double> x = p.initial_guess();
     for (double& v : x) v += rng.uniform(-0.3, 0.3);
+    if (p.spec().contacts[0].force_along_normal) {
+      for (int t = p.contact_first_slice(0); t <= p.contact_last_slice(0); ++t) {
+        x[static_cast<std::size_t>(p.contact_variable(0, t, 3))] = rng.uniform(0.5, 3.0);
+      }
+    }
     EXPECT_TRUE(dvr::testing::derivatives_match_finite_differences(p.program(), x, o)) << "seed " << seed;
   }
+}
+
+TEST_F(QuasiStaticTest, JacobiansMatchFiniteDifferences) {
+  spec.add("qs", quasi_static("qs", box, {0}, body, constants, kTiming.tau()), 0.5, 1.0, RowType::kSumOfSquares);
+  expect_fd_at_random_points(PathProblem(spec, kTiming));
+}
+
+// The force as lambda along the inward normal of the box's +x face (ContactSpec::
+// force_along_normal): the force turns with the box's yaw, so the rows depend on the planar
+// joint through the force as well (the chain rule of the path problem).
+TEST_F(QuasiStaticTest, JacobiansMatchFiniteDifferencesWithAForceAlongTheNormal) {
+  spec.contacts[0].face = ContactFace{Eigen::Vector3d(0.025, 0, 0), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                      Eigen::Vector2d(0.025, 0.025)};
+  spec.contacts[0].force_along_normal = true;
+  spec.add("qs", quasi_static("qs", box, {0}, body, constants, kTiming.tau()), 0.5, 1.0, RowType::kSumOfSquares);
+  expect_fd_at_random_points(PathProblem(spec, kTiming));
 }
 
 TEST_F(QuasiStaticTest, JacobiansMatchFiniteDifferencesOnATiltedFreeBody) {

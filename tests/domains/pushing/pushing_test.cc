@@ -78,12 +78,10 @@ FileGoal read_goal(const std::string& path) {
 double yaw_of(const Eigen::Isometry3d& pose) { return std::atan2(pose.linear()(1, 0), pose.linear()(0, 0)); }
 
 // Checks a solved push (box or regular prism) from the solution vector and the problem's declared
-// contacts.
-// `exact_normal`: the forces were projected onto the face normal (motion/bounds.cc keeps the
-// projection when the re-check passes): the tangential part below 1e-6 of the normal force and no
-// pull. Otherwise both hold to the rows' feasibility tolerance, 1e-3 N.
-void expect_physical_push(const PlanningScene& s, const PlanResult& r, const FileGoal& goal, double tau,
-                          bool exact_normal = true) {
+// contacts. The forces must be normal to the face exactly (the tangential part below 1e-6 of the
+// normal force) and push: the skills' force is lambda >= 0 along the face's inward normal
+// (PushSettings::force_along_normal).
+void expect_physical_push(const PlanningScene& s, const PlanResult& r, const FileGoal& goal, double tau) {
   ASSERT_TRUE(r.solved);
   ASSERT_NE(r.path, nullptr);
   const motion::PathProblem& p = *r.path->problem;
@@ -121,11 +119,9 @@ void expect_physical_push(const PlanningScene& s, const PlanResult& r, const Fil
       // Normal force into the face: f = -|f_n| n_world, tangential part negligible.
       const Eigen::Vector3d nw = poses[static_cast<std::size_t>(t)].linear() * Eigen::Vector3d(n.x(), n.y(), 0.0);
       const double fn = -f.dot(nw);
-      EXPECT_GE(fn, exact_normal ? -1e-12 : -1e-3) << "pulls instead of pushing";
-      // Frictionless: the tangential part below 1e-6 of the normal force (the solved forces are
-      // projected onto the face normal and checked again, motion/bounds.cc; the tangential rows
-      // alone held it to 2e-5 N against normal forces up to 0.1 N).
-      EXPECT_LE((f + fn * nw).norm(), exact_normal ? 1e-6 * std::abs(fn) + 1e-15 : 1e-3) << "tangential force, normal " << fn;
+      EXPECT_GE(fn, -1e-12) << "pulls instead of pushing";
+      // Frictionless: the tangential part below 1e-6 of the normal force.
+      EXPECT_LE((f + fn * nw).norm(), 1e-6 * std::abs(fn) + 1e-15) << "tangential force, normal " << fn;
       force[static_cast<std::size_t>(t)] += f;
       torque[static_cast<std::size_t>(t)] += (poa - poses[static_cast<std::size_t>(t)].translation()).cross(f);
     }
@@ -198,7 +194,7 @@ TEST(PushingPlan, TheFarGoalNeedsTwoPushesAndTwoReachItPhysically) {
 // push needs the hook), and one push of a face looking at the arm brings each prism to its goal,
 // physically. The sequences are those bfs finds (docs/benchmarks.md, "Pushing").
 TEST(PushingPlan, OnePushBringsEachPrismToItsGoalPhysically) {
-  for (const auto& [name, push] : {std::pair<std::string, std::string>{"prism_one_push", "(push hook_shaft prism prism_f1)"},
+  for (const auto& [name, push] : {std::pair<std::string, std::string>{"prism_one_push", "(push hook_blade prism prism_f1)"},
                                    {"pentagon_one_push", "(push hook_blade pentagon pentagon_f1)"}}) {
     SCOPED_TRACE(name);
     const PlanningScene s = load_planning_scene(scene_path(name));
@@ -214,12 +210,11 @@ TEST(PushingPlan, OnePushBringsEachPrismToItsGoalPhysically) {
     r.solved = true;
     r.task = task;
     r.path = evaluator.solved_path(sequence);
-    // Not projected here: the prism's small moment of inertia makes its turn rate sensitive to
-    // the tangential force the rows allow (up to 2e-4 N). The projection moved the quasi-static
-    // yaw row to 0.016 rad/s, beyond the tolerance (`--log-level debug` says so), so the re-check
-    // keeps the solver's point, whose forces are normal to the rows' tolerance only
-    // (docs/benchmarks.md, "Pushing").
-    expect_physical_push(s, r, goal, c.bounds.phase_duration / c.bounds.steps_per_phase, false);
+    // The force is lambda along the face's inward normal (PushSettings::force_along_normal), so
+    // it is normal exactly on prisms too. (With three force components and tangential rows the
+    // prism's small moment of inertia let the solver turn it with the 2e-4 N of tangential force
+    // the rows allow, and the projection onto the normal failed the re-check.)
+    expect_physical_push(s, r, goal, c.bounds.phase_duration / c.bounds.steps_per_phase);
   }
 }
 
