@@ -324,6 +324,20 @@ TEST(IpoptSolver, KeepFeasibleIterateReturnsTheBestFeasiblePoint) {
   EXPECT_LE(kept.max_violation, o.feasibility_tolerance);
   EXPECT_LT(kept.cost, 4.5);  // better than the start, (0.5 - 2)^2 + (0.5 + 1)^2
   EXPECT_GE(kept.cost, 2.0 - 1e-9);  // not better than the optimum (1, 0)
+  // Iterates live inside Ipopt's relaxed bounds (bound_relax_factor, 1e-8 by default; 1e-2 here
+  // to make it visible), so near the active bounds of the optimum they lie just outside [0, 1]:
+  // the kept point is moved onto the bounds (and so passes the re-check).
+  Options relaxed = o;
+  relaxed.backend["bound_relax_factor"] = "0.01";
+  for (int limit : {3, 4}) {
+    relaxed.max_iterations = limit;
+    const Result r = solver->solve(p, {0.5, 0.5}, relaxed);
+    EXPECT_NE(r.message.find("best feasible iterate"), std::string::npos) << "limit " << limit << ": " << r.message;
+    for (double v : r.x) {
+      EXPECT_GE(v, 0.0) << "limit " << limit;
+      EXPECT_LE(v, 1.0) << "limit " << limit;
+    }
+  }
   for (const char* bad : {"keep_feasible_iterate=maybe", "stall_iterations=-1", "stall_reduction=1.5",
                           "feasible_stall_iterations=-2"}) {
     const std::string kv = bad;
