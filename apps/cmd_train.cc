@@ -56,6 +56,10 @@ void add_train(CLI::App& root, CommandContext& context) {
     std::cout << (r.finished ? "model: " : "interrupted; resume with --resume: ") << a->request.output_path << " ("
               << r.train_scenes << " training / " << r.validation_scenes << " validation scenes, " << r.train_samples
               << " training sequences)\n";
+    if (r.finished) {
+      std::cout << "weights of epoch " << r.selected_epoch << " of " << r.history.size()
+                << (r.stopped_early ? " (stopped early: training.patience)" : "") << "\n";
+    }
     context.exit_code = r.finished ? 0 : 130;
   });
 }

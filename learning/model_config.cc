@@ -129,10 +129,24 @@ void validate_model_config(const ModelConfig& c, const core::InputLocation& wher
   if (!(c.cost_scale > 0)) fail("cost_scale", core::expected_got("a scale > 0", text_of(c.cost_scale)));
 }
 
+const char* selection_name(Selection selection) {
+  switch (selection) {
+    case Selection::kAuto:
+      return "auto";
+    case Selection::kLast:
+      return "last";
+    case Selection::kValidationLoss:
+      return "validation_loss";
+    case Selection::kValidationAuc:
+      return "validation_auc";
+  }
+  return "?";
+}
+
 TrainingConfig parse_training_config(const core::ConfigNode& section) {
   section.require_only_keys({"seed", "epochs", "batch_all", "batch_feasible", "feasible_weight", "learning_rate",
                              "validation_fraction", "dead_prefix_cost", "threads", "checkpoint_every", "eval_batch",
-                             "image_cache_mb"});
+                             "image_cache_mb", "select", "patience"});
   TrainingConfig t;
   const long seed = section.get<long>("seed", static_cast<long>(t.seed));
   check(section, "seed", seed >= 0, "a seed >= 0", std::to_string(seed));
@@ -148,6 +162,19 @@ TrainingConfig parse_training_config(const core::ConfigNode& section) {
   t.checkpoint_every = section.get<int>("checkpoint_every", t.checkpoint_every);
   t.eval_batch = section.get<int>("eval_batch", t.eval_batch);
   t.image_cache_mb = section.get<double>("image_cache_mb", t.image_cache_mb);
+  if (section.has("select")) {
+    const std::string name = section.get<std::string>("select");
+    bool known = false;
+    for (Selection s : {Selection::kAuto, Selection::kLast, Selection::kValidationLoss, Selection::kValidationAuc}) {
+      if (name == selection_name(s)) {
+        t.select = s;
+        known = true;
+      }
+    }
+    check(section, "select", known, "auto, last, validation_loss or validation_auc", "\"" + name + "\"");
+  }
+  t.patience = section.get<int>("patience", t.patience);
+  check(section, "patience", t.patience >= 0, "a number of epochs >= 0 (0: no early stop)", std::to_string(t.patience));
   check(section, "epochs", t.epochs >= 1 && t.epochs <= 100000, "1..100000 epochs", std::to_string(t.epochs));
   check(section, "batch_all", t.batch_all >= 1 && t.batch_all <= 100000, "a batch size in 1..100000",
         std::to_string(t.batch_all));

@@ -39,6 +39,12 @@ struct ModelConfig {
   int feature_side() const;
 };
 
+// Which epoch's weights a finished training run keeps (TrainingConfig::select): the last, or the
+// best by a validation metric (the first of equals). auto: the ROC AUC for the feasibility and
+// classifier variants (the guided search uses the ranking), the loss for the cost variant.
+enum class Selection { kAuto, kLast, kValidationLoss, kValidationAuc };
+const char* selection_name(Selection selection);  // "auto", "last", "validation_loss", "validation_auc"
+
 struct TrainingConfig {
   std::uint64_t seed = 1;          // weight initialization, split and batch sampling
   int epochs = 20;
@@ -52,6 +58,10 @@ struct TrainingConfig {
   int checkpoint_every = 1;        // epochs between checkpoints (when a checkpoint path is given)
   int eval_batch = 256;            // sequences per forward pass when validating
   double image_cache_mb = 2048;    // rendered scene images kept in memory (least recently used out)
+  Selection select = Selection::kAuto;  // the epoch whose weights the model keeps
+  // Early stop: end the run once this many epochs passed without a better selection metric
+  // (0: never; ignored with select: last).
+  int patience = 0;
 };
 
 struct LearningConfig {

@@ -248,6 +248,8 @@ std::string model_info_text(const Model& model, const std::string& path) {
   return out.str();
 }
 
+constexpr const char* kBestPrefix = "best/";  // checkpoint tensors of the selected epoch
+
 void write_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
   Container c;
   c.header["kind"] = "checkpoint";
@@ -257,6 +259,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
   c.header["fingerprint"] = checkpoint.fingerprint;
   c.header["history"] = checkpoint.history_json;
   c.tensors = checkpoint.parameters;
+  for (NamedArray a : checkpoint.best_parameters) {
+    a.name = kBestPrefix + a.name;
+    c.tensors.push_back(std::move(a));
+  }
   c.blobs["optimizer"] = checkpoint.optimizer_state;
   core::write_file_atomically(path, encode(std::move(c)), true);
 }
@@ -265,7 +271,14 @@ Checkpoint read_checkpoint(const std::string& path) {
   const Container c = decode(path, "checkpoint");
   Checkpoint k;
   k.config = config_of(c, path);
-  k.parameters = c.tensors;
+  for (const NamedArray& a : c.tensors) {
+    if (a.name.rfind(kBestPrefix, 0) == 0) {
+      k.best_parameters.push_back(a);
+      k.best_parameters.back().name = a.name.substr(std::string(kBestPrefix).size());
+    } else {
+      k.parameters.push_back(a);
+    }
+  }
   try {
     k.epochs_done = c.header.at("epochs_done").get<int>();
     k.fingerprint = c.header.at("fingerprint").get<std::string>();

@@ -39,6 +39,9 @@ std::string model_info_text(const Model& model, const std::string& path);
 struct Checkpoint {
   ModelConfig config;
   std::vector<NamedArray> parameters;
+  // The weights of the epoch selected so far (TrainingConfig::select), stored as tensors named
+  // "best/<name>"; empty in checkpoints written before model selection.
+  std::vector<NamedArray> best_parameters;
   std::string optimizer_state;  // Trainer::save_state()
   int epochs_done = 0;
   std::string fingerprint;      // of the training inputs (config and dataset); resume checks it

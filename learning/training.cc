@@ -456,6 +456,31 @@ std::vector<EpochMetrics> history_from_json(const std::string& text, const std::
   return out;
 }
 
+int selected_epoch(const std::vector<EpochMetrics>& history, Selection select, Variant variant) {
+  if (history.empty()) return 0;
+  if (select == Selection::kAuto) {
+    select = variant == Variant::kCost ? Selection::kValidationLoss : Selection::kValidationAuc;
+  }
+  if (select == Selection::kLast) return history.back().epoch;
+  const bool auc = select == Selection::kValidationAuc;
+  int best = 0;
+  double best_value = 0;
+  for (const EpochMetrics& m : history) {
+    const double v = auc ? m.validation.auc : m.validation_loss;
+    if (!std::isfinite(v)) continue;
+    if (best == 0 || (auc ? v > best_value : v < best_value)) {
+      best = m.epoch;
+      best_value = v;
+    }
+  }
+  return best == 0 ? history.back().epoch : best;
+}
+
+bool patience_exhausted(const std::vector<EpochMetrics>& history, Selection select, Variant variant, int patience) {
+  if (patience <= 0 || select == Selection::kLast || history.empty()) return false;
+  return history.back().epoch - selected_epoch(history, select, variant) >= patience;
+}
+
 TrainingResult train(const Dataset& data, SceneImageSource& source, const LearningConfig& config,
                      const TrainingOptions& options) {
   require_torch();
@@ -486,6 +511,7 @@ TrainingResult train(const Dataset& data, SceneImageSource& source, const Learni
   Trainer trainer(*network, tc.learning_rate);
   const std::string print = fingerprint(data, config);
   int epochs_done = 0;
+  std::vector<NamedArray> best_parameters;  // of the epoch selected so far
   if (options.resume && !options.checkpoint_path.empty() && std::filesystem::exists(options.checkpoint_path)) {
     const Checkpoint k = read_checkpoint(options.checkpoint_path);
     if (k.fingerprint != print || k.config != config.model) {
@@ -498,7 +524,12 @@ TrainingResult train(const Dataset& data, SceneImageSource& source, const Learni
     epochs_done = k.epochs_done;
     result.history = history_from_json(k.history_json, options.checkpoint_path);
     result.resumed = true;
+    // (A checkpoint from before model selection has no best weights: its last ones stand in.)
+    best_parameters = k.best_parameters.empty() ? k.parameters : k.best_parameters;
   }
+  const Variant variant = config.model.variant;
+  // A run resumed after its patience ran out (killed before the model was written) is done.
+  bool early = patience_exhausted(result.history, tc.select, variant, tc.patience);
 
   ImageCache cache(data, source, config.model, tc.image_cache_mb);
   const std::size_t per_epoch = (samples.size() + static_cast<std::size_t>(tc.batch_all) - 1) / static_cast<std::size_t>(tc.batch_all);
@@ -508,7 +539,7 @@ TrainingResult train(const Dataset& data, SceneImageSource& source, const Learni
   double train_seconds = 0;
   int run_epochs = 0;
   bool interrupted = false;
-  for (int epoch = epochs_done + 1; epoch <= tc.epochs; ++epoch) {
+  for (int epoch = epochs_done + 1; epoch <= tc.epochs && !early; ++epoch) {
     if (options.stop_after_epochs > 0 && run_epochs >= options.stop_after_epochs) break;
     core::Stopwatch watch;
     core::Rng rng = root.fork(100 + static_cast<std::uint64_t>(epoch));
@@ -536,11 +567,15 @@ TrainingResult train(const Dataset& data, SceneImageSource& source, const Learni
     m.seconds = watch.seconds();
     result.history.push_back(m);
     ++run_epochs;
-    const bool stopping = epoch == tc.epochs || (options.stop_after_epochs > 0 && run_epochs >= options.stop_after_epochs);
+    if (selected_epoch(result.history, tc.select, variant) == epoch) best_parameters = network->parameters();
+    early = patience_exhausted(result.history, tc.select, variant, tc.patience);
+    const bool stopping =
+        epoch == tc.epochs || early || (options.stop_after_epochs > 0 && run_epochs >= options.stop_after_epochs);
     if (!options.checkpoint_path.empty() && (epoch % tc.checkpoint_every == 0 || stopping)) {
       Checkpoint k;
       k.config = config.model;
       k.parameters = network->parameters();
+      k.best_parameters = best_parameters;
       k.optimizer_state = trainer.save_state();
       k.epochs_done = epoch;
       k.fingerprint = print;
@@ -550,8 +585,14 @@ TrainingResult train(const Dataset& data, SceneImageSource& source, const Learni
     if (options.on_epoch) options.on_epoch(m);
   }
   bar.finish();
+  result.finished =
+      !interrupted && (early || (result.history.empty() ? epochs_done : result.history.back().epoch) >= tc.epochs);
+  if (result.finished && !result.history.empty()) {
+    result.selected_epoch = selected_epoch(result.history, tc.select, variant);
+    result.stopped_early = result.history.back().epoch < tc.epochs;
+    if (result.selected_epoch != result.history.back().epoch) network->set_parameters(best_parameters, "the selected epoch");
+  }
   result.network = std::move(network);
-  result.finished = !interrupted && (result.history.empty() ? epochs_done : result.history.back().epoch) >= tc.epochs;
   result.samples_per_second = train_seconds > 0 ? static_cast<double>(trained) / train_seconds : 0;
   return result;
 }
@@ -578,6 +619,8 @@ TrainingResult train_to_file(
     metadata["dataset"] = request.data_path;
     metadata["config"] = request.config_path;
     metadata["epochs"] = std::to_string(result.history.size());
+    metadata["select"] = selection_name(config.training.select);
+    metadata["selected_epoch"] = std::to_string(result.selected_epoch);
     metadata["train_scenes"] = std::to_string(result.train_scenes);
     metadata["validation_scenes"] = std::to_string(result.validation_scenes);
     metadata["history"] = history_json(result.history);

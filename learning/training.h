@@ -121,10 +121,23 @@ struct TrainingOptions {
   std::function<void(const EpochMetrics&)> on_epoch;  // after each epoch
 };
 
+// The epoch (1-based) whose weights TrainingConfig::select keeps, given the history so far: the
+// last one for kLast, else the first with the best validation metric (highest AUC, lowest
+// loss; kAuto by `variant`, see Selection). Epochs whose metric is NaN never win; with no
+// finite value at all, the last epoch. 0 for an empty history.
+int selected_epoch(const std::vector<EpochMetrics>& history, Selection select, Variant variant);
+// Whether a run with `patience` (> 0) stops after the history's last epoch: that many epochs
+// have passed since the selected one. Never for kLast or patience 0.
+bool patience_exhausted(const std::vector<EpochMetrics>& history, Selection select, Variant variant, int patience);
+
 struct TrainingResult {
-  std::shared_ptr<Network> network;  // the weights after the last epoch run
+  // A finished run: the selected epoch's weights (TrainingConfig::select); else the weights
+  // after the last epoch run.
+  std::shared_ptr<Network> network;
+  int selected_epoch = 0;            // of a finished run (0 otherwise)
+  bool stopped_early = false;        // finished by TrainingConfig::patience before `epochs`
   std::vector<EpochMetrics> history; // every epoch so far, including resumed ones
-  bool finished = false;             // all configured epochs are done
+  bool finished = false;             // all configured epochs are done, or the patience ran out
   bool resumed = false;
   std::size_t train_scenes = 0, validation_scenes = 0;
   std::size_t train_samples = 0, validation_samples = 0, feasible_train_samples = 0;

@@ -27,3 +27,5 @@ training:
   validation_fraction: 0.2
   threads: 1
   checkpoint_every: 1
+  select: auto                # the model keeps the epoch of the best validation ROC AUC
+  patience: 4                 # and the run ends 4 epochs after it

@@ -28,3 +28,5 @@ training:
   dead_prefix_cost: 100.0
   threads: 1
   checkpoint_every: 1
+  select: auto                # the model keeps the epoch of the best validation ROC AUC
+  patience: 4                 # and the run ends 4 epochs after it

@@ -68,6 +68,13 @@ TEST(LearningConfig, UnknownKeysAndBadValuesNameTheirKeyAndLine) {
   e = parse_error("model:\n  variant: cost\n");
   EXPECT_NE(std::string(e.what()).find("operator_keys"), std::string::npos) << e.what();
 
+  e = parse_error("model:\n  operator_keys: 3\ntraining:\n  epochs: 4\n  select: best\n");
+  EXPECT_EQ(e.location().line, 5);
+  EXPECT_NE(std::string(e.what()).find("training.select"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("auto, last, validation_loss or validation_auc"), std::string::npos) << e.what();
+  e = parse_error("model:\n  operator_keys: 3\ntraining:\n  patience: -1\n");
+  EXPECT_NE(std::string(e.what()).find("training.patience"), std::string::npos) << e.what();
+
   // Three poolings by 2 need at least 8 pixels.
   e = parse_error("model:\n  operator_keys: 3\n  image:\n    resolution: 4\n");
   EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();

@@ -221,6 +221,22 @@ TEST(LearningModelFile, TruncatedForeignCorruptAndCheckpointFilesAreRejected) {
   write_checkpoint(dir + "/train.ckpt", k);
   expect_model_error(dir + "/train.ckpt", "a dvr checkpoint file");
   EXPECT_EQ(read_checkpoint(dir + "/train.ckpt").optimizer_state, "x");
+  EXPECT_TRUE(read_checkpoint(dir + "/train.ckpt").best_parameters.empty());
+  // The selected epoch's weights round-trip under their own names, apart from the current ones.
+  Checkpoint with_best = k;
+  Network best(config, 2);
+  with_best.best_parameters = best.parameters();
+  write_checkpoint(dir + "/best.ckpt", with_best);
+  const Checkpoint back = read_checkpoint(dir + "/best.ckpt");
+  ASSERT_EQ(back.parameters.size(), k.parameters.size());
+  ASSERT_EQ(back.best_parameters.size(), with_best.best_parameters.size());
+  for (std::size_t i = 0; i < back.parameters.size(); ++i) {
+    EXPECT_EQ(back.parameters[i].name, k.parameters[i].name);
+    EXPECT_EQ(back.parameters[i].values, k.parameters[i].values);
+    EXPECT_EQ(back.best_parameters[i].name, with_best.best_parameters[i].name);
+    EXPECT_EQ(back.best_parameters[i].values, with_best.best_parameters[i].values);
+  }
+  EXPECT_NE(back.best_parameters.front().values, back.parameters.front().values);
 
   // Weights of another shape (a wider GRU) under an otherwise valid header.
   ModelConfig wide = config;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/atomic_file.h"
@@ -49,6 +50,91 @@ bool same_weights(const Network& a, const Network& b) {
     if (pa[i].name != pb[i].name || pa[i].values != pb[i].values) return false;
   }
   return true;
+}
+
+EpochMetrics epoch_with(int epoch, double loss, double auc) {
+  EpochMetrics m;
+  m.epoch = epoch;
+  m.validation_loss = loss;
+  m.validation.auc = auc;
+  return m;
+}
+
+// Hand-made histories: the first epoch with the best metric wins, NaN never does.
+TEST(LearningModelSelection, PicksTheFirstBestEpochOfTheChosenMetric) {
+  const double nan = std::nan("");
+  const std::vector<EpochMetrics> h = {epoch_with(1, 3.0, 0.80), epoch_with(2, 1.0, 0.70), epoch_with(3, 2.0, 0.90),
+                                       epoch_with(4, 1.0, 0.90), epoch_with(5, nan, nan)};
+  EXPECT_EQ(selected_epoch(h, Selection::kLast, Variant::kFeasibility), 5);
+  EXPECT_EQ(selected_epoch(h, Selection::kValidationLoss, Variant::kFeasibility), 2);
+  EXPECT_EQ(selected_epoch(h, Selection::kValidationAuc, Variant::kFeasibility), 3);
+  EXPECT_EQ(selected_epoch(h, Selection::kAuto, Variant::kFeasibility), 3);  // the AUC
+  EXPECT_EQ(selected_epoch(h, Selection::kAuto, Variant::kClassifier), 3);
+  EXPECT_EQ(selected_epoch(h, Selection::kAuto, Variant::kCost), 2);         // the loss
+  EXPECT_EQ(selected_epoch({epoch_with(1, nan, nan), epoch_with(2, nan, nan)}, Selection::kAuto, Variant::kCost), 2);
+  EXPECT_EQ(selected_epoch({}, Selection::kAuto, Variant::kCost), 0);
+  // Patience: epochs since the selected one (AUC: epoch 3, last epoch 5).
+  EXPECT_TRUE(patience_exhausted(h, Selection::kValidationAuc, Variant::kFeasibility, 2));
+  EXPECT_FALSE(patience_exhausted(h, Selection::kValidationAuc, Variant::kFeasibility, 3));
+  EXPECT_TRUE(patience_exhausted(h, Selection::kValidationLoss, Variant::kFeasibility, 3));
+  EXPECT_FALSE(patience_exhausted(h, Selection::kValidationLoss, Variant::kFeasibility, 0));
+  EXPECT_FALSE(patience_exhausted(h, Selection::kLast, Variant::kFeasibility, 1));
+}
+
+// A run keeps the selected epoch's weights: those of a run that stops at that epoch (training is
+// deterministic, and epoch k's batches do not depend on the number of epochs). With patience
+// it ends where the same history says it should.
+TEST(LearningTraining, KeepsTheSelectedEpochsWeightsAndStopsWhenThePatienceRunsOut) {
+  SKIP_WITHOUT_TORCH();
+  const Dataset data = testing::left_half_dataset(12, kObjects, kKeys, 16, 6);
+  FunctionImageSource source = squares_source();
+  TrainingOptions options;
+  options.progress = core::ProgressBar::Mode::kNever;
+  LearningConfig config = quick_config(6);
+  config.training.learning_rate = 2e-2;  // large steps: the validation loss goes up and down
+  config.training.select = Selection::kValidationLoss;
+  const TrainingResult full = train(data, source, config, options);
+  ASSERT_TRUE(full.finished);
+  ASSERT_EQ(full.history.size(), 6u);
+  // The first epoch of the lowest validation loss among epochs 1 .. e.
+  auto best_upto = [&](int e) {
+    int b = 1;
+    for (int k = 2; k <= e; ++k) {
+      if (full.history[static_cast<std::size_t>(k - 1)].validation_loss <
+          full.history[static_cast<std::size_t>(b - 1)].validation_loss) {
+        b = k;
+      }
+    }
+    return b;
+  };
+  const int best = best_upto(6);
+  EXPECT_EQ(full.selected_epoch, best);
+  EXPECT_FALSE(full.stopped_early);
+  LearningConfig upto = config;
+  upto.training.epochs = best;
+  upto.training.select = Selection::kLast;
+  const TrainingResult shorter = train(data, source, upto, options);
+  EXPECT_TRUE(same_weights(*full.network, *shorter.network)) << "selected epoch " << best;
+  if (best < 6) {
+    LearningConfig last = config;
+    last.training.select = Selection::kLast;
+    EXPECT_FALSE(same_weights(*full.network, *train(data, source, last, options).network));
+  }
+  // Patience 1: the first epoch after which the loss did not improve ends the run.
+  int stop = 6;
+  for (int e = 2; e <= 6; ++e) {
+    if (e - best_upto(e) >= 1) {
+      stop = e;
+      break;
+    }
+  }
+  LearningConfig patient = config;
+  patient.training.patience = 1;
+  const TrainingResult early = train(data, source, patient, options);
+  EXPECT_TRUE(early.finished);
+  EXPECT_EQ(static_cast<int>(early.history.size()), stop);
+  EXPECT_EQ(early.stopped_early, stop < 6);
+  EXPECT_LT(stop, 6) << "the loss improved at every epoch: the early stop was not exercised";
 }
 
 TEST(LearningTraining, LearnsAFeasibilityRuleOnlyTheImagesReveal) {
@@ -119,6 +205,8 @@ TEST(LearningTraining, AnInterruptedAndResumedRunEqualsAnUninterruptedOne) {
   EXPECT_TRUE(resumed.finished);
   ASSERT_EQ(resumed.history.size(), 3u);
   EXPECT_TRUE(same_weights(*whole.network, *resumed.network)) << "resume changed the model";
+  EXPECT_GT(whole.selected_epoch, 0);
+  EXPECT_EQ(whole.selected_epoch, resumed.selected_epoch);
   EXPECT_EQ(whole.history.back().validation_loss, resumed.history.back().validation_loss);
 
   // A checkpoint of other inputs is refused.
@@ -152,6 +240,8 @@ TEST(LearningTraining, TrainToFileWritesTheModelAndThePlotAndRemovesTheCheckpoin
   EXPECT_EQ(m.config.hidden_size, 16);
   EXPECT_EQ(m.metadata.at("domain"), "synthetic");
   EXPECT_EQ(history_from_json(m.metadata.at("history"), "model").size(), 2u);
+  EXPECT_EQ(m.metadata.at("select"), "auto");
+  EXPECT_EQ(m.metadata.at("selected_epoch"), std::to_string(r.selected_epoch));
   EXPECT_FALSE(std::filesystem::exists(request.output_path + ".ckpt"));
   int w = 0, h = 0;
   const auto pixels = geometry::decode_png_gray8(core::read_file(request.output_path + ".loss.png"), &w, &h);
