@@ -15,23 +15,25 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
   # A push needs the path's slices: its key-level bounds (one slice per phase) only start the
   # path; they are not relaxations of it, so an infeasible sequence bound decides nothing.
   solve_infeasible_paths: true
-  # Cheaper path settings (Ipopt's L-BFGS Hessian, one attempt, shorter stall windows) are 2-7x
-  # faster and lose feasible pushes on sampled scenes: docs/benchmarks.md, "Pushing", third round.
+  # Path attempts, tried in turn until one is feasible: three short Ipopt runs with different
+  # barrier and scaling settings (a portfolio), each stopped after 250 iterations, after 100
+  # without a 5 % lower violation, or 25 after its best feasible iterate. The verdicts of
+  # these non-converging NLPs depend on such settings, so several short runs find more feasible
+  # pushes than two long ones, in less time (docs/benchmarks.md, "Pushing", fifth round).
   levels:
     pose: [ipopt]
     sequence:
       - {solver: ipopt, max_iterations: 300, options: {keep_feasible_iterate: "yes"}}
     path:
       - solver: ipopt
-        max_iterations: 1000
-        options:
-          nlp_scaling_method: none
-          mu_strategy: adaptive
-          recalc_y: "yes"
-          stall_iterations: 200
-          stall_reduction: 0.05
-          keep_feasible_iterate: "yes"
-          feasible_stall_iterations: 50
+        max_iterations: 250
+        options: {nlp_scaling_method: none, mu_strategy: adaptive, recalc_y: "yes", stall_iterations: 100,
+                  stall_reduction: 0.05, keep_feasible_iterate: "yes", feasible_stall_iterations: 25}
       - solver: ipopt
-        max_iterations: 1000
-        options: {stall_iterations: 200, stall_reduction: 0.05, keep_feasible_iterate: "yes", feasible_stall_iterations: 50}
+        max_iterations: 250
+        options: {nlp_scaling_method: none, mu_strategy: monotone, mu_init: 0.1, recalc_y: "yes",
+                  stall_iterations: 100, stall_reduction: 0.05, keep_feasible_iterate: "yes",
+                  feasible_stall_iterations: 25}
+      - solver: ipopt
+        max_iterations: 250
+        options: {stall_iterations: 100, stall_reduction: 0.05, keep_feasible_iterate: "yes", feasible_stall_iterations: 25}
