@@ -18,6 +18,9 @@
 // `penalty_growth` when the complementarity-aware violation V = max(|g|, |max(h, -lambda/mu)|)
 // did not fall below `violation_decrease` times its previous value.
 //
+// max_inner_iterations (0: none) caps each round's inner solve; a capped round is an inexact
+// inner solution whose multiplier update goes on, and it never ends the solve as a success.
+//
 // Stopping: success when the inner solve converged and V <= feasibility_tolerance (V bounds the
 // true violation); kInfeasible when mu is at `max_penalty` and V stalls above the tolerance;
 // kIterationLimit when the total of inner trust-region iterations reaches max_iterations or the
@@ -201,6 +204,7 @@ class CeresAuglagSolver : public Solver {
 struct CeresSettings {
   double initial_penalty, penalty_growth, max_penalty, violation_decrease;
   long max_outer;
+  long max_inner;  // inner trust-region steps per outer round (0: all that remain)
   double function_tolerance, gradient_tolerance, parameter_tolerance;
   long num_threads;
   std::string linear_solver, strategy;
@@ -208,7 +212,7 @@ struct CeresSettings {
 
 const std::vector<std::string> kKnownOptions = {
     "function_tolerance", "gradient_tolerance", "initial_penalty",      "linear_solver",
-    "max_outer_iterations", "max_penalty",      "num_threads",          "parameter_tolerance",
+    "max_inner_iterations", "max_outer_iterations", "max_penalty", "num_threads", "parameter_tolerance",
     "penalty_growth",     "trust_region_strategy", "violation_decrease"};
 
 CeresSettings read_settings(const Options& options) {
@@ -219,6 +223,7 @@ CeresSettings read_settings(const Options& options) {
   st.max_penalty = bo.get_double("max_penalty", 1e10, 1e-12, 1e16);
   st.violation_decrease = bo.get_double("violation_decrease", 0.25, 0.0, 1.0);
   st.max_outer = bo.get_int("max_outer_iterations", 50, 1);
+  st.max_inner = bo.get_int("max_inner_iterations", 0, 0);
   // Inner solves must be tighter than the outer tolerance: the multiplier update reads the
   // constraint values at the inner solution, and Ceres' relative cost-change test fires early on
   // an augmented Lagrangian whose remaining decrease is of order mu * violation^2.
@@ -406,6 +411,7 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
 
   for (long outer = 0; used_variables > 0 && outer < max_outer; ++outer) {
     bool stop = false;
+    bool inexact = false;  // the round ended at max_inner_iterations
     ceres::Solver::Summary summary;
     for (int pass = 0; pass < kMaxActiveSetPasses && !stop; ++pass) {
       derive_active_set();
@@ -423,7 +429,9 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
         stop = true;
         break;
       }
-      so.max_num_iterations = max_iterations - result.iterations;
+      const int remaining = max_iterations - result.iterations;
+      const bool capped = st.max_inner > 0 && st.max_inner < remaining;
+      so.max_num_iterations = capped ? static_cast<int>(st.max_inner) : remaining;
       so.max_solver_time_in_seconds = std::isfinite(deadline.remaining()) ? std::max(deadline.remaining(), 1e-9) : 1e9;
       summary = ceres::Solver::Summary();
       ceres::Solve(so, &problem, &summary);
@@ -436,6 +444,12 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
       if (state.error) {
         apply_evaluator_exception(state.error, kId, result);
         stop = true;
+      } else if (summary.termination_type == ceres::NO_CONVERGENCE && capped && !deadline.expired() &&
+                 summary.message.find("time") == std::string::npos) {
+        // The round's step cap (max_inner_iterations): an inexact inner solution, on to the
+        // multiplier update.
+        inexact = true;
+        break;
       } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
         const bool out_of_time = deadline.expired() || summary.message.find("time") != std::string::npos;
         result.status = out_of_time ? Status::kTimeLimit : Status::kIterationLimit;
@@ -479,6 +493,10 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
       }
     }
     if (options.verbosity >= 1) core::logger().info("{}: outer {}: violation {:.3g}", kId, outer, v);
+    if (v <= options.feasibility_tolerance && inexact) {
+      v_prev = v;  // feasible but not yet stationary: another round at the same penalty
+      continue;
+    }
     if (v <= options.feasibility_tolerance) {
       result.status = Status::kSuccess;
       result.message = "converged after " + std::to_string(outer + 1) + " outer iterations (violation " +

@@ -169,6 +169,25 @@ TEST_F(CeresAuglag, MaxIterationsCapsInnerIterations) {
   EXPECT_EQ(r.iterations, 3);
 }
 
+// max_inner_iterations caps each outer round's trust-region steps: a round that hits it is an
+// inexact inner solution, and the outer loop goes on from it (multipliers, penalty) to the known
+// optimum instead of stopping at the cap.
+TEST_F(CeresAuglag, InnerIterationCapPerRoundStillReachesTheOptimum) {
+  tp::TestProgram t = tp::hs071_sum_of_squares();
+  Options plain;
+  const Result whole = solver_->solve(t.program, t.x0, plain);
+  ASSERT_EQ(whole.status, Status::kSuccess) << whole.message;
+  Options capped;
+  capped.backend["max_inner_iterations"] = "2";
+  capped.backend["max_outer_iterations"] = "500";
+  const Result r = solver_->solve(t.program, t.x0, capped);
+  expect_optimum(r, t, 1e-6, 1e-5);
+  EXPECT_GT(r.iterations, 2);
+  EXPECT_NE(r.message, whole.message);  // more outer rounds than without the cap
+  capped.backend["max_inner_iterations"] = "-1";
+  EXPECT_THROW(solver_->solve(t.program, t.x0, capped), core::InputError);
+}
+
 TEST_F(CeresAuglag, OuterIterationCapIsAnIterationLimit) {
   tp::TestProgram t = tp::active_inequality();
   Options o;
