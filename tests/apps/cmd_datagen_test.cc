@@ -72,9 +72,14 @@ TEST(DatagenCli, KilledRunResumesToTheSameDatasetAndShardsMerge) {
 
   // compact joins the three chunks into one; a kill between its write and its removals leaves an
   // identical scene in two chunks (simulated by a copy), which the run and a second compact accept.
+  // Finished chunks only: the kill may have cut a chunk's write, whose temporary
+  // (chunk_*.h5.tmp.<pid>) stays and is no chunk.
   auto chunk_count = [&] {
     int n = 0;
-    for (const auto& e : std::filesystem::directory_iterator(chunks)) n += e.path().filename().string().rfind("chunk_", 0) == 0;
+    for (const auto& e : std::filesystem::directory_iterator(chunks)) {
+      const std::string name = e.path().filename().string();
+      n += name.rfind("chunk_", 0) == 0 && e.path().extension() == ".h5";
+    }
     return n;
   };
   ASSERT_EQ(chunk_count(), 3);
