@@ -368,6 +368,11 @@ void apply_evaluator_exception(const std::exception_ptr& error, const std::strin
   }
 }
 
+void ProgramAssembly::clamp_to_bounds(std::vector<double>& x) const {
+  DVR_DEMAND(x.size() == lower_.size(), "clamp_to_bounds: " << x.size() << " values for " << lower_.size() << " variables");
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::clamp(x[i], lower_[i], upper_[i]);
+}
+
 void finalize_result(ProgramAssembly& assembly, const std::vector<double>& x, const Options& options,
                      Result& result) {
   result.x = x;

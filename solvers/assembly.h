@@ -81,6 +81,8 @@ class ProgramAssembly {
   int evaluation_count() const { return evaluations_; }
   const std::vector<double>& lower_bounds() const { return lower_; }
   const std::vector<double>& upper_bounds() const { return upper_; }
+  // Moves every variable of x (num_variables() values) onto its bounds where it lies outside.
+  void clamp_to_bounds(std::vector<double>& x) const;
 
  private:
   struct Block {

@@ -275,7 +275,7 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
 
   ProgramAssembly assembly(program);
   std::vector<double> x(x0);
-  for (int i = 0; i < n; ++i) x[i] = std::clamp(x[i], assembly.lower_bounds()[i], assembly.upper_bounds()[i]);
+  assembly.clamp_to_bounds(x);
 
   SharedState state;
   state.assembly = &assembly;
@@ -441,17 +441,16 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
       if (options.verbosity >= 1) {
         core::logger().info("{}: outer {} pass {} mu {:.3g}: {}", kId, outer, pass, state.mu, summary.BriefReport());
       }
+      const bool out_of_time = deadline.expired() || summary.message.find("time") != std::string::npos;
       if (state.error) {
         apply_evaluator_exception(state.error, kId, result);
         stop = true;
-      } else if (summary.termination_type == ceres::NO_CONVERGENCE && capped && !deadline.expired() &&
-                 summary.message.find("time") == std::string::npos) {
+      } else if (summary.termination_type == ceres::NO_CONVERGENCE && capped && !out_of_time) {
         // The round's step cap (max_inner_iterations): an inexact inner solution, on to the
         // multiplier update.
         inexact = true;
         break;
       } else if (summary.termination_type == ceres::NO_CONVERGENCE) {
-        const bool out_of_time = deadline.expired() || summary.message.find("time") != std::string::npos;
         result.status = out_of_time ? Status::kTimeLimit : Status::kIterationLimit;
         result.message = "Ceres: " + summary.message;
         stop = true;

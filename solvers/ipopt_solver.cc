@@ -764,9 +764,7 @@ class IpoptSolver : public Solver {
     // that much outside the variable bounds; the kept point is moved onto them (Ipopt does the
     // same for its final point, honor_original_bounds).
     std::vector<double> best = tnlp->best_feasible();
-    for (std::size_t v = 0; v < best.size(); ++v) {
-      best[v] = std::min(std::max(best[v], assembly.lower_bounds()[v]), assembly.upper_bounds()[v]);
-    }
+    if (!best.empty()) assembly.clamp_to_bounds(best);
     if (result.status != Status::kSuccess && result.status != Status::kSolverError && !best.empty() &&
         assembly.max_violation(best.data()) <= options.feasibility_tolerance) {
       // A feasible point, not a certified optimum: the status stays a limit (kTimeLimit when the

@@ -346,7 +346,7 @@ Result NloptSolver::solve(const Program& program, const std::vector<double>& x0,
   ProgramAssembly assembly(program);
   // NLopt rejects a start outside the bounds (INVALID_ARGS); start from the nearest point inside.
   std::vector<double> x(x0);
-  for (int i = 0; i < n; ++i) x[i] = std::clamp(x[i], assembly.lower_bounds()[i], assembly.upper_bounds()[i]);
+  assembly.clamp_to_bounds(x);
   if (n == 0) {
     result.status = Status::kSuccess;
     result.message = "no variables";

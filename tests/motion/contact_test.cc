@@ -521,7 +521,7 @@ TEST_F(ContactTest, ForceAlongTheNormalJacobians) {
   expect_fd(contact_force("f", 0), near_face, 0.05, false, true, face_x);
   expect_fd(difference(contact_force("f", 0), 2, tau), near_face, 0.05, false, true, face_x);
   expect_fd(contact_push("push", 0, box_shape, face_x), near_face, 0.05, false, true, face_x);
-  // Point and force together in one feature (the lever arm of a torque-like row).
+  // Rows selected and squared keep the chain rule through lambda.
   expect_fd(squared(contact_force("f", 0)), near_face, 0.05, false, true, face_x);
 }
 
