@@ -11,12 +11,17 @@
 //
 // Residuals (Ceres minimizes 1/2 ||F||^2, so every row is scaled to make that equal to the
 // augmented Lagrangian of f = sum r^2, whose multipliers are then the program's own):
-//   sum-of-squares row r:   sqrt(2) r
+//   sum-of-squares row r:   sqrt(2 s) r   (s: backend option objective_scale, default 1)
 //   equality row g:         sqrt(mu) (g + lambda / mu)
 //   inequality row h <= 0:  sqrt(mu) max(0, h + lambda / mu)
 // Between inner solves: lambda <- lambda + mu g, lambda_ineq <- max(0, lambda + mu h); mu grows by
 // `penalty_growth` when the complementarity-aware violation V = max(|g|, |max(h, -lambda/mu)|)
 // did not fall below `violation_decrease` times its previous value.
+//
+// objective_scale s weighs the objective against the constraint penalties: the inner solves see
+// s f + penalty terms (the multipliers are then those of s f).
+// Path NLPs whose control costs are large against millimetre constraint tolerances converge in
+// fewer rounds with s < 1, as with Ipopt's obj_scaling_factor.
 //
 // max_inner_iterations (0: none) caps each round's inner solve; a capped round is an inexact
 // inner solution whose multiplier update goes on, and it never ends the solve as a success.
@@ -66,6 +71,7 @@ struct SharedState {
   std::vector<double> lambda;
   int m_eq = 0;
   double mu = 10.0;
+  double residual_scale = std::sqrt(2.0);  // sqrt(2 objective_scale)
   bool failed = false;  // evaluation at the current point threw
   std::exception_ptr error;
 };
@@ -115,7 +121,7 @@ class RowCost : public ceres::CostFunction {
     double value = 0.0, scale = 0.0;
     switch (kind_) {
       case Kind::kResidual:
-        scale = std::sqrt(2.0);
+        scale = s.residual_scale;
         value = scale * s.residuals[row_];
         break;
       case Kind::kEquality:
@@ -203,6 +209,7 @@ class CeresAuglagSolver : public Solver {
 // Ceres itself rejects are found at solve time.
 struct CeresSettings {
   double initial_penalty, penalty_growth, max_penalty, violation_decrease;
+  double objective_scale;
   long max_outer;
   long max_inner;  // inner trust-region steps per outer round (0: all that remain)
   double function_tolerance, gradient_tolerance, parameter_tolerance;
@@ -212,7 +219,7 @@ struct CeresSettings {
 
 const std::vector<std::string> kKnownOptions = {
     "function_tolerance", "gradient_tolerance", "initial_penalty",      "linear_solver",
-    "max_inner_iterations", "max_outer_iterations", "max_penalty", "num_threads", "parameter_tolerance",
+    "max_inner_iterations", "max_outer_iterations", "max_penalty", "num_threads", "objective_scale", "parameter_tolerance",
     "penalty_growth",     "trust_region_strategy", "violation_decrease"};
 
 CeresSettings read_settings(const Options& options) {
@@ -222,6 +229,7 @@ CeresSettings read_settings(const Options& options) {
   st.penalty_growth = bo.get_double("penalty_growth", 10.0, 1.0 + 1e-9, 1e6);
   st.max_penalty = bo.get_double("max_penalty", 1e10, 1e-12, 1e16);
   st.violation_decrease = bo.get_double("violation_decrease", 0.25, 0.0, 1.0);
+  st.objective_scale = bo.get_double("objective_scale", 1.0, 1e-12, 1e12);
   st.max_outer = bo.get_int("max_outer_iterations", 50, 1);
   st.max_inner = bo.get_int("max_inner_iterations", 0, 0);
   // Inner solves must be tighter than the outer tolerance: the multiplier update reads the
@@ -281,6 +289,7 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
   state.assembly = &assembly;
   state.x = x.data();
   state.mu = std::min(initial_penalty, max_penalty);
+  state.residual_scale = std::sqrt(2.0 * st.objective_scale);
   state.m_eq = assembly.num_equalities();
   state.residuals.resize(static_cast<std::size_t>(assembly.num_residuals()));
   state.constraints.resize(static_cast<std::size_t>(assembly.num_constraints()));

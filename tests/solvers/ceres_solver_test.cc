@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/error.h"
@@ -199,15 +200,25 @@ TEST_F(CeresAuglag, OuterIterationCapIsAnIterationLimit) {
   EXPECT_NEAR(r.x[0] + r.x[1] - 2.0, 2.0 / 11.0, 1e-6);
 }
 
-TEST_F(CeresAuglag, PenaltyOptionsReachTheOuterLoop) {
-  // After one outer iteration the violation of x0 + x1 <= 2 is 2 / (1 + mu): the initial penalty
-  // must be the one given.
+// One outer round minimizes s f + mu / 2 max(0, x0 + x1 - 2)^2 (s: objective_scale, mu: the
+// initial penalty); by symmetry x0 = x1 = y with 4 s (y - 2) + 2 mu (2 y - 2) = 0, so the
+// violation 2 y - 2 is 2 s / (s + mu) (hand-derived): both options must reach the outer loop.
+TEST_F(CeresAuglag, PenaltyAndObjectiveScaleReachTheOuterLoop) {
   tp::TestProgram t = tp::active_inequality();
-  Options o;
-  o.backend["max_outer_iterations"] = "1";
-  o.backend["initial_penalty"] = "1000";
-  Result r = solver_->solve(t.program, t.x0, o);
-  EXPECT_NEAR(r.x[0] + r.x[1] - 2.0, 2.0 / 1001.0, 1e-6);
+  for (const auto& [key, value, expected] : {std::tuple<std::string, std::string, double>{"initial_penalty", "1000", 2.0 / 1001.0},
+                                             {"objective_scale", "0.1", 0.2 / 10.1}}) {
+    Options o;
+    o.backend["max_outer_iterations"] = "1";
+    o.backend[key] = value;
+    const Result r = solver_->solve(t.program, t.x0, o);
+    EXPECT_NEAR(r.x[0] + r.x[1] - 2.0, expected, 1e-6) << key;
+  }
+  // With a scaled objective the optimum and its reported cost are those of the unscaled program.
+  Options full;
+  full.backend["objective_scale"] = "1e-3";
+  expect_optimum(solver_->solve(t.program, t.x0, full), t, 1e-6, 1e-5);
+  full.backend["objective_scale"] = "0";
+  EXPECT_THROW(solver_->solve(t.program, t.x0, full), core::InputError);
 }
 
 TEST_F(CeresAuglag, ToleranceOptionChangesTheWorkDone) {

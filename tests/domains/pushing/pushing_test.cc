@@ -18,6 +18,7 @@
 #include "planning/evaluator.h"
 #include "planning/planner.h"
 #include "planning/scene.h"
+#include "solvers/solver.h"
 #include "tests/testing/test_paths.h"
 
 namespace dvr::planning {
@@ -156,6 +157,19 @@ void expect_physical_push(const PlanningScene& s, const PlanResult& r, const Fil
   EXPECT_NEAR(end.translation().z(), 0.6 + 0.5 * goal.height, 1e-6);
 }
 
+// Solves one sequence (action names) at the path level with a fresh evaluator, as a plan result
+// whose path expect_physical_push can check; solved is false when the path is infeasible.
+PlanResult solve_sequence(const PlanningScene& s, const PlannerConfig& c, const std::vector<std::string>& names) {
+  PlanResult r;
+  r.task = std::make_shared<logic::Task>(s.domain->make_task(s));
+  SceneEvaluator evaluator(s, *r.task, c.bounds);
+  std::vector<logic::ActionId> sequence;
+  for (const std::string& n : names) sequence.push_back(r.task->find_action(n));
+  r.solved = evaluator.evaluate(*r.task, sequence, core::BoundLevel::kPath).feasible;
+  if (r.solved) r.path = evaluator.solved_path(sequence);
+  return r;
+}
+
 TEST(PushingPlan, OnePushBringsTheBoxToTheGoalPhysically) {
   const PlanningScene s = load_planning_scene(scene_path("box_one_push"));
   const PlannerConfig c = config(s, 3);
@@ -168,25 +182,32 @@ TEST(PushingPlan, OnePushBringsTheBoxToTheGoalPhysically) {
                        c.bounds.phase_duration / c.bounds.steps_per_phase);
 }
 
+// The same push with ceres/auglag at every level (the planner config's `backends:` plans for it,
+// BoundOptions::use_backend): its path is physical by the same checks. On the other shipped
+// pushes ceres/auglag does not yet find a path (docs/benchmarks.md, "Pushing", sixth round), so
+// the two backends' verdicts are compared here only where they agree.
+TEST(PushingPlan, CeresAuglagFindsTheBoxPushPhysically) {
+  if (!solvers::solver_available("ceres/auglag")) GTEST_SKIP() << "ceres/auglag not in this build";
+  const PlanningScene s = load_planning_scene(scene_path("box_one_push"));
+  PlannerConfig c = config(s, 3);
+  c.bounds.use_backend("ceres/auglag");
+  const PlanResult r = solve_sequence(s, c, {"(grasp hook)", "(push hook_blade box box_f4)", "(final box)"});
+  ASSERT_TRUE(r.solved);
+  ASSERT_NE(r.path, nullptr);
+  EXPECT_EQ(r.path->solver.solver_id, "ceres/auglag");
+  expect_physical_push(s, r, read_goal(scene_path("box_one_push")), c.bounds.phase_duration / c.bounds.steps_per_phase);
+}
+
 // box_two_push: the goal is 35 cm ahead and one push moves the box by at most 30 cm (6 contact
 // slices of 0.1 s at 0.5 m/s, the scene file's derivation), so no one-push path exists, and
 // two pushes on the near face reach it, physically.
 TEST(PushingPlan, TheFarGoalNeedsTwoPushesAndTwoReachItPhysically) {
   const PlanningScene s = load_planning_scene(scene_path("box_two_push"));
   const PlannerConfig c = config(s, 4);
-  const auto task = std::make_shared<logic::Task>(s.domain->make_task(s));
-  SceneEvaluator evaluator(s, *task, c.bounds);
-  const std::vector<logic::ActionId> one = {task->find_action("(grasp hook)"),
-                                            task->find_action("(push hook_blade box box_f4)"),
-                                            task->find_action("(final box)")};
-  EXPECT_FALSE(evaluator.evaluate(*task, one, core::BoundLevel::kPath).feasible);
-  std::vector<logic::ActionId> two = one;
-  two.insert(two.begin() + 2, task->find_action("(push hook_blade box box_f4)"));
-  ASSERT_TRUE(evaluator.evaluate(*task, two, core::BoundLevel::kPath).feasible);
-  PlanResult r;
-  r.solved = true;
-  r.task = task;
-  r.path = evaluator.solved_path(two);
+  EXPECT_FALSE(solve_sequence(s, c, {"(grasp hook)", "(push hook_blade box box_f4)", "(final box)"}).solved);
+  const PlanResult r =
+      solve_sequence(s, c, {"(grasp hook)", "(push hook_blade box box_f4)", "(push hook_blade box box_f4)", "(final box)"});
+  ASSERT_TRUE(r.solved);
   expect_physical_push(s, r, read_goal(scene_path("box_two_push")), c.bounds.phase_duration / c.bounds.steps_per_phase);
 }
 
@@ -201,15 +222,8 @@ TEST(PushingPlan, OnePushBringsEachPrismToItsGoalPhysically) {
     const FileGoal goal = read_goal(scene_path(name));
     EXPECT_EQ(plan_scene(s, config(s, 2)).status, "infeasible");  // no sequence of 2 actions
     const PlannerConfig c = config(s, 3);
-    const auto task = std::make_shared<logic::Task>(s.domain->make_task(s));
-    SceneEvaluator evaluator(s, *task, c.bounds);
-    const std::vector<logic::ActionId> sequence = {task->find_action("(grasp hook)"), task->find_action(push),
-                                                   task->find_action("(final " + goal.object + ")")};
-    ASSERT_TRUE(evaluator.evaluate(*task, sequence, core::BoundLevel::kPath).feasible);
-    PlanResult r;
-    r.solved = true;
-    r.task = task;
-    r.path = evaluator.solved_path(sequence);
+    const PlanResult r = solve_sequence(s, c, {"(grasp hook)", push, "(final " + goal.object + ")"});
+    ASSERT_TRUE(r.solved);
     // The force is lambda along the face's inward normal (PushSettings::force_along_normal), so
     // it is normal exactly on prisms too. (With three force components and tangential rows the
     // prism's small moment of inertia let the solver turn it with the 2e-4 N of tangential force
