@@ -32,6 +32,7 @@ struct PlanArgs {
   double time_budget = -1;
   std::string json, trajectory, render, view;
   std::string model;
+  int tile = 320;  // contact sheet tile width (pixels; a tile shows 2.4 m x 1.4 m of the table)
   bool quiet = false;
 };
 
@@ -121,7 +122,7 @@ int run(const PlanArgs& a) {
       }
     }
     if (!a.render.empty()) {
-      motion::render_contact_sheet(*r.path, scene.world, a.render);
+      motion::render_contact_sheet(*r.path, scene.world, a.render, a.tile);
       std::cout << "contact sheet: " << a.render << '\n';
     }
   }
@@ -143,6 +144,7 @@ void add_plan(CLI::App& root, CommandContext& context) {
   plan->add_option("--json", args->json, "write the result as JSON");
   plan->add_option("--trajectory", args->trajectory, "write the solution's trajectory as JSON");
   plan->add_option("--render", args->render, "write a contact sheet PNG of the solution");
+  plan->add_option("--tile", args->tile, "contact sheet tile width in pixels")->check(CLI::Range(32, 1024));
   plan->add_option("--view", args->view, "write the 3-D viewer page (HTML) of the solution (docs/viewer.md)");
   plan->add_option("--model", args->model, "trained model (dvr train) for the learned strategies (guided, classifier, cost)")
       ->check(CLI::ExistingFile);

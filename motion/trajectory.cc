@@ -207,13 +207,45 @@ void render_contact_sheet(const BoundResult& result, const MotionWorld& world, c
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
 
+  // The window: what moves or stands on the table at the key slices and the TCP paths, with a
+  // 10 cm margin, at least 0.6 m on each side (so a small scene such as one arm pushing a box
+  // fills the tile instead of a fixed 2.4 m x 1.4 m view).
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(HUGE_VAL), hi = -lo;
+  {
+    geometry::KinematicTree t;
+    Eigen::VectorXd qq;
+    auto grow = [&](const Eigen::Vector3d& c, double r) {
+      lo = lo.cwiseMin(c.head<2>() - Eigen::Vector2d::Constant(r));
+      hi = hi.cwiseMax(c.head<2>() + Eigen::Vector2d::Constant(r));
+    };
+    for (int s = -1; s < p.num_slices(); ++s) {
+      p.slice_kinematics(x, s, t, qq);
+      for (const RobotInfo& r : world.robots) grow(t.pose(t.frame_index(r.tcp)).translation(), 0.0);
+      if (!std::binary_search(keys.begin(), keys.end(), s)) continue;
+      for (const geometry::Frame& f : t.frames()) {
+        if (f.name == "table") continue;
+        for (const geometry::AttachedShape& a : f.shapes) {
+          grow(t.pose(t.frame_index(f.name)) * a.pose.translation(), a.shape->bounding_radius());
+        }
+      }
+    }
+  }
+  Eigen::Vector2d centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo) + Eigen::Vector2d::Constant(0.1);
+  if (!centre.allFinite()) {
+    centre.setZero();
+    half = Eigen::Vector2d(1.2, 0.7);
+  }
+  half = half.cwiseMax(Eigen::Vector2d::Constant(0.3));
+  // Height : width between 2 : 5 and 3 : 2; the window grows on the short side to keep it.
+  half.y() = std::max(half.y(), 0.4 * half.x());
+  half.x() = std::max(half.x(), half.y() / 1.5);
   geometry::RasterConfig config;
-  config.x_min = -1.2;
-  config.x_max = 1.2;
-  config.y_min = -0.7;
-  config.y_max = 0.7;
+  config.x_min = centre.x() - half.x();
+  config.x_max = centre.x() + half.x();
+  config.y_min = centre.y() - half.y();
+  config.y_max = centre.y() + half.y();
   config.width = tile;
-  config.height = static_cast<int>(std::lround(tile * 1.4 / 2.4));
+  config.height = static_cast<int>(std::lround(tile * half.y() / half.x()));
   config.table_z = 0.6;
   const geometry::Rasterizer raster(config);
   const int W = config.width, H = config.height, gap = 4;

@@ -1,12 +1,15 @@
 // Command-line tests of `dvr plan`: the plan on stdout, exit codes (0 solved, 3 no feasible
 // sequence, 4 time budget, 2 bad input), the result and trajectory JSON and the contact sheet.
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "geometry/png.h"
 #include "tests/apps/dvr_cli.h"
 
 namespace dvr::testing {
@@ -35,6 +38,30 @@ TEST(PlanCli, DirectSceneIsPlannedWithResultTrajectoryAndPicture) {
   EXPECT_NEAR(end[0].get<double>(), 0.45, 0.06 + 1e-3);
   EXPECT_NEAR(end[1].get<double>(), 0.3, 0.06 + 1e-3);
   EXPECT_FALSE(slurp(r.dir + "/plan.png").empty());
+}
+
+// A pushing plan's contact sheet is fitted to the scene: the one arm, the hook and the pentagon
+// (pixels above the background's 40) span at least 40 % of a tile's width and keep off its border
+// columns (over half of it here; a fixed 2.4 m view of the table showed them in 22 %).
+TEST(PlanCli, PushingContactSheetIsFittedToTheScene) {
+  const std::string pushing = quoted(source_dir() + "/domains/pushing/scenes/pentagon_one_push.yaml");
+  const DvrRun r = run_dvr("plan " + pushing + " --max-length 3 --render sheet.png --tile 64 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> px = geometry::decode_png_gray8(slurp(r.dir + "/sheet.png"), &w, &h);
+  ASSERT_GT(w, 64);  // several tiles
+  int first = 64, last = -1;
+  for (int row = 0; row < h; ++row) {
+    for (int col = 0; col < 64; ++col) {
+      if (px[static_cast<std::size_t>(row) * w + col] > 40) {
+        first = std::min(first, col);
+        last = std::max(last, col);
+      }
+    }
+  }
+  EXPECT_GT(first, 0);
+  EXPECT_LT(last, 63);
+  EXPECT_GE(last - first, 64 * 4 / 10) << "the scene spans columns " << first << "-" << last;
 }
 
 TEST(PlanCli, UngraspableObjectExitsThree) {
