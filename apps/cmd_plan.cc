@@ -32,7 +32,7 @@ struct PlanArgs {
   double time_budget = -1;
   std::string json, trajectory, render, view;
   std::string model;
-  int tile = 320;  // contact sheet tile width (pixels; a tile shows 2.4 m x 1.4 m of the table)
+  int tile = 320;  // contact sheet tile width (pixels; the window is fitted to the scene)
   bool quiet = false;
 };
 

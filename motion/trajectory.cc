@@ -210,23 +210,26 @@ void render_contact_sheet(const BoundResult& result, const MotionWorld& world, c
   // The window: what moves or stands on the table at the key slices and the TCP paths, with a
   // 10 cm margin, at least 0.6 m on each side (so a small scene such as one arm pushing a box
   // fills the tile instead of a fixed 2.4 m x 1.4 m view).
+  // One pass over the slices: the TCP paths (world coordinates) and the window's extent.
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(HUGE_VAL), hi = -lo;
-  {
-    geometry::KinematicTree t;
-    Eigen::VectorXd qq;
-    auto grow = [&](const Eigen::Vector3d& c, double r) {
-      lo = lo.cwiseMin(c.head<2>() - Eigen::Vector2d::Constant(r));
-      hi = hi.cwiseMax(c.head<2>() + Eigen::Vector2d::Constant(r));
-    };
-    for (int s = -1; s < p.num_slices(); ++s) {
-      p.slice_kinematics(x, s, t, qq);
-      for (const RobotInfo& r : world.robots) grow(t.pose(t.frame_index(r.tcp)).translation(), 0.0);
-      if (!std::binary_search(keys.begin(), keys.end(), s)) continue;
-      for (const geometry::Frame& f : t.frames()) {
-        if (f.name == "table") continue;
-        for (const geometry::AttachedShape& a : f.shapes) {
-          grow(t.pose(t.frame_index(f.name)) * a.pose.translation(), a.shape->bounding_radius());
-        }
+  auto grow = [&](const Eigen::Vector3d& c, double r) {
+    lo = lo.cwiseMin(c.head<2>() - Eigen::Vector2d::Constant(r));
+    hi = hi.cwiseMax(c.head<2>() + Eigen::Vector2d::Constant(r));
+  };
+  std::vector<std::vector<Eigen::Vector3d>> tcp_paths(world.robots.size());
+  geometry::KinematicTree tree;
+  Eigen::VectorXd q;
+  for (int s = -1; s < p.num_slices(); ++s) {
+    p.slice_kinematics(x, s, tree, q);
+    for (std::size_t r = 0; r < world.robots.size(); ++r) {
+      tcp_paths[r].push_back(tree.pose(tree.frame_index(world.robots[r].tcp)).translation());
+      grow(tcp_paths[r].back(), 0.0);
+    }
+    if (!std::binary_search(keys.begin(), keys.end(), s)) continue;
+    for (const geometry::Frame& f : tree.frames()) {
+      if (f.name == "table") continue;
+      for (const geometry::AttachedShape& a : f.shapes) {
+        grow(tree.pose(tree.frame_index(f.name)) * a.pose.translation(), a.shape->bounding_radius());
       }
     }
   }
@@ -254,12 +257,8 @@ void render_contact_sheet(const BoundResult& result, const MotionWorld& world, c
 
   // TCP paths over all slices, in pixel coordinates.
   std::vector<std::vector<Eigen::Vector2d>> paths(world.robots.size());
-  geometry::KinematicTree tree;
-  Eigen::VectorXd q;
-  for (int s = -1; s < p.num_slices(); ++s) {
-    p.slice_kinematics(x, s, tree, q);
-    for (std::size_t r = 0; r < world.robots.size(); ++r) {
-      const Eigen::Vector3d tcp = tree.pose(tree.frame_index(world.robots[r].tcp)).translation();
+  for (std::size_t r = 0; r < world.robots.size(); ++r) {
+    for (const Eigen::Vector3d& tcp : tcp_paths[r]) {
       paths[r].emplace_back((tcp.x() - config.x_min) / raster.pixel_width(),
                             (config.y_max - tcp.y()) / raster.pixel_height());
     }

@@ -69,9 +69,9 @@ std::optional<Eigen::Isometry3d> final_pose(const BoundResult& result, const Mot
 
 // Contact sheet: one tile per key slice (start, each switch slice, the middle and last slice of
 // each contact, the end), `tile` pixels wide over a window fitted to the shapes at the key slices
-// and the TCP paths (at least 0.6 m on each side, height : width between 2 : 5 and 3 : 2), TCP
-// paths drawn bright, each
-// active contact's PoA as a dark cross and its force as a dark line from it. Written atomically.
+// and the TCP paths (at least 0.6 m on each side, height : width between 2 : 5 and 3 : 2). TCP
+// paths are drawn bright, each active contact's PoA as a dark cross and its force as a dark line
+// from it. Written atomically.
 void render_contact_sheet(const BoundResult& result, const MotionWorld& world, const std::string& path, int tile = 160);
 
 }  // namespace dvr::motion
