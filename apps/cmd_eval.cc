@@ -12,7 +12,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "apps/command.h"
 #include "apps/model_predictor.h"
@@ -38,7 +41,17 @@ struct EvalArgs {
   int jobs = 1;
   int worker = -1;  // internal: this process is worker `worker` of `jobs`
   bool report_only = false;
+  std::vector<std::string> models;  // --model
 };
+
+// The predictor of each learned strategy from its model file (options.models).
+void load_predictors(planning::EvalOptions& o) {
+  std::map<std::string, planning::PredictorFactory> by_file;
+  for (const auto& [strategy, file] : o.models) {
+    if (!by_file.count(file)) by_file[file] = model_predictor(file);
+    o.predictors[strategy] = by_file[file];
+  }
+}
 
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> out;
@@ -130,7 +143,7 @@ int run_mpi(EvalArgs& a, const MpiWorld& world) {
   if (a.jobs != 1) throw core::InputError({"", 0, 0, "--jobs"}, "under mpirun the ranks are the workers: leave --jobs at 1 (use -np)");
   int code = 0;
   try {
-    a.options.predictor = model_predictor(a.options.model);
+    load_predictors(a.options);
     EvalArgs w = a;
     w.worker = world.rank();
     w.jobs = world.size();
@@ -155,17 +168,17 @@ int run(EvalArgs& a) {
   parse_shard(a.shard, o);
   parse_objects(a.objects, o);
   planning::validate_eval_options(o);
-  for (const std::string& s : o.strategies) o.model = model_for(s, o.domain, o.model);
+  o.models = models_for(o.strategies, o.domain, a.models);
   if (a.worker >= 0) {
     tie_worker_to_parent();
-    o.predictor = model_predictor(o.model);  // each worker process loads the model once
+    load_predictors(o);  // each worker process loads the models once
     return run_worker(a);
   }
   std::filesystem::create_directories(std::filesystem::path(o.out_dir) / "runs");
   core::require_writable((std::filesystem::path(o.out_dir) / "report.json").string());
   const MpiWorld world("mpirun");
   if (world.active() && !a.report_only) return run_mpi(a, world);  // every rank loads the model there
-  if (!o.model.empty() && !a.report_only) model_predictor(o.model);  // a bad model file fails before any worker starts
+  if (!a.report_only) load_predictors(o);  // a bad model file fails before any worker starts
   if (!a.report_only) {
     const auto jobs = planning::eval_jobs(o);
     const int code = run_worker_pool("eval", a.jobs, jobs.size(), [&] {
@@ -195,7 +208,10 @@ void add_eval(CLI::App& root, CommandContext& context) {
   eval->add_option("--objects", a->objects, "objects per scene: N, or LOW..HIGH (scene i has LOW + i % (HIGH - LOW + 1))");
   eval->add_option("--shapes", a->shapes, "comma-separated shapes to sample (domain default when empty)");
   eval->add_option("--config", a->options.config, "planner configuration")->check(CLI::ExistingFile);
-  eval->add_option("--model", a->options.model, "trained model (dvr train) for guided, classifier and cost")
+  eval->add_option("--model", a->models,
+                   "trained models (dvr train), repeated or comma-separated: each serves the strategies of its "
+                   "variant (guided: feasibility, classifier: classifier, cost: cost); default the shipped ones")
+      ->delimiter(',')
       ->check(CLI::ExistingFile);
   eval->add_option("-o,--output", a->options.out_dir, "report folder (runs/, scenes/, report.json, summary.txt)")->required();
   eval->add_option("--jobs", a->jobs, "worker processes")

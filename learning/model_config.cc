@@ -15,7 +15,12 @@ const char* variant_name(Variant variant) {
 }
 
 logic::PredictionKind prediction_kind(Variant variant) {
-  return variant == Variant::kCost ? logic::PredictionKind::kCost : logic::PredictionKind::kFeasibility;
+  switch (variant) {
+    case Variant::kFeasibility: return logic::PredictionKind::kFeasibility;
+    case Variant::kCost: return logic::PredictionKind::kCost;
+    case Variant::kClassifier: return logic::PredictionKind::kClassifier;
+  }
+  return logic::PredictionKind::kFeasibility;
 }
 
 int ModelConfig::feature_side() const {

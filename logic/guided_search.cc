@@ -31,9 +31,10 @@ class GuidedSearch : public SearchStrategy {
   GuidedSearch(const SearchOptions& options, bool by_cost) : options_(options), by_cost_(by_cost) {}
   std::string name() const override { return by_cost_ ? "cost" : "guided"; }
   bool needs_predictor() const override { return true; }
+  PredictionKind prediction_kind() const override { return by_cost_ ? PredictionKind::kCost : PredictionKind::kFeasibility; }
 
   SearchResult search(const SearchInputs& inputs) override {
-    SearchRun run(name(), inputs, options_, needs_predictor(), by_cost_ ? PredictionKind::kCost : PredictionKind::kFeasibility);
+    SearchRun run(name(), inputs, options_, needs_predictor(), prediction_kind());
     Tree& tree = run.tree();
     // Scores are "higher is better": the probability, or minus the predicted cost.
     const double initial = by_cost_ ? -options_.cost_threshold : options_.threshold;

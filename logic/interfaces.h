@@ -43,7 +43,12 @@ struct Prediction {
   PredictorState state;  // the child's state, passed back when the child is expanded
 };
 
-enum class PredictionKind { kFeasibility, kCost };
+// What a predictor's value means, so that a search refuses a model trained for another use:
+// kFeasibility, the probability that the sequence is feasible and reaches this scene's goal (the
+// goal image is an input); kClassifier, the goal-independent probability that the sequence is
+// feasible (the baseline's classifier); kCost, a predicted path cost.
+enum class PredictionKind { kFeasibility, kClassifier, kCost };
+const char* prediction_kind_name(PredictionKind kind);  // "feasibility", "classifier", "cost"
 
 // A sequence predictor bound at construction to one scene and goal (or goal-independent, for the
 // classifier baseline). initial() encodes the scene; step() runs one recurrent step.

@@ -29,9 +29,10 @@ class MultiboundSearch : public SearchStrategy {
   MultiboundSearch(const SearchOptions& options, bool classifier) : options_(options), classifier_(classifier) {}
   std::string name() const override { return classifier_ ? "classifier" : "multibound"; }
   bool needs_predictor() const override { return classifier_; }
+  PredictionKind prediction_kind() const override { return PredictionKind::kClassifier; }
 
   SearchResult search(const SearchInputs& inputs) override {
-    SearchRun run(name(), inputs, options_, needs_predictor());
+    SearchRun run(name(), inputs, options_, needs_predictor(), prediction_kind());
     Tree& tree = run.tree();
     if (run.root_is_goal()) {
       run.add_solution(tree.root());

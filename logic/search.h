@@ -120,6 +120,9 @@ class SearchStrategy {
   // True when search() needs SearchInputs::predictor (a learned model): callers such as dvr plan
   // then load the domain's shipped model when none is named.
   virtual bool needs_predictor() const { return false; }
+  // The kind of predictor search() needs when needs_predictor() (a model of another kind is
+  // refused).
+  virtual PredictionKind prediction_kind() const { return PredictionKind::kFeasibility; }
   // Throws core::Error when a required input (e.g. the predictor) is missing or of the wrong kind.
   virtual SearchResult search(const SearchInputs& inputs) = 0;
 };

@@ -6,6 +6,15 @@
 
 namespace dvr::logic {
 
+const char* prediction_kind_name(PredictionKind kind) {
+  switch (kind) {
+    case PredictionKind::kFeasibility: return "feasibility";
+    case PredictionKind::kClassifier: return "classifier";
+    case PredictionKind::kCost: return "cost";
+  }
+  return "?";
+}
+
 SearchRun::SearchRun(const std::string& strategy, const SearchInputs& inputs, const SearchOptions& options,
                      bool needs_predictor, PredictionKind kind)
     : inputs_(inputs), options_(options), kind_(kind), deadline_(options.time_budget) {
@@ -14,9 +23,8 @@ SearchRun::SearchRun(const std::string& strategy, const SearchInputs& inputs, co
   if (needs_predictor) {
     if (!inputs.predictor) throw core::Error("search '" + strategy + "' needs a predictor, none given");
     if (inputs.predictor->kind() != kind) {
-      throw core::Error("search '" + strategy + "' needs a " +
-                        (kind == PredictionKind::kCost ? "cost" : "feasibility") + " predictor, got a " +
-                        (kind == PredictionKind::kCost ? "feasibility" : "cost") + " predictor");
+      throw core::Error("search '" + strategy + "' needs a " + prediction_kind_name(kind) + " predictor, got a " +
+                        prediction_kind_name(inputs.predictor->kind()) + " predictor");
     }
   }
   validate_search_options(options);

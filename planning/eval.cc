@@ -86,14 +86,15 @@ void run_eval_job(const EvalOptions& o, const EvalJob& job) {
   config.search.strategy = job.strategy;
   config.search.time_budget = o.time_budget;
   config.search.trace = false;
-  const PlanResult r = plan_scene(scene, config, o.predictor);
+  const auto predictor = o.predictors.find(job.strategy);
+  const PlanResult r = plan_scene(scene, config, predictor == o.predictors.end() ? PredictorFactory{} : predictor->second);
   if (r.status == "interrupted") return;  // not a result: the job runs again on resume
   ordered_json j = ordered_json::parse(plan_json(r));
   j["index"] = job.index;
   j["seed"] = o.seed;
   j["domain"] = o.domain;
   j["time_budget"] = o.time_budget;
-  if (!o.model.empty()) j["model"] = o.model;
+  if (auto m = o.models.find(job.strategy); m != o.models.end()) j["model"] = m->second;
   ordered_json tags = ordered_json::object();
   for (const std::string& tag : sampled.tags) {
     const auto [key, value] = split_tag(tag);
@@ -273,7 +274,7 @@ std::string report_json(const std::vector<RunRecord>& records, const EvalOptions
   j["scenes"] = o.scenes;
   j["strategies"] = o.strategies;
   j["time_budget"] = o.time_budget;
-  if (!o.model.empty()) j["model"] = o.model;
+  if (!o.models.empty()) j["models"] = o.models;
   if (o.objects_high > o.sample.objects) {
     j["objects"] = {o.sample.objects, o.objects_high};
   } else {

@@ -30,8 +30,10 @@ struct EvalOptions {
   SampleOptions sample;     // sample.objects: the fewest objects per scene
   int objects_high = 0;     // > sample.objects: scene `index` has sample.objects + index % (range size)
   std::string config;       // planner config file ("" = the domain's default)
-  std::string model;        // model file of the learned strategies (recorded in each run)
-  PredictorFactory predictor;  // from `model`; required by the strategies that ask a predictor
+  // The model file of each learned strategy (recorded in its runs) and its predictor; required
+  // for the strategies that ask one.
+  std::map<std::string, std::string> models;
+  std::map<std::string, PredictorFactory> predictors;
   std::string out_dir;
   int shard = 0, shards = 1;  // this machine runs scene indices with (index - first) % shards == shard
 };

@@ -110,7 +110,7 @@ TEST(EvalCli, BadOptionsAreOneLineWithExitTwo) {
   for (const std::string& args : {"eval --strategies dfs -o " + out, "eval --domain juggling -o " + out,
                                   "eval --shard 3/2 -o " + out, "eval --objects 0 -o " + out, "eval --objects 3..2 -o " + out,
                                   "eval --objects 2..9 -o " + out, "eval --objects two -o " + out, std::string("eval --scenes 3"),
-                                  "eval --strategies guided -o " + out,
+                                  "eval --strategies cost -o " + out,  // no pick_place cost model is shipped
                                   "eval --strategies guided --model " + quoted(scratch_dir() + "/none.dvrm") + " -o " + out}) {
     SCOPED_TRACE(args);
     const DvrRun r = run_dvr(args);

@@ -17,8 +17,10 @@ using dvr::testing::expect_one_line_error;
 using dvr::testing::quoted;
 using dvr::testing::run_dvr;
 
-std::string saved_model(const std::string& dir, const std::string& name = "m.dvrm") {
+std::string saved_model(const std::string& dir, const std::string& name = "m.dvrm",
+                        Variant variant = Variant::kFeasibility) {
   ModelConfig c;
+  c.variant = variant;
   c.num_operator_keys = 10;
   c.image.resolution = 16;
   c.hidden_size = 24;
@@ -77,6 +79,52 @@ TEST(LearningShippedModelCli, LearnedStrategiesDefaultToModelsDomainDvrm) {
   EXPECT_NE(r.out.find("strategy guided, max length"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(", model models/pick_place.dvrm\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("predictor steps"), std::string::npos) << r.out;
+}
+
+// Each learned strategy takes the model of its own kind: the shipped models/<domain>.dvrm
+// (feasibility) for guided, models/<domain>_classifier.dvrm for the classifier baseline, or the
+// --model files by their variant; a model of another kind is refused in one line, never used.
+TEST(LearningShippedModelCli, EachLearnedStrategyTakesTheModelOfItsVariant) {
+  if (!torch_available()) GTEST_SKIP() << "libtorch not available in this build";
+  const std::string scene = quoted(dvr::testing::source_dir() + "/domains/pick_place/scenes/direct.yaml");
+  const std::string dir = dvr::testing::scratch_dir();
+  std::filesystem::create_directories(dir + "/models");
+  const std::string feasibility = saved_model(dir + "/models", "pick_place.dvrm");
+  const std::string classifier = saved_model(dir + "/models", "pick_place_classifier.dvrm", Variant::kClassifier);
+  const std::string cost = saved_model(dir, "cost.dvrm", Variant::kCost);
+
+  const auto c = run_dvr("plan " + scene + " --strategy classifier --time-budget 0", dir);
+  ASSERT_TRUE(c.exit_code == 0 || c.exit_code == 3) << c.out << c.err;  // the baseline is not complete
+  EXPECT_NE(c.out.find(", model models/pick_place_classifier.dvrm\n"), std::string::npos) << c.out;
+  const auto g = run_dvr("plan " + scene + " --strategy guided --time-budget 0", dir);
+  ASSERT_EQ(g.exit_code, 0) << g.out << g.err;
+  EXPECT_NE(g.out.find(", model models/pick_place.dvrm\n"), std::string::npos) << g.out;
+
+  // A model of the wrong kind, or no model of the strategy's kind: one line, exit 2.
+  expect_one_line_error(run_dvr("plan " + scene + " --strategy guided --model " + quoted(classifier), dir),
+                        "is a classifier model");
+  expect_one_line_error(run_dvr("plan " + scene + " --strategy classifier --model " + quoted(feasibility), dir),
+                        "is a feasibility model");
+  expect_one_line_error(run_dvr("plan " + scene + " --strategy cost", dir), "needs a cost model");
+  const std::string out = quoted(dir + "/eval");
+  expect_one_line_error(run_dvr("eval --strategies guided --model " + quoted(feasibility) + "," + quoted(feasibility) +
+                                    " -o " + out, dir),
+                        "two feasibility models");
+  expect_one_line_error(run_dvr("eval --strategies guided,multibound --model " + quoted(cost) + " -o " + out, dir),
+                        "is a cost model");
+
+  // dvr eval: guided and classifier side by side, each run recording its own model.
+  const auto e = run_dvr("eval --scenes 1 --objects 1 --strategies guided,classifier --time-budget 0 --no-plots -o " + out, dir);
+  ASSERT_EQ(e.exit_code, 0) << e.out << e.err;
+  int runs = 0;
+  for (const auto& f : std::filesystem::directory_iterator(dir + "/eval/runs")) {
+    const auto j = nlohmann::json::parse(core::read_file(f.path().string()));
+    const std::string strategy = j.at("strategy");
+    EXPECT_EQ(j.at("model"), strategy == "classifier" ? "models/pick_place_classifier.dvrm" : "models/pick_place.dvrm")
+        << f.path();
+    ++runs;
+  }
+  EXPECT_EQ(runs, 2);
 }
 
 }  // namespace

@@ -27,6 +27,16 @@ TEST(LearningConfig, ShippedConfigsMatchTheDomainsOperatorKeys) {
   EXPECT_EQ(pp.model.conv_channels, (std::vector<int>{5, 10, 10}));
   EXPECT_EQ(pp.model.image.resolution, 64);
   EXPECT_EQ(pp.model.feature_side(), 8);
+  // The classifier baseline: the same network and training without the goal image.
+  const auto cl = load_learning_config(dvr::testing::source_dir() + "/learning/configs/pick_place_classifier.yaml");
+  EXPECT_EQ(cl.model.variant, Variant::kClassifier);
+  EXPECT_FALSE(cl.model.uses_goal());
+  ModelConfig same = cl.model;
+  same.variant = pp.model.variant;
+  EXPECT_EQ(model_config_yaml(same), model_config_yaml(pp.model));
+  EXPECT_EQ(cl.training.learning_rate, pp.training.learning_rate);
+  EXPECT_EQ(cl.training.batch_all, pp.training.batch_all);
+  EXPECT_EQ(cl.training.seed, pp.training.seed);
   const auto push = load_learning_config(dvr::testing::source_dir() + "/learning/configs/pushing.yaml");
   EXPECT_EQ(push.model.num_operator_keys,
             domains::pushing::make_task({{"o1", 4}, {"o2", 3}}, "o1").num_operator_keys());

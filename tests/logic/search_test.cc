@@ -38,6 +38,11 @@ const Task& pick_place(int boxes) {
   return boxes == 1 ? one : two;
 }
 
+SearchOptions options_for(const std::string& strategy, int max_length);
+
+// The kind of predictor the strategy asks (a fake of that kind stands in for its model).
+PredictionKind kind_for(const std::string& strategy) { return make_search_strategy(options_for(strategy, 1))->prediction_kind(); }
+
 SearchOptions options_for(const std::string& strategy, int max_length) {
   SearchOptions o;
   o.strategy = strategy;
@@ -84,6 +89,33 @@ TEST(SearchRegistry, NeedsPredictorIsTrueExactlyForTheStrategiesThatAskOne) {
     if (strategy->needs_predictor()) needing.push_back(name);
   }
   EXPECT_EQ(needing, (std::vector<std::string>{"classifier", "cost", "guided"}));
+}
+
+// A learned strategy refuses a model trained for another use: the guided search a goal-independent
+// classifier or a cost model, the classifier baseline a goal-conditioned feasibility model.
+TEST(SearchRegistry, LearnedStrategiesRefuseAPredictorOfAnotherKind) {
+  const Task& task = pick_place(2);
+  EXPECT_EQ(kind_for("guided"), PredictionKind::kFeasibility);
+  EXPECT_EQ(kind_for("classifier"), PredictionKind::kClassifier);
+  EXPECT_EQ(kind_for("cost"), PredictionKind::kCost);
+  for (const std::string name : {"guided", "classifier", "cost"}) {
+    for (const PredictionKind kind : {PredictionKind::kFeasibility, PredictionKind::kClassifier, PredictionKind::kCost}) {
+      FakeEvaluator evaluator({});
+      FakePredictor predictor([](const std::string&) { return 0.5; }, kind);
+      const bool refused = [&] {
+        try {
+          run(options_for(name, 2), task, evaluator, &predictor);
+        } catch (const core::Error& e) {
+          EXPECT_NE(std::string(e.what()).find(std::string("needs a ") + prediction_kind_name(kind_for(name))),
+                    std::string::npos)
+              << e.what();
+          return true;
+        }
+        return false;
+      }();
+      EXPECT_EQ(refused, kind != kind_for(name)) << name << " with a " << prediction_kind_name(kind) << " predictor";
+    }
+  }
 }
 
 TEST(SearchOptionsConfig, ReadsAllKeysAndRejectsBadOnesWithTheirLine) {
@@ -171,7 +203,7 @@ TEST(AllStrategies, StopWhenTheTimeBudgetIsSpent) {
     evaluator.bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
     evaluator.sleep_seconds = 0.005;
     FakePredictor predictor([](const std::string&) { return 0.7; },
-                            name == "cost" ? PredictionKind::kCost : PredictionKind::kFeasibility);
+                            kind_for(name));
     SearchOptions o = options_for(name, 5);
     o.time_budget = 0.1;
     SearchResult r = run(o, task, evaluator, &predictor);
@@ -229,7 +261,7 @@ TEST(AllStrategies, StopWithInterruptedAfterTheNlpInHand) {
     for (const std::size_t at : {std::size_t{0}, std::size_t{3}}) {
       InterruptingEvaluator evaluator(at);
       FakePredictor predictor([](const std::string&) { return 0.7; },
-                              name == "cost" ? PredictionKind::kCost : PredictionKind::kFeasibility);
+                              kind_for(name));
       if (at == 0) core::request_interrupt();
       SearchResult r = run(options_for(name, 5), task, evaluator, &predictor);
       core::clear_interrupt();
@@ -463,7 +495,7 @@ TEST(ClassifierSearch, PrunesLowPredictionsInsteadOfSolvingBounds) {
   // push(shaft, f1)'s 9 children (final + 8 pushes) 8 are pruned; one path NLP, no pose or
   // sequence NLPs.
   FakeEvaluator evaluator({{kLong, 1.0}});
-  FakePredictor predictor([](const std::string& t) { return prefix_score(t, kLong, 0.9, 0.1); });
+  FakePredictor predictor([](const std::string& t) { return prefix_score(t, kLong, 0.9, 0.1); }, PredictionKind::kClassifier);
   SearchResult r = run(options_for("classifier", 4), pushing4(), evaluator, &predictor);
   ASSERT_EQ(r.status, SearchStatus::kSolved);
   EXPECT_EQ(solution_text(r, pushing4()), kLong);
@@ -475,7 +507,8 @@ TEST(ClassifierSearch, PrunesLowPredictionsInsteadOfSolvingBounds) {
 
 TEST(ClassifierSearch, IsNotCompleteWhenTheClassifierIsWrong) {
   FakeEvaluator evaluator({{kLong, 1.0}});
-  FakePredictor predictor([](const std::string& t) { return is_prefix(t, kLong) && t != "(grasp hook)" ? 0.1 : 0.9; });
+  FakePredictor predictor([](const std::string& t) { return is_prefix(t, kLong) && t != "(grasp hook)" ? 0.1 : 0.9; },
+                          PredictionKind::kClassifier);
   SearchResult r = run(options_for("classifier", 4), pushing4(), evaluator, &predictor);
   EXPECT_EQ(r.status, SearchStatus::kExhausted);
   EXPECT_TRUE(r.solutions.empty());
@@ -519,7 +552,7 @@ TEST(AllStrategies, FindTheSingleFeasibleSequenceOfALargerTree) {
           if (name == "cost") return is_prefix(t, target) ? 0.1 : 3.0;
           return is_prefix(t, target) ? 0.8 : 0.3;
         },
-        name == "cost" ? PredictionKind::kCost : PredictionKind::kFeasibility);
+        kind_for(name));
     SearchResult r = run(options_for(name, 4), pick_place(2), evaluator, &predictor);
     ASSERT_EQ(r.status, SearchStatus::kSolved) << name;
     EXPECT_EQ(solution_text(r, pick_place(2)), target) << name;
