@@ -449,6 +449,8 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
       result.iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
       if (options.verbosity >= 1) {
         core::logger().info("{}: outer {} pass {} mu {:.3g}: {}", kId, outer, pass, state.mu, summary.BriefReport());
+      } else if (core::logger().should_log(spdlog::level::trace)) {
+        core::logger().trace("{}: outer {} pass {}: {}", kId, outer, pass, summary.BriefReport());
       }
       const bool out_of_time = deadline.expired() || summary.message.find("time") != std::string::npos;
       if (state.error) {
@@ -500,7 +502,12 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
         lambda = std::min(std::max(0.0, lambda + state.mu * g), kMaxMultiplier);
       }
     }
-    if (options.verbosity >= 1) core::logger().info("{}: outer {}: violation {:.3g}", kId, outer, v);
+    if (options.verbosity >= 1) {
+      core::logger().info("{}: outer {}: violation {:.3g}", kId, outer, v);
+    } else {
+      core::logger().trace("{}: outer {}: violation {:.3g}, penalty {:.3g}{}", kId, outer, v, state.mu,
+                           inexact ? " (inner solve capped)" : "");
+    }
     if (v <= options.feasibility_tolerance && inexact) {
       v_prev = v;  // feasible but not yet stationary: another round at the same penalty
       continue;
@@ -522,6 +529,7 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
     v_prev = v;
   }
   result.evaluations = assembly.evaluation_count();
+  core::logger().debug("{}: {}", kId, result.message);
   finalize_result(assembly, x, options, result);
   return finish(result);
 }
