@@ -80,9 +80,10 @@ std::map<std::string, std::string> models_for(const std::vector<std::string>& st
       }
       std::string listed;
       for (const std::string& s : strategies) listed += (listed.empty() ? "" : ",") + s;
-      throw core::InputError(option, path + " is a " + logic::prediction_kind_name(kind) + " model, which strategies " +
-                                         listed + " do not use (a " + logic::prediction_kind_name(kind) +
-                                         " model serves " + asks + ")");
+      const std::string unused = strategies.size() == 1 ? "which the " + listed + " strategy does not use"
+                                                        : "which none of the strategies " + listed + " uses";
+      throw core::InputError(option, path + " is a " + logic::prediction_kind_name(kind) + " model, " + unused + " (a " +
+                                         logic::prediction_kind_name(kind) + " model serves " + asks + ")");
     }
   }
   return out;
