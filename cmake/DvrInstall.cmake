@@ -25,7 +25,9 @@ foreach(dir domains/assets domains/pick_place/scenes domains/pick_place/motion_s
             motion/configs learning/configs models)
   if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/${dir})
     get_filename_component(parent ${dir} DIRECTORY)
-    install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${DVR_INSTALL_DATADIR}/${parent})
+    # (Training checkpoints, MODEL.ckpt, are committed between sessions while a model trains;
+    # they are not data of the installed binary.)
+    install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} DESTINATION ${DVR_INSTALL_DATADIR}/${parent} PATTERN "*.ckpt" EXCLUDE)
   endif()
 endforeach()
 
