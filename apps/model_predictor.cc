@@ -75,8 +75,8 @@ std::map<std::string, std::string> models_for(const std::vector<std::string>& st
   for (const auto& [kind, path] : by_kind) {
     if (!used[kind]) {
       std::string asks;
-      for (const char* s : {"guided", "classifier", "cost"}) {
-        if (strategy_model_kind(s) == kind) asks += (asks.empty() ? "" : ", ") + std::string(s);
+      for (const std::string& s : logic::search_strategies().names()) {
+        if (strategy_model_kind(s) == kind) asks += (asks.empty() ? "" : ", ") + s;
       }
       std::string listed;
       for (const std::string& s : strategies) listed += (listed.empty() ? "" : ",") + s;
