@@ -174,6 +174,7 @@ int run(EvalArgs& a) {
     load_predictors(o);  // each worker process loads the models once
     return run_worker(a);
   }
+  planning::check_existing_scenes(o);
   std::filesystem::create_directories(std::filesystem::path(o.out_dir) / "runs");
   core::require_writable((std::filesystem::path(o.out_dir) / "report.json").string());
   const MpiWorld world("mpirun");
@@ -207,6 +208,13 @@ void add_eval(CLI::App& root, CommandContext& context) {
       ->check(CLI::Range(0.0, 1e7));
   eval->add_option("--objects", a->objects, "objects per scene: N, or LOW..HIGH (scene i has LOW + i % (HIGH - LOW + 1))");
   eval->add_option("--shapes", a->shapes, "comma-separated shapes to sample (domain default when empty)");
+  // Range-checked here: a negative value would otherwise read as "the domain's default".
+  eval->add_option("--occupied", a->options.sample.occupied_fraction,
+                   "pick_place: fraction of scenes with b2 on the goal, 0..1 (default 0.5)")
+      ->check(fraction_check());
+  eval->add_option("--handover", a->options.sample.handover_fraction,
+                   "pick_place: fraction of scenes drawn under the handover rule, 0..1 (default 0)")
+      ->check(fraction_check());
   eval->add_option("--config", a->options.config, "planner configuration")->check(CLI::ExistingFile);
   eval->add_option("--model", a->models,
                    "trained models (dvr train), repeated or comma-separated: each serves the strategies of its "

@@ -1,5 +1,5 @@
 // `dvr scenes sample --domain pick_place --count K --seed S -o DIR [--objects N]
-// [--shapes box,cylinder] [--start I] [--occupied F]`: writes the planning scenes I .. I+K-1 of
+// [--shapes box,cylinder] [--start I] [--occupied F] [--handover F]`: writes the planning scenes I .. I+K-1 of
 // seed S as DIR/s<S>_<index, 6 digits>.yaml (docs/planning_scenes.md, "Sampled scenes"). Scene i
 // depends only on the options, S and i, so runs can be sharded with --start and resumed: a file
 // that already holds exactly the scene is kept, a file with other content is an error (it was
@@ -39,6 +39,7 @@ struct SampleArgs {
   std::vector<std::string> shapes = {"box"};
   std::uint64_t start = 0;
   double occupied = -1.0;  // < 0: the domain's default
+  double handover = -1.0;  // < 0: the domain's default
 };
 
 core::InputError option_error(const std::string& option, const std::string& message) {
@@ -59,15 +60,13 @@ SceneGenerator find_generator(const SampleArgs& args) {
   options.objects = args.objects;
   options.shapes = args.shapes;
   options.occupied_fraction = args.occupied;
+  options.handover_fraction = args.handover;
   const std::uint64_t seed = args.seed;
   auto sample = [domain, options, seed](std::uint64_t index, const std::string& name) {
     try {
       return domain->sample_scene(options, seed, index, name);
     } catch (const core::InputError& e) {
-      static const std::map<std::string, std::string> kFlags = {
-          {"objects", "--objects"}, {"shapes", "--shapes"}, {"occupied_fraction", "--occupied"}};
-      const auto flag = kFlags.find(e.location().key);
-      throw option_error(flag != kFlags.end() ? flag->second : e.location().key, e.message());
+      throw option_error(planning::sample_option_flag(e.location().key), e.message());
     }
   };
   sample(0, "s0_000000");  // validates the options before any file is touched
@@ -165,7 +164,13 @@ void add_scenes(CLI::App& root, CommandContext& context) {
   sample->add_option("--shapes", args->shapes, "comma-separated object shapes drawn uniformly: box, cylinder (default box)")
       ->delimiter(',');
   sample->add_option("--start", args->start, "index of the first scene (shards, default 0)")->check(kUnsigned);
-  sample->add_option("--occupied", args->occupied, "pick_place: fraction of scenes with b2 on the goal, 0..1 (default 0.5)");
+  // Range-checked here: a negative value would otherwise read as "the domain's default".
+  sample->add_option("--occupied", args->occupied, "pick_place: fraction of scenes with b2 on the goal, 0..1 (default 0.5)")
+      ->check(fraction_check());
+  sample->add_option("--handover", args->handover,
+                     "pick_place: fraction of scenes drawn under the handover rule (b1 and the goal each reached by "
+                     "one arm, not the same), 0..1 (default 0)")
+      ->check(fraction_check());
   sample->callback([args, &context] { run_sample(*args, context); });
 }
 

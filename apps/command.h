@@ -9,6 +9,7 @@
 
 namespace CLI {
 class App;
+class Validator;
 }
 
 namespace dvr::apps {
@@ -20,6 +21,9 @@ struct CommandContext {
 using CommandAdder = void (*)(CLI::App& root, CommandContext& context);
 
 std::vector<CommandAdder>& command_adders();
+
+// A check for options that take a fraction: "expected a fraction in [0, 1], got 'TEXT'".
+CLI::Validator fraction_check();
 
 struct CommandRegistration {
   explicit CommandRegistration(CommandAdder adder) { command_adders().push_back(adder); }

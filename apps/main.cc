@@ -2,8 +2,10 @@
 // errors into one line on stderr with exit code 2 (bad input or usage) or 1 (anything else).
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "apps/command.h"
 #include "core/error.h"
@@ -14,6 +16,17 @@ namespace dvr::apps {
 std::vector<CommandAdder>& command_adders() {
   static std::vector<CommandAdder> adders;
   return adders;
+}
+
+CLI::Validator fraction_check() {
+  return CLI::Validator(
+      [](std::string& text) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (!text.empty() && end == text.c_str() + text.size() && v >= 0.0 && v <= 1.0) return std::string();
+        return "expected a fraction in [0, 1], got '" + text + "'";
+      },
+      "FRACTION");
 }
 }  // namespace dvr::apps
 

@@ -28,6 +28,7 @@ struct SampleOptions {
   int objects = 2;
   std::vector<std::string> shapes;  // empty: the domain's default shapes
   double occupied_fraction = -1;    // < 0: the domain's default (pick_place: 0.5)
+  double handover_fraction = -1;    // < 0: the domain's default (pick_place: 0)
 };
 
 // One sampled scene: the planning scene file's text and "key=value" tags that summaries count
@@ -40,6 +41,11 @@ struct SampledScene {
 // A tag's key and value: "goal=occupied" -> {"goal", "occupied"}; a tag without '=' is a key with
 // an empty value.
 std::pair<std::string, std::string> split_tag(const std::string& tag);
+
+// The command-line flag of a SampleOptions key in a sampler's InputError (objects -> --objects,
+// shapes -> --shapes, occupied_fraction -> --occupied, handover_fraction -> --handover); other
+// keys are returned as they are.
+std::string sample_option_flag(const std::string& key);
 
 // The name of sampled scene `index` of `seed`: "s<seed>_<index, 6 digits>".
 std::string sampled_scene_name(std::uint64_t seed, std::uint64_t index);
@@ -68,7 +74,7 @@ class Domain {
                                      const motion::BoundResult& path) const = 0;
   // Sampled scene `index` of `seed` (a planning scene file named `name`), independent of every
   // other index, byte-identical for the same arguments. Throws core::InputError for options out
-  // of range (its key: objects, shapes or occupied_fraction) and core::Error when the domain has
+  // of range (its key: objects, shapes, occupied_fraction or handover_fraction) and core::Error when the domain has
   // no sampler.
   virtual SampledScene sample_scene(const SampleOptions& options, std::uint64_t seed, std::uint64_t index,
                                    const std::string& name) const;

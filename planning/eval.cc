@@ -46,6 +46,39 @@ void validate_eval_options(const EvalOptions& o) {
                            core::expected_got("N or LOW..HIGH with 1 <= LOW <= HIGH <= 8",
                                               std::to_string(o.sample.objects) + ".." + std::to_string(high)));
   }
+  // The domain's sampler checks its own options (shapes, fractions) on the first scene, before
+  // any worker starts.
+  try {
+    find_domain(o.domain, option("--domain"))->sample_scene(o.sample, o.seed, o.first, sampled_scene_name(o.seed, o.first));
+  } catch (const core::InputError& e) {
+    throw core::InputError(option(sample_option_flag(e.location().key)), e.message());
+  }
+}
+
+namespace {
+// Records of one report folder must come from one set of scenes.
+core::InputError scene_mismatch(const EvalOptions& o, std::uint64_t index, const std::string& file) {
+  return core::InputError(core::InputLocation{file, 0, 0, ""},
+                          "differs from scene " + std::to_string(index) + " of seed " + std::to_string(o.seed) +
+                              " with these sampling options: the report folder was made with other --objects, "
+                              "--shapes, --occupied or --handover; use a new -o");
+}
+}  // namespace
+
+void check_existing_scenes(const EvalOptions& o) {
+  std::shared_ptr<const Domain> domain = find_domain(o.domain, option("--domain"));
+  const fs::path scenes = fs::path(o.out_dir) / "scenes";
+  for (int i = 0; i < o.scenes; ++i) {
+    const std::uint64_t index = o.first + static_cast<std::uint64_t>(i);
+    const std::string name = sampled_scene_name(o.seed, index);
+    const fs::path file = scenes / (name + ".yaml");
+    if (!fs::exists(file)) continue;
+    SampleOptions sample = o.sample;
+    sample.objects = scene_objects(o, index);
+    if (core::read_file(file.string()) != domain->sample_scene(sample, o.seed, index, name).yaml) {
+      throw scene_mismatch(o, index, file.string());
+    }
+  }
 }
 
 int scene_objects(const EvalOptions& o, std::uint64_t index) {
@@ -80,7 +113,11 @@ void run_eval_job(const EvalOptions& o, const EvalJob& job) {
   sample.objects = scene_objects(o, job.index);
   const SampledScene sampled = domain->sample_scene(sample, o.seed, job.index, name);
   const std::string& text = sampled.yaml;
-  if (!fs::exists(scene_file)) core::write_file_atomically(scene_file.string(), text);
+  if (!fs::exists(scene_file)) {
+    core::write_file_atomically(scene_file.string(), text);
+  } else if (core::read_file(scene_file.string()) != text) {
+    throw scene_mismatch(o, job.index, scene_file.string());
+  }
   const PlanningScene scene = planning_scene_from_string(text, scene_file.string(), scenes.string());
   PlannerConfig config = o.config.empty() ? default_planner_config(*scene.domain) : load_planner_config(o.config);
   config.search.strategy = job.strategy;
@@ -281,6 +318,8 @@ std::string report_json(const std::vector<RunRecord>& records, const EvalOptions
     j["objects"] = o.sample.objects;
   }
   if (!o.sample.shapes.empty()) j["shapes"] = o.sample.shapes;
+  if (o.sample.occupied_fraction >= 0) j["occupied"] = o.sample.occupied_fraction;
+  if (o.sample.handover_fraction >= 0) j["handover"] = o.sample.handover_fraction;
   ordered_json runs = ordered_json::array();
   for (const RunRecord& r : records) {
     runs.push_back({{"scene", r.scene},

@@ -40,6 +40,9 @@ struct EvalOptions {
 
 // Throws core::InputError (naming the option) for values out of range or unknown names.
 void validate_eval_options(const EvalOptions& options);
+// Throws core::InputError naming the first scene file in `out_dir/scenes/` that differs from the
+// scene these options sample (the folder was made with other sampling options).
+void check_existing_scenes(const EvalOptions& options);
 // Objects in scene `index` (the range sample.objects .. objects_high, cycled by index).
 int scene_objects(const EvalOptions& options, std::uint64_t index);
 // The jobs of this shard, scene-major.

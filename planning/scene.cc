@@ -28,6 +28,15 @@ std::pair<std::string, std::string> split_tag(const std::string& tag) {
   return {tag.substr(0, eq), tag.substr(eq + 1)};
 }
 
+std::string sample_option_flag(const std::string& key) {
+  static const std::map<std::string, std::string> kFlags = {{"objects", "--objects"},
+                                                            {"shapes", "--shapes"},
+                                                            {"occupied_fraction", "--occupied"},
+                                                            {"handover_fraction", "--handover"}};
+  const auto flag = kFlags.find(key);
+  return flag != kFlags.end() ? flag->second : key;
+}
+
 std::string sampled_scene_name(std::uint64_t seed, std::uint64_t index) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "s%llu_%06llu", static_cast<unsigned long long>(seed),

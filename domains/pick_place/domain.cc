@@ -186,6 +186,7 @@ class PickPlaceDomain final : public planning::Domain {
     options.objects = request.objects;
     if (!request.shapes.empty()) options.shapes = request.shapes;
     if (request.occupied_fraction >= 0) options.occupied_fraction = request.occupied_fraction;
+    if (request.handover_fraction >= 0) options.handover_fraction = request.handover_fraction;
     options.validate();
     return options;
   }

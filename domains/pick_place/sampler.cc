@@ -179,8 +179,18 @@ ObjectShape shape_from_name(const std::string& name) {
 bool try_sample(const SamplerOptions& o, const std::vector<ObjectShape>& shapes, core::Rng& rng, SceneParams& scene) {
   const double clearance = o.clearance;
   const bool occupied = o.objects >= 2 && unit(rng) < o.occupied_fraction;
-  scene.goal_x = quantized(rng, o.goal_x);
-  scene.goal_y = quantized(rng, o.goal_y);
+  // No draw at fraction 0: the scenes of the default options keep their bytes.
+  const bool handover = o.handover_fraction > 0.0 && unit(rng) < o.handover_fraction;
+  // A handover scene's goal lies where exactly one arm reaches it (redrawn until it does).
+  auto one_arm = [](ArmReach r) { return r.left != r.right; };
+  bool goal_found = false;
+  for (int attempt = 0; attempt < kPoseAttempts && !goal_found; ++attempt) {
+    scene.goal_x = quantized(rng, o.goal_x);
+    scene.goal_y = quantized(rng, o.goal_y);
+    goal_found = !handover || one_arm(reach_point(scene.goal_x, scene.goal_y));
+  }
+  if (!goal_found) return false;
+  const ArmReach goal_arm = reach_point(scene.goal_x, scene.goal_y);
   scene.goal_half = quantized(rng, o.goal_half);
   scene.objects.assign(static_cast<std::size_t>(o.objects), ObjectParams{});
   // Sizes are drawn once per scene attempt and kept while the poses are redrawn, so that the size
@@ -232,6 +242,11 @@ bool try_sample(const SamplerOptions& o, const std::vector<ObjectShape>& shapes,
         obj.y = quantized(rng, o.y);
       }
       obj.yaw = sampled_yaw(rng);
+      // In a handover scene only the arm that does not reach the goal reaches b1.
+      if (handover && i == 0) {
+        const ArmReach r = object_reach(obj);
+        if (!one_arm(r) || r.left == goal_arm.left) continue;
+      }
       const Footprint f = footprint_of(obj);
       if (fits(f, on_goal)) {
         placed.push_back(f);
@@ -255,6 +270,9 @@ void SamplerOptions::validate() const {
   for (const std::string& s : shapes) shape_from_name(s);
   if (!(occupied_fraction >= 0.0 && occupied_fraction <= 1.0)) {
     throw option_error("occupied_fraction", core::expected_got("a fraction in [0, 1]", fmt(occupied_fraction)));
+  }
+  if (!(handover_fraction >= 0.0 && handover_fraction <= 1.0)) {
+    throw option_error("handover_fraction", core::expected_got("a fraction in [0, 1]", fmt(handover_fraction)));
   }
   validate_range(box_side, "box_side", true);
   validate_range(box_height, "box_height", true);

@@ -24,6 +24,10 @@ struct SamplerOptions {
   int objects = 2;                             // 1..8 (b1..bN)
   std::vector<std::string> shapes = {"box"};   // drawn uniformly per object: "box", "cylinder"
   double occupied_fraction = 0.5;              // chance that b2 stands on the goal (needs >= 2 objects)
+  // Chance that the reach model demands a handover: the goal is drawn where exactly one arm
+  // reaches it and b1 where only the other arm does. 0 draws nothing extra, so scenes stay the
+  // same bytes as without the option.
+  double handover_fraction = 0.0;
   // Ranges (why these values: docs/planning_scenes.md).
   Range box_side{0.03, 0.08};           // each horizontal side; the open gripper takes <= 0.07
   Range box_height{0.04, 0.12};
@@ -38,7 +42,7 @@ struct SamplerOptions {
   double clearance = 0.03;
 
   // Throws core::InputError whose key names the offending option ("objects", "shapes",
-  // "occupied_fraction", "box_side", ...).
+  // "occupied_fraction", "handover_fraction", "box_side", ...).
   void validate() const;
 };
 

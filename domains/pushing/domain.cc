@@ -197,6 +197,9 @@ class PushingDomain final : public planning::Domain {
     if (request.occupied_fraction >= 0) {
       throw core::InputError({"", 0, 0, "occupied_fraction"}, "pushing scenes have no goal region to occupy");
     }
+    if (request.handover_fraction >= 0) {
+      throw core::InputError({"", 0, 0, "handover_fraction"}, "pushing scenes have one arm: no handovers to ask for");
+    }
     o.validate();
     return o;
   }

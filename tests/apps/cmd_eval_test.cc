@@ -77,6 +77,33 @@ TEST(EvalCli, ObjectRangeCyclesTheSceneSizes) {
   EXPECT_FALSE(std::filesystem::exists(out + "/plots"));
 }
 
+// --occupied and --handover reach the sampler (every scene's tags say so), the report records
+// them, and a folder made with other sampling options is refused before anything runs.
+TEST(EvalCli, SamplerFractionsReachTheScenesAndOneFolderHoldsOneSceneSet) {
+  const std::string out = scratch_dir() + "/handover";
+  const std::string eval = "eval --scenes 3 --seed 11 --strategies multibound --time-budget 1e-6 --no-plots -o " + quoted(out);
+  const DvrRun r = run_dvr(eval + " --occupied 1 --handover 1");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(out + "/report.json"));
+  EXPECT_EQ(report.at("occupied"), 1.0);
+  EXPECT_EQ(report.at("handover"), 1.0);
+  ASSERT_EQ(report.at("runs").size(), 3u);
+  for (const nlohmann::json& run : report.at("runs")) {
+    EXPECT_EQ(run.at("tags").at("goal"), "occupied") << run.at("scene");
+    EXPECT_EQ(run.at("tags").at("b1 to the goal (reach model)"), "handover") << run.at("scene");
+  }
+  const std::string scene0 = slurp(out + "/scenes/s11_000000.yaml");
+  // The same folder with the default fractions: other scenes, so a one-line error naming a scene
+  // file, and nothing is rewritten.
+  const DvrRun other = run_dvr(eval);
+  EXPECT_EQ(other.exit_code, 2) << other.out << other.err;
+  EXPECT_EQ(std::count(other.err.begin(), other.err.end(), '\n'), 1) << other.err;
+  EXPECT_NE(other.err.find("s11_000000.yaml"), std::string::npos) << other.err;
+  EXPECT_EQ(slurp(out + "/scenes/s11_000000.yaml"), scene0);
+  // The same options again: resumes (all records there).
+  EXPECT_EQ(run_dvr(eval + " --occupied 1 --handover 1").exit_code, 0);
+}
+
 // mpirun -np 2: the ranks split the jobs, rank 0 writes the report once; the records are those
 // of a run without MPI (times aside).
 TEST(EvalCli, MpirunSplitsTheJobsIntoOneReport) {
@@ -111,6 +138,8 @@ TEST(EvalCli, BadOptionsAreOneLineWithExitTwo) {
                                   "eval --shard 3/2 -o " + out, "eval --objects 0 -o " + out, "eval --objects 3..2 -o " + out,
                                   "eval --objects 2..9 -o " + out, "eval --objects two -o " + out, std::string("eval --scenes 3"),
                                   "eval --strategies cost -o " + out,  // no pick_place cost model is shipped
+                                  "eval --handover 1.5 -o " + out, "eval --occupied -0.1 -o " + out, "eval --handover -1 -o " + out,
+                                  "eval --domain pushing --handover 0.5 -o " + out, "eval --shapes teapot -o " + out,
                                   "eval --strategies guided --model " + quoted(scratch_dir() + "/none.dvrm") + " -o " + out}) {
     SCOPED_TRACE(args);
     const DvrRun r = run_dvr(args);

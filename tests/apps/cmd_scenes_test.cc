@@ -98,6 +98,9 @@ TEST(ScenesCli, BadOptionsAreOneLineErrors) {
   expect_one_line_error(sample(dir, "--objects 9 --count 2 --seed 1"), "--objects: expected 1..8, got 9");
   expect_one_line_error(sample(dir, "--objects 0 --count 2 --seed 1"), "--objects");
   expect_one_line_error(sample(dir, "--occupied 1.5 --count 2 --seed 1"), "--occupied");
+  expect_one_line_error(sample(dir, "--handover -0.5 --count 2 --seed 1"), "--handover: expected a fraction in [0, 1], got '-0.5'");
+  // A negative fraction is not "the default".
+  expect_one_line_error(sample(dir, "--occupied -0.1 --count 2 --seed 1"), "--occupied: expected a fraction in [0, 1], got '-0.1'");
   expect_one_line_error(sample(dir, "--shapes box,teapot --count 2 --seed 1"), "--shapes");
   expect_one_line_error(sample(dir, "--count 0 --seed 1"), "--count");
   expect_one_line_error(sample(dir, "--count 2 --seed -1"), "--seed: expected an integer in 0 .. 2^64-1, got '-1'");
@@ -106,6 +109,8 @@ TEST(ScenesCli, BadOptionsAreOneLineErrors) {
   // Pushing has no goal region to occupy.
   expect_one_line_error(run_dvr("scenes sample --domain pushing --occupied 0.5 --count 2 --seed 1 -o " + quoted(dir)),
                         "--occupied");
+  expect_one_line_error(run_dvr("scenes sample --domain pushing --handover 0.5 --count 2 --seed 1 -o " + quoted(dir)),
+                        "--handover");
   EXPECT_FALSE(fs::exists(dir)) << "nothing is created for bad options";
 
   // An output directory that cannot exist (below a regular file).

@@ -14,6 +14,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "planning/domain.h"
 #include "tests/testing/test_paths.h"
 
 namespace dvr::learning {
@@ -304,6 +305,30 @@ TEST(LearningDatasetChunks, PollsDuringACompactionSeeEveryFinishedScene) {
     ASSERT_TRUE(failure.empty()) << "round " << round << ": " << failure;
     EXPECT_EQ(writer.chunk_files().size(), 1u);
   }
+}
+
+// The committed training set is reproducible from its seed: the stored parameters of a committed
+// chunk (made by an earlier build) equal what today's sampler draws for seed 1 with the default
+// options. A sampler change that shifts the draws (e.g. a new option that consumes a random
+// number even when unused) breaks this.
+TEST(LearningDataset, CommittedPickPlaceScenesAreTodaysSamplerOfSeed1) {
+  const std::string chunk = dvr::testing::source_dir() +
+                            "/data/datasets/pick_place_2box_seed1.h5.chunks/"
+                            "chunk_00000000000000000326_00000000000000000326.h5";
+  const Dataset d = read_dataset(chunk);
+  ASSERT_EQ(d.domain, "pick_place");
+  ASSERT_EQ(d.scenes.size(), 1u);
+  const SceneRecord& scene = d.scenes[0];
+  EXPECT_EQ(scene.id, 326u);
+  const auto domain = planning::find_domain("pick_place", core::InputLocation{});
+  const std::vector<double> today = domain->sample_parameters(planning::SampleOptions{}, 1, scene.id);
+  ASSERT_EQ(today.size(), scene.parameters.size());
+  for (std::size_t i = 0; i < today.size(); ++i) {
+    EXPECT_EQ(static_cast<float>(today[i]), scene.parameters[i]) << "parameter " << i;
+  }
+  // The next index is another scene (the comparison is not vacuous).
+  const std::vector<double> other = domain->sample_parameters(planning::SampleOptions{}, 1, scene.id + 1);
+  EXPECT_NE(static_cast<float>(other[0]), scene.parameters[0]);
 }
 
 }  // namespace

@@ -433,6 +433,40 @@ TEST(SceneSampler, SomeTargetsAndGoalsAreReachableByOneArmOnly) {
   EXPECT_LT(neither, n / 5);    // out of reach of both: no solution, a minority
 }
 
+// --handover: b1 and the goal each reached by exactly one arm, not the same one (by this file's
+// own reach rule), in about the asked fraction of the scenes; all other rules still hold.
+TEST(SceneSampler, HandoverFractionPutsTargetAndGoalOnOppositeOneArmSides) {
+  auto needs_handover = [](const SceneParams& p) {
+    const ObjectParams& b1 = p.objects[0];
+    const bool l = reaches(-0.4, b1.x, b1.y), r = reaches(0.4, b1.x, b1.y);
+    const bool gl = reaches(-0.4, p.goal_x, p.goal_y), gr = reaches(0.4, p.goal_x, p.goal_y);
+    return (l && !r && gr && !gl) || (r && !l && gl && !gr);
+  };
+  SamplerOptions always = mixed(3);
+  always.handover_fraction = 1.0;
+  always.occupied_fraction = 1.0;
+  int left_target = 0;
+  for (std::uint64_t i = 0; i < 100; ++i) {
+    const SceneParams p = sample_scene(always, 5, i);
+    EXPECT_TRUE(needs_handover(p)) << i;
+    EXPECT_TRUE(p.goal_occupied()) << i;  // the occupant stands on a one-arm goal
+    left_target += reaches(-0.4, p.objects[0].x, p.objects[0].y);
+  }
+  EXPECT_GT(left_target, 20);  // both sides occur
+  EXPECT_LT(left_target, 80);
+  // Half the scenes drawn under the rule, the others as by default, where a handover is needed by
+  // chance at a rate q measured here: p = 0.5 + 0.5 q of the scenes need one.
+  const int n = 400;
+  int by_chance = 0;
+  for (std::uint64_t i = 0; i < n; ++i) by_chance += needs_handover(sample_scene(SamplerOptions{}, 6, i));
+  const double p = 0.5 + 0.5 * by_chance / n;
+  SamplerOptions half;
+  half.handover_fraction = 0.5;
+  int handovers = 0;
+  for (std::uint64_t i = 0; i < n; ++i) handovers += needs_handover(sample_scene(half, 6, i));
+  EXPECT_NEAR(handovers, n * p, 5 * std::sqrt(n * p * (1 - p))) << by_chance;  // both counts' noise
+}
+
 // Damped least squares for a top grasp: the tcp at `target` (base frame) with the hand's z axis
 // pointing down, from several random starts within the joint limits.
 bool top_grasp_ik(geometry::KinematicTree& tree, int tcp, const Eigen::Vector3d& target, core::Rng& rng) {
@@ -641,6 +675,11 @@ TEST(SceneSampler, BadOptionsNameTheOption) {
   EXPECT_EQ(key_for(o), "occupied_fraction");
   o.occupied_fraction = std::nan("");
   EXPECT_EQ(key_for(o), "occupied_fraction");
+  o = SamplerOptions{};
+  o.handover_fraction = -0.5;
+  EXPECT_EQ(key_for(o), "handover_fraction");
+  o.handover_fraction = 2;
+  EXPECT_EQ(key_for(o), "handover_fraction");
   o = SamplerOptions{};
   o.box_side = {0.08, 0.03};
   EXPECT_EQ(key_for(o), "box_side");
