@@ -181,13 +181,24 @@ bool try_sample(const SamplerOptions& o, const std::vector<ObjectShape>& shapes,
   const bool occupied = o.objects >= 2 && unit(rng) < o.occupied_fraction;
   // No draw at fraction 0: the scenes of the default options keep their bytes.
   const bool handover = o.handover_fraction > 0.0 && unit(rng) < o.handover_fraction;
-  // A handover scene's goal lies where exactly one arm reaches it (redrawn until it does).
+  // A handover scene's goal centre is reached by one arm, and the other arm is beyond reach of
+  // every point of the largest goal square around it (redrawn until so): b1 set down anywhere on
+  // the goal is out of that arm's reach.
   auto one_arm = [](ArmReach r) { return r.left != r.right; };
+  auto base_of = [](bool left) { return left ? kLeftBase : kRightBase; };
   bool goal_found = false;
   for (int attempt = 0; attempt < kPoseAttempts && !goal_found; ++attempt) {
     scene.goal_x = quantized(rng, o.goal_x);
     scene.goal_y = quantized(rng, o.goal_y);
-    goal_found = !handover || one_arm(reach_point(scene.goal_x, scene.goal_y));
+    if (!handover) {
+      goal_found = true;
+      break;
+    }
+    const ArmReach r = reach_point(scene.goal_x, scene.goal_y);
+    const auto far = base_of(!r.left);
+    const double dx = std::max(std::fabs(scene.goal_x - far[0]) - o.goal_half.hi, 0.0);
+    const double dy = std::max(std::fabs(scene.goal_y - far[1]) - o.goal_half.hi, 0.0);
+    goal_found = one_arm(r) && std::hypot(dx, dy) > kTopGraspReach;
   }
   if (!goal_found) return false;
   const ArmReach goal_arm = reach_point(scene.goal_x, scene.goal_y);
@@ -242,10 +253,16 @@ bool try_sample(const SamplerOptions& o, const std::vector<ObjectShape>& shapes,
         obj.y = quantized(rng, o.y);
       }
       obj.yaw = sampled_yaw(rng);
-      // In a handover scene only the arm that does not reach the goal reaches b1.
+      // In a handover scene b1's centre is reached by the arm that does not reach the goal, and
+      // no point of b1's footprint by the goal's arm.
       if (handover && i == 0) {
         const ArmReach r = object_reach(obj);
-        if (!one_arm(r) || r.left == goal_arm.left) continue;
+        const auto goal_base = base_of(goal_arm.left);
+        const double half_diagonal = 0.5 * std::hypot(obj.size[0], obj.size[1]);
+        if (!one_arm(r) || r.left == goal_arm.left ||
+            std::hypot(obj.x - goal_base[0], obj.y - goal_base[1]) - half_diagonal <= kTopGraspReach) {
+          continue;
+        }
       }
       const Footprint f = footprint_of(obj);
       if (fits(f, on_goal)) {
