@@ -79,10 +79,12 @@ case "$mode" in
     install_node
     install_web
     build
-    # The main job: plan the shipped handover scene (the left arm picks the box, hands it to
-    # the right arm, which places it on the goal) and write a picture of the plan and the 3-D
+    # The main job: the learned planner (guided search with the shipped network,
+    # models/pick_place.dvrm) on the shipped handover scene with an occupied goal (b2 must make
+    # room, and b1 goes from the left hand to the right), then a picture of the plan and the 3-D
     # viewer page (open plan.html in a browser; docs/viewer.md).
-    "$build_dir/dvr" plan domains/pick_place/scenes/handover.yaml --render plan.png --json plan.json --view plan.html
+    "$build_dir/dvr" plan domains/pick_place/scenes/handover_occupied.yaml --strategy guided \
+        --render plan.png --json plan.json --view plan.html
     ;;
   test)
     install_packages

@@ -1,6 +1,8 @@
 # Handover with an occupied goal. As in handover.yaml, b1 (5 x 5 x 20 cm) is within reach of the
 # left arm only and the goal of the right arm only; b2 (6.5 x 6.5 x 6 cm) sits on the goal square
-# (half size 4 cm, so b1 cannot be placed beside it). Shortest solution, by hand: 5 actions,
+# (half size 4 cm, so b1 cannot be placed beside it while b2 stays at the centre; a placement only
+# needs the origin inside the region, so b2 may also move to the goal's edge). Shortest solution,
+# by hand: 5 actions,
 #   (grasp right b2 mK) (place right b2 table) (grasp left b1 mL) (grasp right b1 mM)
 #   (place right b1 goal)
 # (the blocking box must leave the goal, which only the right arm reaches, and the right arm must
