@@ -21,6 +21,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/job_claims.h"
 #include "learning/dataset.h"
 #include "learning/dataset_summary.h"
 #include "planning/datagen.h"
@@ -95,9 +96,15 @@ std::size_t finished(const Plan& p, const learning::DatasetChunks& chunks) {
   return n;
 }
 
-// Labels the scenes worker, worker + jobs, ... of the plan that have no chunk yet; after each,
-// `after_scene` (when set) reports progress.
-int run_worker(const DatagenArgs& a, const Plan& p, const std::function<void()>& after_scene = {}) {
+// The local pool's claims folder (apps/worker_pool.h), inside the chunk folder (chunk_files()
+// lists only chunk_*.h5 files).
+std::string claims_folder(const Plan& p) { return (std::filesystem::path(p.chunks) / ".claims").string(); }
+
+// Labels the scenes of the plan that have no chunk yet: in the local pool (`claims` set) each one
+// this worker claims first, in plan order; under mpirun (no claims) the scenes worker, worker +
+// jobs, ... After each, `after_scene` (when set) reports progress.
+int run_worker(const DatagenArgs& a, const Plan& p, const core::JobClaims* claims,
+               const std::function<void()>& after_scene = {}) {
   learning::DatasetChunks chunks(p.chunks, a.domain);
   const auto done_ids = chunks.finished_scene_ids();
   const std::set<std::uint64_t> done(done_ids.begin(), done_ids.end());
@@ -105,10 +112,13 @@ int run_worker(const DatagenArgs& a, const Plan& p, const std::function<void()>&
   label.max_length = a.max_length;
   label.time_budget = a.scene_budget;
   label.exhaustive = p.config.datagen_exhaustive;
-  for (std::size_t j = static_cast<std::size_t>(a.worker); j < p.ids.size(); j += static_cast<std::size_t>(a.jobs)) {
+  const std::size_t first = claims ? 0 : static_cast<std::size_t>(a.worker);
+  const std::size_t step = claims ? 1 : static_cast<std::size_t>(a.jobs);
+  for (std::size_t j = first; j < p.ids.size(); j += step) {
     if (core::interrupt_requested()) return 130;
     const std::uint64_t id = p.ids[j];
     if (done.count(id)) continue;
+    if (claims && !claims->claim(std::to_string(id))) continue;
     const std::vector<double> params = p.domain->sample_parameters(p.sample, a.seed, id);
     const std::string name = planning::sampled_scene_name(a.seed, id);
     const planning::PlanningScene scene =
@@ -151,7 +161,7 @@ int run_mpi(const DatagenArgs& a, const Plan& p, const MpiWorld& world) {
       std::cerr << "datagen (" << world.size() << " MPI ranks): " << finished(p, chunks) << " of " << p.ids.size()
                 << " scenes finished\n";
     };
-    code = run_worker(w, p, world.rank() == 0 ? std::function<void()>(progress) : std::function<void()>());
+    code = run_worker(w, p, nullptr, world.rank() == 0 ? std::function<void()>(progress) : std::function<void()>());
   } catch (const std::exception& e) {
     std::cerr << "dvr datagen (rank " << world.rank() << "): " << e.what() << '\n';
     world.abort(dynamic_cast<const core::InputError*>(&e) ? 2 : 1);
@@ -172,13 +182,14 @@ int run(const DatagenArgs& a) {
   const Plan p = make_plan(a);
   if (a.worker >= 0) {
     tie_worker_to_parent();
-    return run_worker(a, p);
+    const core::JobClaims claims(claims_folder(p));
+    return run_worker(a, p, &claims);
   }
   const MpiWorld world("mpirun");
   if (world.active()) return run_mpi(a, p, world);
   core::require_writable(a.output);
   learning::DatasetChunks chunks(p.chunks, a.domain);
-  const int code = run_worker_pool("datagen", a.jobs, p.ids.size(), [&] { return finished(p, chunks); });
+  const int code = run_worker_pool("datagen", a.jobs, p.ids.size(), claims_folder(p), [&] { return finished(p, chunks); });
   if (code == 130) {
     std::cerr << "dvr datagen: interrupted; run the same command again to continue (finished scenes are kept in "
               << p.chunks << ")\n";

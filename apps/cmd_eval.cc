@@ -1,7 +1,7 @@
 // `dvr eval`: runs search strategies side by side on sampled scenes and writes a report
 // (planning/eval.h). Jobs (scene x strategy) run in --jobs worker processes (this binary started
-// again with --worker), each record written atomically as it finishes, so a killed eval resumes
-// where it stopped (apps/worker_pool.h); --shard i/K splits the scenes over machines (copy the runs/ folders
+// again with --worker; each takes the next job not yet claimed), each record written atomically as
+// it finishes, so a killed eval resumes where it stopped (apps/worker_pool.h); --shard i/K splits the scenes over machines (copy the runs/ folders
 // together and run again with --report-only to merge); under mpirun every rank is a worker and
 // rank 0 writes the report. The report's figures come from plot_eval.py (embedded, written next
 // to the report and run with python3 and matplotlib).
@@ -24,7 +24,9 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/job_claims.h"
 #include "core/progress.h"
+#include "planning/domain.h"
 #include "planning/eval.h"
 
 namespace dvr::apps {
@@ -77,12 +79,22 @@ void parse_shard(const std::string& text, planning::EvalOptions& o) {
   o.shards = k;
 }
 
-// Runs this worker's share of the jobs (every jobs-th job not done yet).
-int run_worker(const EvalArgs& a) {
+// The local pool's claims folder (apps/worker_pool.h), beside runs/.
+std::string claims_folder(const planning::EvalOptions& o) { return (std::filesystem::path(o.out_dir) / ".claims").string(); }
+
+// Runs the jobs not done yet: in the local pool (`claims` set) each one this worker claims first,
+// in list order; under mpirun (no claims) every jobs-th job from the rank.
+int run_worker(const EvalArgs& a, const core::JobClaims* claims) {
   const auto jobs = planning::eval_jobs(a.options);
-  for (std::size_t j = static_cast<std::size_t>(a.worker); j < jobs.size(); j += static_cast<std::size_t>(a.jobs)) {
+  const std::size_t first = claims ? 0 : static_cast<std::size_t>(a.worker);
+  const std::size_t step = claims ? 1 : static_cast<std::size_t>(a.jobs);
+  for (std::size_t j = first; j < jobs.size(); j += step) {
     if (core::interrupt_requested()) return 130;
-    if (!planning::job_done(a.options, jobs[j])) planning::run_eval_job(a.options, jobs[j]);
+    if (planning::job_done(a.options, jobs[j])) continue;
+    if (claims && !claims->claim(planning::sampled_scene_name(a.options.seed, jobs[j].index) + "." + jobs[j].strategy)) {
+      continue;
+    }
+    planning::run_eval_job(a.options, jobs[j]);
   }
   return core::interrupt_requested() ? 130 : 0;
 }
@@ -138,7 +150,8 @@ void write_report(const EvalArgs& a) {
   std::cout << summary << "report: " << (std::filesystem::path(o.out_dir) / "report.json").string() << '\n';
 }
 
-// mpirun: every rank runs every size-th job; rank 0 writes the report once all are done.
+// mpirun: every rank runs every size-th job (a fixed split: ranks may share no local file system);
+// rank 0 writes the report once all are done.
 int run_mpi(EvalArgs& a, const MpiWorld& world) {
   if (a.jobs != 1) throw core::InputError({"", 0, 0, "--jobs"}, "under mpirun the ranks are the workers: leave --jobs at 1 (use -np)");
   int code = 0;
@@ -147,7 +160,7 @@ int run_mpi(EvalArgs& a, const MpiWorld& world) {
     EvalArgs w = a;
     w.worker = world.rank();
     w.jobs = world.size();
-    code = run_worker(w);
+    code = run_worker(w, nullptr);
   } catch (const std::exception& e) {
     std::cerr << "dvr eval (rank " << world.rank() << "): " << e.what() << '\n';
     world.abort(dynamic_cast<const core::InputError*>(&e) ? 2 : 1);
@@ -172,7 +185,8 @@ int run(EvalArgs& a) {
   if (a.worker >= 0) {
     tie_worker_to_parent();
     load_predictors(o);  // each worker process loads the models once
-    return run_worker(a);
+    const core::JobClaims claims(claims_folder(o));
+    return run_worker(a, &claims);
   }
   planning::check_existing_scenes(o);
   std::filesystem::create_directories(std::filesystem::path(o.out_dir) / "runs");
@@ -182,7 +196,7 @@ int run(EvalArgs& a) {
   if (!a.report_only) load_predictors(o);  // a bad model file fails before any worker starts
   if (!a.report_only) {
     const auto jobs = planning::eval_jobs(o);
-    const int code = run_worker_pool("eval", a.jobs, jobs.size(), [&] {
+    const int code = run_worker_pool("eval", a.jobs, jobs.size(), claims_folder(o), [&] {
       std::size_t done = 0;
       for (const auto& j : jobs) done += planning::job_done(o, j) ? 1 : 0;
       return done;

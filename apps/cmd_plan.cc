@@ -99,7 +99,7 @@ int run(const PlanArgs& a) {
             << ")\n";
   std::printf("time: %.3f s total, %.3f s in NLPs, %.3f s search", r.seconds, r.nlp_seconds, r.seconds - r.nlp_seconds);
   if (!model.empty()) {
-    std::printf(" (of which %.3f s rendering and encoding, %lld predictor steps)", r.predictor_seconds,
+    std::printf(" (of which %.3f s rendering the scene images, %lld predictor steps)", r.predictor_seconds,
                 static_cast<long long>(r.search.counters.predictor_queries));
   }
   std::printf("\n");

@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/job_claims.h"
 #include "core/progress.h"
 
 extern char** environ;
@@ -40,7 +41,9 @@ std::vector<std::string> own_command_line() {
 
 }  // namespace
 
-int run_worker_pool(const std::string& label, int jobs, std::size_t total, const std::function<std::size_t()>& progress) {
+int run_worker_pool(const std::string& label, int jobs, std::size_t total, const std::string& claims_folder,
+                    const std::function<std::size_t()>& progress) {
+  core::JobClaims::reset(claims_folder);  // claims of an earlier, killed run are void
   core::ProgressBar bar(label, total);
   bar.set(progress());
   std::vector<pid_t> children;
@@ -77,6 +80,7 @@ int run_worker_pool(const std::string& label, int jobs, std::size_t total, const
     bar.set(progress());
   }
   bar.finish();
+  core::JobClaims::remove(claims_folder);
   if (core::interrupt_requested()) return 130;
   if (failures > 0) throw core::Error(std::to_string(failures) + " worker process(es) failed (see their messages above)");
   return 0;

@@ -4,6 +4,7 @@ dvr_library(dvr_core
     config.cc
     error.cc
     interrupt.cc
+    job_claims.cc
     log.cc
     progress.cc
   PUBLIC_DEPS yaml-cpp spdlog::spdlog fmt::fmt)

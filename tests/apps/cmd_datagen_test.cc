@@ -58,6 +58,12 @@ TEST(DatagenCli, KilledRunResumesToTheSameDatasetAndShardsMerge) {
   EXPECT_NE(stats.out.find("scenes 3 ("), std::string::npos) << stats.out;
   EXPECT_NE(stats.out.find(counted), std::string::npos) << stats.out;
 
+  // Two workers taking scenes as they come (claim files): the same dataset, no claims left.
+  const DvrRun pooled = run_dvr("datagen" + kArgs + " --jobs 2 -o " + quoted(dir + "/pooled.h5"));
+  ASSERT_EQ(pooled.exit_code, 0) << pooled.out << pooled.err;
+  EXPECT_EQ(contents(dir + "/pooled.h5"), expected);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/pooled.h5.chunks/.claims"));
+
   // Start again elsewhere, kill -9 as soon as the first scene's chunk is written, run again.
   const std::string out = dir + "/killed.h5";
   const std::string chunks = out + ".chunks";

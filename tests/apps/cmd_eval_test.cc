@@ -47,6 +47,21 @@ TEST(EvalCli, ReportMatchesSeparatePlansAndResumes) {
     EXPECT_EQ(slurp(out + "/plots/" + figure).substr(0, 8), "\x89PNG\r\n\x1a\n") << figure;
   }
 
+  EXPECT_FALSE(std::filesystem::exists(out + "/.claims"));  // the pool's claims go with the run
+
+  // Two workers taking jobs as they come (claim files): every job runs once, with the same result.
+  const std::string two = scratch_dir() + "/two_workers";
+  const DvrRun pooled = run_dvr("eval --scenes 3 --seed 7 --strategies bfs --time-budget 0 --jobs 2 -o " + quoted(two));
+  ASSERT_EQ(pooled.exit_code, 0) << pooled.out << pooled.err;
+  const nlohmann::json pooled_runs = nlohmann::json::parse(slurp(two + "/report.json")).at("runs");
+  ASSERT_EQ(pooled_runs.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(pooled_runs[i].at("scene"), report.at("runs")[i].at("scene"));
+    EXPECT_EQ(pooled_runs[i].at("sequence"), report.at("runs")[i].at("sequence"));
+    EXPECT_EQ(pooled_runs[i].at("nlps"), report.at("runs")[i].at("nlps"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(two + "/.claims"));
+
   // Resuming: the records are kept as they are (no job runs again).
   const auto record = out + "/runs/s7_000000.bfs.json";
   const auto stamp = std::filesystem::last_write_time(record);

@@ -62,7 +62,7 @@ TEST(LearningGuidedPlan, ARealNetworkGuidesTheSearchToFeasiblePlans) {
     EXPECT_GE(r.length(), e.shortest);  // nothing shorter than the shortest plan exists
     EXPECT_GT(r.search.counters.predictor_queries, 0);  // the network was asked
     EXPECT_GE(r.nlps.solves[2], 1);
-    EXPECT_GT(r.predictor_seconds, 0.0);  // rendering and encoding the scene's images
+    EXPECT_GT(r.predictor_seconds, 0.0);  // rendering the scene's images (the network encodes them in the search)
   }
 }
 
