@@ -181,11 +181,19 @@ bool try_sample(const SamplerOptions& o, const std::vector<ObjectShape>& shapes,
   const bool occupied = o.objects >= 2 && unit(rng) < o.occupied_fraction;
   // No draw at fraction 0: the scenes of the default options keep their bytes.
   const bool handover = o.handover_fraction > 0.0 && unit(rng) < o.handover_fraction;
-  // A handover scene's goal centre is reached by one arm, and the other arm is beyond reach of
-  // every point of the largest goal square around it (redrawn until so): b1 set down anywhere on
-  // the goal is out of that arm's reach.
+  // A handover scene's goal centre is reached by one arm, and the other arm is beyond reach
+  // (kTopGraspBeyondReach) of every point of the largest goal square around it by more than the
+  // largest object's half diagonal (redrawn until so). A top grasp holds b1 with the TCP anywhere in its footprint
+  // (off the centre by up to 1.9 cm on a 6.8 cm box), so without that margin the far arm could
+  // set b1's origin down on the goal's near edge; with it, b1 set down anywhere on the goal is
+  // out of that arm's reach.
   auto one_arm = [](ArmReach r) { return r.left != r.right; };
   auto base_of = [](bool left) { return left ? kLeftBase : kRightBase; };
+  double tcp_offset = 0.0;  // the farthest a TCP inside any object's footprint is from its origin
+  for (ObjectShape shape : shapes) {
+    tcp_offset = std::max(tcp_offset, shape == ObjectShape::kBox ? 0.5 * std::hypot(o.box_side.hi, o.box_side.hi)
+                                                                 : 0.5 * o.cylinder_diameter.hi);
+  }
   bool goal_found = false;
   for (int attempt = 0; attempt < kPoseAttempts && !goal_found; ++attempt) {
     scene.goal_x = quantized(rng, o.goal_x);
@@ -198,7 +206,7 @@ bool try_sample(const SamplerOptions& o, const std::vector<ObjectShape>& shapes,
     const auto far = base_of(!r.left);
     const double dx = std::max(std::fabs(scene.goal_x - far[0]) - o.goal_half.hi, 0.0);
     const double dy = std::max(std::fabs(scene.goal_y - far[1]) - o.goal_half.hi, 0.0);
-    goal_found = one_arm(r) && std::hypot(dx, dy) > kTopGraspReach;
+    goal_found = one_arm(r) && std::hypot(dx, dy) - tcp_offset > kTopGraspBeyondReach;
   }
   if (!goal_found) return false;
   const ArmReach goal_arm = reach_point(scene.goal_x, scene.goal_y);
@@ -260,7 +268,7 @@ bool try_sample(const SamplerOptions& o, const std::vector<ObjectShape>& shapes,
         const auto goal_base = base_of(goal_arm.left);
         const double half_diagonal = 0.5 * std::hypot(obj.size[0], obj.size[1]);
         if (!one_arm(r) || r.left == goal_arm.left ||
-            std::hypot(obj.x - goal_base[0], obj.y - goal_base[1]) - half_diagonal <= kTopGraspReach) {
+            std::hypot(obj.x - goal_base[0], obj.y - goal_base[1]) - half_diagonal <= kTopGraspBeyondReach) {
           continue;
         }
       }

@@ -100,6 +100,10 @@ std::string scene_name(std::uint64_t seed, std::uint64_t index);
 // for 12 cm; the shoulder-distance rule (0.855 m from a point 0.333 m above the base) would
 // overestimate tall objects by 2 cm. Collisions are not part of the model.
 constexpr double kTopGraspReach = 0.80;
+// Where no top grasp exists any more, at any object height: the handover rule keeps arms this far
+// from what they must not reach (tests/domains/pick_place/sampler_test.cc checks that the inverse
+// kinematics finds no top grasp 2 cm beyond kTopGraspReach).
+constexpr double kTopGraspBeyondReach = kTopGraspReach + 0.02;
 constexpr std::array<double, 2> kLeftBase{-0.4, -0.3};
 constexpr std::array<double, 2> kRightBase{0.4, -0.3};
 

@@ -449,14 +449,18 @@ TEST(SceneSampler, HandoverFractionPutsTargetAndGoalOnOppositeOneArmSides) {
   for (std::uint64_t i = 0; i < 100; ++i) {
     const SceneParams p = sample_scene(always, 5, i);
     EXPECT_TRUE(needs_handover(p)) << i;
-    // With margins: the arm that reaches b1 reaches no point of the goal square, and the goal's
-    // arm no corner of b1's footprint (its centre plus half the diagonal, a disc's bound too).
+    // With margins: the arm that reaches b1 reaches no TCP that holds b1 (anywhere in its
+    // footprint, up to half its diagonal from its origin) with the origin on the goal square, and
+    // the goal's arm no corner of b1's footprint (its centre plus half the diagonal, a disc's
+    // bound too).
     const ObjectParams& b1 = p.objects[0];
     const double b1_arm = reaches(-0.4, b1.x, b1.y) ? -0.4 : 0.4;
     const double dx = std::max(std::fabs(p.goal_x - b1_arm) - p.goal_half, 0.0);
     const double dy = std::max(std::fabs(p.goal_y + 0.3) - p.goal_half, 0.0);
-    EXPECT_GT(std::hypot(dx, dy), 0.80) << i;
-    EXPECT_GT(std::hypot(b1.x + b1_arm, b1.y + 0.3) - 0.5 * std::hypot(b1.size[0], b1.size[1]), 0.80) << i;
+    // Beyond reach: 2 cm past the model radius, where ReachModelMatchesTopGraspInverseKinematics
+    // finds no top grasp.
+    EXPECT_GT(std::hypot(dx, dy) - 0.5 * std::hypot(b1.size[0], b1.size[1]), 0.82) << i;
+    EXPECT_GT(std::hypot(b1.x + b1_arm, b1.y + 0.3) - 0.5 * std::hypot(b1.size[0], b1.size[1]), 0.82) << i;
     EXPECT_TRUE(p.goal_occupied()) << i;  // the occupant stands on a one-arm goal
     left_target += reaches(-0.4, p.objects[0].x, p.objects[0].y);
   }
