@@ -26,7 +26,6 @@
 #include "core/interrupt.h"
 #include "core/job_claims.h"
 #include "core/progress.h"
-#include "planning/domain.h"
 #include "planning/eval.h"
 
 namespace dvr::apps {
@@ -91,9 +90,7 @@ int run_worker(const EvalArgs& a, const core::JobClaims* claims) {
   for (std::size_t j = first; j < jobs.size(); j += step) {
     if (core::interrupt_requested()) return 130;
     if (planning::job_done(a.options, jobs[j])) continue;
-    if (claims && !claims->claim(planning::sampled_scene_name(a.options.seed, jobs[j].index) + "." + jobs[j].strategy)) {
-      continue;
-    }
+    if (claims && !claims->claim(planning::eval_job_name(a.options, jobs[j]))) continue;
     planning::run_eval_job(a.options, jobs[j]);
   }
   return core::interrupt_requested() ? 130 : 0;

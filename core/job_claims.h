@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 namespace dvr::core {
 
@@ -18,7 +19,6 @@ class JobClaims {
   // the others; throws core::Error naming the file when the claim file cannot be created for
   // another reason (missing folder, no permission).
   bool claim(const std::string& job) const;
-  const std::string& folder() const { return folder_; }
 
   // Removes the folder with its claims and creates it empty; throws core::Error naming it when
   // that fails.

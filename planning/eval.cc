@@ -95,8 +95,12 @@ std::vector<EvalJob> eval_jobs(const EvalOptions& o) {
   return jobs;
 }
 
+std::string eval_job_name(const EvalOptions& o, const EvalJob& job) {
+  return sampled_scene_name(o.seed, job.index) + "." + job.strategy;
+}
+
 std::string run_record_path(const EvalOptions& o, const EvalJob& job) {
-  return (fs::path(o.out_dir) / "runs" / (sampled_scene_name(o.seed, job.index) + "." + job.strategy + ".json")).string();
+  return (fs::path(o.out_dir) / "runs" / (eval_job_name(o, job) + ".json")).string();
 }
 
 bool job_done(const EvalOptions& o, const EvalJob& job) { return fs::exists(run_record_path(o, job)); }

@@ -47,6 +47,8 @@ void check_existing_scenes(const EvalOptions& options);
 int scene_objects(const EvalOptions& options, std::uint64_t index);
 // The jobs of this shard, scene-major.
 std::vector<EvalJob> eval_jobs(const EvalOptions& options);
+// "<scene>.<strategy>", e.g. s1000_000007.guided: the job's record stem (and its claim's name).
+std::string eval_job_name(const EvalOptions& options, const EvalJob& job);
 std::string run_record_path(const EvalOptions& options, const EvalJob& job);
 bool job_done(const EvalOptions& options, const EvalJob& job);
 // Samples the scene, plans it with the strategy and writes the record (none when interrupted).
