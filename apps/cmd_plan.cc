@@ -90,6 +90,10 @@ int run(const PlanArgs& a) {
     for (const std::string& s : r.sequence) std::cout << "  " << s << '\n';
   } else if (r.status == "infeasible") {
     std::cout << "no feasible action sequence of length <= " << config.search.max_length << '\n';
+  } else if (r.status == "gave_up") {
+    std::cout << "no plan found: strategy " << r.strategy << " cut sequences by a test that proves nothing (a"
+              << " prediction or a pose bound), so one may still exist; a complete strategy (guided with a relaxed"
+              << " threshold, multibound, bfs) decides\n";
   } else {
     std::cout << "no plan: " << (r.status == "budget" ? "the time budget ran out" : "interrupted") << " after "
               << core::format_duration(r.seconds) << '\n';

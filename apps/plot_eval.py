@@ -8,7 +8,7 @@
 #   nlps_per_length.png    path NLPs and NLPs of all levels to the solution, per solution length
 #   time_per_length.png    total planning time per solution length
 #   speedup_per_length.png time of the reference strategy (multibound) / time of each other one
-#   failures.png           scenes without a plan: time budget spent, or search exhausted
+#   failures.png           scenes without a plan: time budget spent, search exhausted, or gave up
 #   objects.png            solved share and time per number of objects (eval --objects LOW..HIGH)
 #   shapes.png             path NLPs per length per shape group (pushing: the target's shape;
 #                          pick_place: the shapes present, e.g. box+cylinder)
@@ -152,21 +152,25 @@ def plot_speedup(runs, strategies, out_dir, numbers):
 
 
 def plot_failures(runs, strategies, out_dir, numbers, budget):
-    counts = {s: {"scenes": 0, "budget": 0, "no_solution": 0} for s in strategies}
+    counts = {s: {"scenes": 0, "budget": 0, "no_solution": 0, "gave_up": 0} for s in strategies}
     for r in runs:
         c = counts[r["strategy"]]
         c["scenes"] += 1
         if not r["solved"]:
-            c["budget" if r["status"] == "budget" else "no_solution"] += 1
+            c[r["status"] if r["status"] in ("budget", "gave_up") else "no_solution"] += 1
     fig, ax = plt.subplots(figsize=(7, 4.5))
     x = range(len(strategies))
     spent = [counts[s]["budget"] for s in strategies]
     none = [counts[s]["no_solution"] for s in strategies]
+    gave = [counts[s]["gave_up"] for s in strategies]
     ax.bar(x, spent, label=f"time budget spent ({budget:g} s)")
     ax.bar(x, none, bottom=spent, label="search exhausted (no plan exists up to the length limit)")
+    if any(gave):
+        ax.bar(x, gave, bottom=[a + b for a, b in zip(spent, none)],
+               label="gave up (an incomplete strategy pruned what it could not prove)")
     for k, s in enumerate(strategies):
-        ax.annotate(f"{spent[k] + none[k]} of {counts[s]['scenes']}", (k, spent[k] + none[k]), ha="center",
-                    va="bottom", fontsize="small")
+        total = spent[k] + none[k] + gave[k]
+        ax.annotate(f"{total} of {counts[s]['scenes']}", (k, total), ha="center", va="bottom", fontsize="small")
     ax.set_xticks(list(x))
     ax.set_xticklabels(strategies)
     ax.set_ylabel("scenes without a plan (count)")

@@ -35,7 +35,7 @@ class BfsSearch : public SearchStrategy {
           const BoundLevel level =
               options_.prune == SearchOptions::Prune::kPose ? BoundLevel::kPose : BoundLevel::kSequence;
           if (!run.evaluate(c, level)) {
-            run.prune(c);
+            run.prune(c, level == BoundLevel::kSequence);  // a pose bound proves nothing
             continue;
           }
         }

@@ -5,7 +5,8 @@
 // does either, or none is left), the threshold is relaxed by the discount factor; with nothing
 // left to expand it is relaxed until the best leaf passes, so every leaf is eventually solved
 // (completeness). Ablations: threshold_mode none (every leaf solved as soon as it is the best) and
-// fixed (no relaxation: leaves below the threshold are never solved).
+// fixed (no relaxation: leaves below the threshold are never solved, and the search gives up,
+// SearchStatus::kGaveUp, when only such leaves are left).
 //
 // cost: the same with a predicted cost, lowest first: a leaf passes when its predicted cost is
 // at most the cost threshold, and relaxation raises the threshold (threshold / discount).
@@ -78,7 +79,11 @@ class GuidedSearch : public SearchStrategy {
         tree.release_predictor_state(id);  // only its children needed it
         continue;
       }
-      if (leaves.empty() || mode != ThresholdMode::kRelaxed) break;  // exhausted (fixed: incomplete)
+      if (leaves.empty() || mode != ThresholdMode::kRelaxed) {
+        // Exhausted; with a fixed threshold, leaves or nodes below it were never tried.
+        if (!leaves.empty() || !expandable.empty()) run.left_untried();
+        break;
+      }
       const double best = leaves.top().first;
       do {
         double next = threshold >= 0 ? threshold * options_.discount : threshold / options_.discount;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/bound_level.h"
+#include "core/stopwatch.h"
 #include "logic/task.h"
 
 namespace dvr::logic {
@@ -22,6 +23,9 @@ struct Evaluation {
   double cost = 0;     // objective value of the solved NLP (meaningful when feasible)
   double time = 0;     // seconds spent solving
   std::string reason;  // why it is infeasible (e.g. violated constraints); may be empty
+  // The deadline passed (or an interrupt came) before a verdict: `feasible` is false but says
+  // nothing, and the search stops without recording a bound.
+  bool stopped = false;
 };
 
 // Solves the NLP of an action sequence (a skeleton) at one bound level.
@@ -30,8 +34,11 @@ class SkeletonEvaluator {
   virtual ~SkeletonEvaluator() = default;
   // `skeleton` is non-empty, a prefix of a goal-reaching sequence for pose / sequence bounds and
   // a whole goal-reaching sequence for the path bound (the multibound search also bounds
-  // prefixes). Throws only on programming errors; an infeasible NLP is a result, not an error.
-  virtual Evaluation evaluate(const Task& task, const std::vector<ActionId>& skeleton, BoundLevel level) = 0;
+  // prefixes). `deadline` is the search's time budget: a solve should end when it expires
+  // (Evaluation::stopped) rather than overrun it; an evaluator that cannot stop a solve may
+  // ignore it. Throws only on programming errors; an infeasible NLP is a result, not an error.
+  virtual Evaluation evaluate(const Task& task, const std::vector<ActionId>& skeleton, BoundLevel level,
+                              const core::Deadline& deadline) = 0;
 };
 
 // The opaque recurrent state of a predictor (e.g. libtorch tensors in learning/). logic/ only

@@ -7,11 +7,13 @@
 // is cut with its subtree (a relaxation), a deferred leaf with a feasible one joins the path
 // queue, a deferred inner node is expanded (its children inherit the infeasible pose chain and
 // are deferred in turn). So every sequence up to max_length is reachable: complete. With
-// pose_infeasible: prune, an infeasible pose bound cuts the subtree at once (the rai code).
+// pose_infeasible: prune, an infeasible pose bound cuts the subtree at once (the rai code), and an
+// exhausted search gave up (SearchStatus::kGaveUp) rather than proved that no plan exists.
 //
 // classifier (baseline): the same loop with a goal-independent feasibility classifier in place
 // of the pose and sequence bounds: a new node whose prediction is below classifier_threshold is
-// pruned; leaves get their path NLP in order of decreasing prediction.
+// pruned; leaves get their path NLP in order of decreasing prediction. Incomplete: once a
+// prediction pruned a node, an exhausted search reports kGaveUp.
 #include <deque>
 #include <queue>
 
@@ -52,7 +54,7 @@ class MultiboundSearch : public SearchStrategy {
         const NodeId id = deferred_.front();
         deferred_.pop_front();
         if (!run.evaluate(id, BoundLevel::kSequence)) {
-          run.prune(id);
+          run.prune(id, true);
         } else if (tree.node(id).is_leaf()) {
           sequence_leaves.emplace(tree.node(id).cost[static_cast<int>(BoundLevel::kSequence)], id);
         } else if (tree.can_expand(id)) {
@@ -91,7 +93,7 @@ class MultiboundSearch : public SearchStrategy {
         if (run.evaluate(leaf, BoundLevel::kSequence)) {
           sequence_leaves.emplace(tree.node(leaf).cost[static_cast<int>(BoundLevel::kSequence)], leaf);
         } else {
-          run.prune(leaf);
+          run.prune(leaf, true);
         }
       }
       if (run.should_stop()) break;
@@ -114,7 +116,7 @@ class MultiboundSearch : public SearchStrategy {
     if (!classifier_ && options_.pose_infeasible == SearchOptions::PoseInfeasible::kDefer) {
       deferred_.push_back(c);
     } else {
-      run.prune(c);
+      run.prune(c, false);  // a prediction or a pose bound proves nothing
     }
     return false;
   }

@@ -18,6 +18,8 @@ const char* search_status_name(SearchStatus status) {
       return "budget_exhausted";
     case SearchStatus::kInterrupted:
       return "interrupted";
+    case SearchStatus::kGaveUp:
+      return "gave_up";
   }
   return "?";
 }

@@ -63,7 +63,12 @@ struct SearchInputs {
   Predictor* predictor = nullptr;  // required by guided, classifier and cost
 };
 
-enum class SearchStatus { kSolved, kExhausted, kBudgetExhausted, kInterrupted };
+// kExhausted: every sequence up to max_length was decided and none is feasible (a proof, given a
+// solver that finds feasible points). kGaveUp: nothing admitted is left, but the strategy cut
+// nodes by a test that proves nothing (a classifier's prediction, a pose bound with
+// pose_infeasible: prune, bfs prune: pose) or left leaves below a fixed threshold, so a feasible
+// sequence may exist.
+enum class SearchStatus { kSolved, kExhausted, kBudgetExhausted, kInterrupted, kGaveUp };
 const char* search_status_name(SearchStatus status);
 
 struct SearchCounters {

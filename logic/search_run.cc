@@ -73,9 +73,16 @@ bool SearchRun::evaluate(NodeId id, BoundLevel level) {
   if (cached != BoundStatus::kUnknown) return cached == BoundStatus::kFeasible;
   tree_->sequence(id, scratch_);
   DVR_DEMAND(!scratch_.empty(), "the root has no skeleton to evaluate");
-  const Evaluation evaluation = inputs_.evaluator->evaluate(*inputs_.task, scratch_, level);
-  tree_->set_bound(id, level, evaluation);
+  const Evaluation evaluation = inputs_.evaluator->evaluate(*inputs_.task, scratch_, level, deadline_);
   const int l = static_cast<int>(level);
+  if (evaluation.stopped) {
+    // No verdict: the node keeps an unknown bound and the search stops (prune() is a no-op now).
+    ++result_.counters.nlps[l];
+    result_.counters.nlp_seconds += evaluation.time;
+    stopped_ = core::interrupt_requested() ? SearchStatus::kInterrupted : SearchStatus::kBudgetExhausted;
+    return false;
+  }
+  tree_->set_bound(id, level, evaluation);
   ++result_.counters.nlps[l];
   if (!evaluation.feasible) ++result_.counters.infeasible[l];
   result_.counters.nlp_seconds += evaluation.time;
@@ -129,7 +136,9 @@ double SearchRun::store_prediction(NodeId child, Prediction p) {
   return value;
 }
 
-void SearchRun::prune(NodeId id) {
+void SearchRun::prune(NodeId id, bool proven) {
+  if (stopped_) return;  // a stopped evaluation returned false without a verdict
+  if (!proven) ++unproven_;
   tree_->prune_subtree(id);
   ++result_.counters.pruned;
   event(TraceKind::kPrune, id, 0, false, 0);
@@ -153,6 +162,7 @@ bool SearchRun::add_solution(NodeId id) {
 
 SearchResult SearchRun::finish(SearchStatus status_if_not_stopped, double final_threshold) {
   result_.status = stopped_ ? *stopped_ : status_if_not_stopped;
+  if (result_.status == SearchStatus::kExhausted && unproven_ > 0) result_.status = SearchStatus::kGaveUp;
   result_.seconds = deadline_.elapsed();
   result_.final_threshold = final_threshold;
   result_.tree_nodes = tree_->size();

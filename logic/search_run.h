@@ -30,7 +30,9 @@ class SearchRun {
 
   // Expands and records counters and the trace. Precondition: tree().can_expand(id).
   std::pair<NodeId, NodeId> expand(NodeId id);
-  // The bound of `id` at `level`, solved once (cached in the node) and counted.
+  // The bound of `id` at `level`, solved once (cached in the node) and counted; the evaluator gets
+  // the search's deadline. An evaluation stopped by it (or by an interrupt) returns false, records
+  // no bound and makes should_stop() true.
   bool evaluate(NodeId id, BoundLevel level);
   // Encodes the scene for the root (once).
   void start_predictor();
@@ -39,7 +41,12 @@ class SearchRun {
   // The same for all children [first, last) of one node in one Predictor::step_batch call; returns
   // their values in order. Counted and traced per child like predict().
   const std::vector<double>& predict_children(NodeId first, NodeId last);
-  void prune(NodeId id);
+  // Prunes the subtree of `id`; does nothing once the search is stopped (see evaluate()). `proven`:
+  // by an infeasible relaxation (the sequence bound); false for a test that proves nothing (a
+  // prediction, a pose bound), after which finish(kExhausted) reports kGaveUp.
+  void prune(NodeId id, bool proven);
+  // Nodes were left untried for a reason that proves nothing (a fixed threshold): the same.
+  void left_untried() { ++unproven_; }
   void relaxed(double threshold);
   // Records a path-feasible node; true when max_solutions are reached.
   bool add_solution(NodeId id);
@@ -57,6 +64,7 @@ class SearchRun {
   core::Deadline deadline_;
   SearchResult result_;
   std::optional<SearchStatus> stopped_;
+  std::int64_t unproven_ = 0;  // unproven prunes and untried nodes
   std::vector<ActionId> scratch_;
   std::vector<ActionId> child_actions_;
   std::vector<double> child_values_;

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/log.h"
 #include "core/stopwatch.h"
 #include "solvers/assembly.h"
@@ -161,23 +163,44 @@ std::string BoundResult::summary() const {
 
 namespace {
 
-// One solve of `problem` from x0 with backend `solver_id` and fully resolved solver options.
+bool has_budget(const core::Deadline& d) { return d.budget() > 0 && std::isfinite(d.budget()); }
+
+// One solve of `problem` from x0 with backend `solver_id` and fully resolved solver options, whose
+// time limit `deadline` caps (BoundOptions::deadline).
 BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::vector<double>& x0, BoundLevel level,
                        int num_actions, const std::string& solver_id, const solvers::Options& so,
-                       double feasibility_tolerance) {
+                       double feasibility_tolerance, const core::Deadline& deadline) {
   core::Stopwatch watch;
   BoundResult out;
   out.level = level;
   out.num_actions = num_actions;
   out.num_variables = problem->program().num_variables();
   out.jacobian_nonzeros = problem->program().jacobian_nonzeros();
+  solvers::Options capped = so;
+  bool deadline_binds = false;  // the deadline, not the attempt's own limit, bounds this solve
+  bool spent = false;           // no time left to start
+  if (has_budget(deadline)) {
+    const double left = deadline.remaining();
+    if (left <= 0) {
+      spent = true;
+    } else if (!(so.time_limit_seconds > 0 && so.time_limit_seconds <= left)) {
+      capped.time_limit_seconds = left;
+      deadline_binds = true;
+    }
+  }
   // Violated constant rows (a grasp wider than the gripper opens, an object too low to grasp,
   // crossed hands, a region out of reach) decide without a solve: every point violates them, at
   // this level and at the path, whose rows include them.
   std::vector<solvers::Violation> fixed = problem->constant_violations(feasibility_tolerance);
-  if (fixed.empty()) {
+  if (fixed.empty() && spent) {
+    out.solver.status = solvers::Status::kTimeLimit;
+    out.solver.message = "the caller's time budget was spent before the solve";
+    out.solver.solver_id = solver_id;
+    out.solver.x = x0;
+    out.solver.max_violation = std::numeric_limits<double>::infinity();
+  } else if (fixed.empty()) {
     auto solver = solvers::make_solver(solver_id);
-    out.solver = solver->solve(problem->program(), x0, so);
+    out.solver = solver->solve(problem->program(), x0, capped);
   } else {
     out.solver.status = solvers::Status::kInfeasible;
     out.solver.message = "constant rows violated, not solved";
@@ -218,6 +241,8 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
   out.feasible = (st == solvers::Status::kSuccess || st == solvers::Status::kIterationLimit ||
                   st == solvers::Status::kTimeLimit || st == solvers::Status::kNotStationary) &&
                  !out.solver.x.empty() && out.solver.max_violation <= feasibility_tolerance;
+  out.stopped = !out.feasible && fixed.empty() &&
+                (spent || (deadline_binds && st == solvers::Status::kTimeLimit) || core::interrupt_requested());
   out.cost = out.solver.cost;
   out.max_violation = out.solver.max_violation;
   out.violations = out.solver.violations;
@@ -255,10 +280,12 @@ BoundResult run_level_plan(BoundLevel level, const BoundOptions& options, Attemp
   BoundResult last;
   int iterations = 0;
   double seconds = 0.0;
+  bool stopped = false;
   std::vector<solvers::AttemptReport> reports =
       solvers::run_plan(options.levels.at(level), base, [&](const solvers::SolverAttempt& a, const solvers::Options& so) {
         core::Stopwatch watch;  // the attempt's own set-up (a fresh problem) included
         last = attempt(a.solver, so);
+        stopped = stopped || last.stopped;
         solvers::AttemptReport report;
         report.status = last.solver.status;
         report.feasible = last.feasible;
@@ -270,6 +297,8 @@ BoundResult run_level_plan(BoundLevel level, const BoundOptions& options, Attemp
       });
   last.solver.iterations = iterations;
   last.seconds = seconds;
+  // An earlier attempt cut short might have been the feasible one.
+  last.stopped = stopped && !last.feasible;
   last.attempts = std::move(reports);
   last.deciding_attempt = static_cast<int>(last.attempts.size()) - 1;
   return last;
@@ -280,7 +309,7 @@ BoundResult run_level_plan(BoundLevel level, const BoundOptions& options, Attemp
 BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vector<double>& x0, BoundLevel level,
                           int num_actions, const BoundOptions& options) {
   return run_level_plan(level, options, [&](const std::string& id, const solvers::Options& so) {
-    return solve_once(problem, x0, level, num_actions, id, so, options.feasibility_tolerance);
+    return solve_once(problem, x0, level, num_actions, id, so, options.feasibility_tolerance, options.deadline);
   });
 }
 
@@ -295,11 +324,12 @@ constexpr int kMaxCollisionRounds = 3;
 // violated without a row make the result infeasible.
 BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& problem, const std::vector<double>& x0,
                                         BoundLevel level, int n, const std::string& solver_id,
-                                        const solvers::Options& so, double feasibility_tolerance) {
+                                        const solvers::Options& so, double feasibility_tolerance,
+                                        const core::Deadline& deadline) {
   core::Stopwatch watch;
   const PathSpec& spec = problem->spec();
   problem->add_collision_rows(x0, spec.collisions.cutoff);
-  BoundResult r = solve_once(problem, x0, level, n, solver_id, so, feasibility_tolerance);
+  BoundResult r = solve_once(problem, x0, level, n, solver_id, so, feasibility_tolerance, deadline);
   int iterations = r.solver.iterations;
   for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
     std::vector<PathProblem::CollisionViolation> missing;
@@ -311,7 +341,7 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
     problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
     const std::vector<double> warm = r.solver.x;
     const int rounds = r.collision_rounds;
-    r = solve_once(problem, warm, level, n, solver_id, so, feasibility_tolerance);
+    r = solve_once(problem, warm, level, n, solver_id, so, feasibility_tolerance, deadline);
     iterations += r.solver.iterations;
     r.collision_rounds = rounds + 1;
   }
@@ -412,7 +442,7 @@ BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOpt
   BoundResult r = run_level_plan(BoundLevel::kSequence, options, [&](const std::string& id, const solvers::Options& so) {
     auto problem = std::make_shared<PathProblem>(spec, timing);
     BoundResult free = solve_once(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
-                                  options.feasibility_tolerance);
+                                  options.feasibility_tolerance, options.deadline);
     if (!free.feasible || !key_collisions || !spec_kc.collisions.enabled) return free;
     // A fresh problem per attempt: the collision rounds of a failed attempt add rows.
     auto with_rows = std::make_shared<PathProblem>(spec_kc, timing);
@@ -424,7 +454,7 @@ BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOpt
       return free;
     }
     BoundResult kc = solve_with_collision_rounds(with_rows, x, BoundLevel::kSequence, n, id, so,
-                                                 options.feasibility_tolerance);
+                                                 options.feasibility_tolerance, options.deadline);
     kc.solver.iterations += free.solver.iterations;
     return kc;
   });
@@ -465,7 +495,7 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
     start = run_level_plan(BoundLevel::kSequence, options, [&](const std::string& id, const solvers::Options& so) {
       auto problem = std::make_shared<PathProblem>(kc_spec, kc_timing);
       return solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
-                                         options.feasibility_tolerance);
+                                         options.feasibility_tolerance, options.deadline);
     });
     if (start.feasible) {
       keys = &start;
@@ -476,7 +506,7 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
     // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
     auto problem = std::make_shared<PathProblem>(spec, timing);
     return solve_with_collision_rounds(problem, problem->interpolated_guess(keys->key_slices, keys->switch_values, keys->switch_keys, keys->key_slices_per_phase), BoundLevel::kPath, n, id,
-                                       so, options.feasibility_tolerance);
+                                       so, options.feasibility_tolerance, options.deadline);
   });
   r.started_from_key_collisions = from_key_collisions;
   r.seconds = watch.seconds();

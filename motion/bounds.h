@@ -27,6 +27,7 @@
 
 #include "core/bound_level.h"
 #include "core/config.h"
+#include "core/stopwatch.h"
 #include "motion/path_problem.h"
 #include "solvers/attempts.h"
 #include "solvers/solver.h"
@@ -58,6 +59,11 @@ struct BoundOptions {
   // every attempt and replace the attempt's value of the same key (an experiment knob: dvr
   // motion solve --backend-option). feasibility_tolerance is overwritten by the one below.
   solvers::Options solver_options;
+  // The caller's time budget for everything solved with these options (default: none), e.g. what
+  // a search has left. Every solver attempt's time limit is capped at what remains; a solve that
+  // the cap cuts short, or that starts after the budget is spent, is stopped (BoundResult::stopped)
+  // rather than infeasible. A copy keeps the same end time.
+  core::Deadline deadline;
   double feasibility_tolerance = 1e-3;
   int steps_per_phase = 10;            // path level
   // Sequence level (and the path's key-collision start): slices per phase, dividing
@@ -131,6 +137,10 @@ struct BoundResult {
   std::vector<solvers::AttemptReport> attempts;
   int deciding_attempt = -1;
   bool started_from_key_collisions = false;  // path level: see BoundOptions::path_start_key_collisions
+  // Infeasible only because the solve was cut short: by BoundOptions::deadline (the attempt's own
+  // configured limit did not bind) or by an interrupt (core::request_interrupt). Not a verdict:
+  // callers must not cache or report it as infeasible.
+  bool stopped = false;
   bool from_sequence_bound = false;  // path level: infeasible because the sequence bound is
                                      // (violations, keys and solver fields are the sequence's)
   int collision_rounds = 0;      // path level: re-solves after adding collision pairs that the

@@ -70,7 +70,12 @@ learning::SceneRecord label_scene(const PlanningScene& scene, const PlannerConfi
       }
       logic::Evaluation bound;
       bound.feasible = true;  // exhaustive: no bound decides
-      if (!options.exhaustive) bound = evaluator.evaluate(task, seq, core::BoundLevel::kSequence);
+      if (!options.exhaustive) bound = evaluator.evaluate(task, seq, core::BoundLevel::kSequence, deadline);
+      if (bound.stopped) {  // cut short by the budget or an interrupt: no label
+        st.budget_spent = true;
+        frontier.clear();
+        break;
+      }
       if (!bound.feasible) {
         out.sequences.push_back(record(seq, Verdict::kInfeasible, core::BoundLevel::kSequence,
                                        static_cast<float>(bound.time), 0.0));
@@ -81,7 +86,12 @@ learning::SceneRecord label_scene(const PlanningScene& scene, const PlannerConfi
         frontier.push_back(c);
         continue;
       }
-      const logic::Evaluation path = evaluator.evaluate(task, seq, core::BoundLevel::kPath);
+      const logic::Evaluation path = evaluator.evaluate(task, seq, core::BoundLevel::kPath, deadline);
+      if (path.stopped) {
+        st.budget_spent = true;
+        frontier.clear();
+        break;
+      }
       out.sequences.push_back(record(seq, path.feasible ? Verdict::kFeasible : Verdict::kInfeasible,
                                      core::BoundLevel::kPath, static_cast<float>(path.time), path.cost,
                                      options.exhaustive));

@@ -225,7 +225,7 @@ std::string summarize_runs(const std::vector<RunRecord>& records, const std::str
   std::ostringstream out;
   const auto m = by_strategy(records);
   for (const auto& [strategy, runs] : m) {
-    int solved = 0, budget = 0, infeasible = 0;
+    int solved = 0, budget = 0, infeasible = 0, gave_up = 0;
     std::map<int, std::vector<const RunRecord*>> per_length;
     for (const auto& kv : runs) {
       const RunRecord& r = *kv.second;
@@ -234,13 +234,16 @@ std::string summarize_runs(const std::vector<RunRecord>& records, const std::str
         per_length[r.length].push_back(&r);
       } else if (r.status == "budget") {
         ++budget;
+      } else if (r.status == "gave_up") {
+        ++gave_up;
       } else {
         ++infeasible;
       }
     }
     const double n = static_cast<double>(runs.size());
     out << strategy << ": " << runs.size() << " scenes, solved " << solved << " (" << fmt(100.0 * solved / n) << " %), "
-        << "no solution " << infeasible << ", time budget spent " << budget << '\n';
+        << "no solution " << infeasible << ", time budget spent " << budget
+        << (gave_up ? ", gave up (incomplete strategy) " + std::to_string(gave_up) : std::string()) << '\n';
     out << "  length | scenes | share of solved | NLPs pose | NLPs sequence | NLPs path | total time s   (median [q1, q3])\n";
     for (const auto& [length, rs] : per_length) {
       std::vector<double> pose, seq, path, time;

@@ -47,7 +47,7 @@ void SceneEvaluator::count(BoundLevel level, const std::vector<logic::ActionId>&
                          r.feasible ? "" : " (" + infeasibility_reason(r) + ")");
   }
   ++counters_.solves[l];
-  if (!r.feasible) ++counters_.infeasible[l];
+  if (!r.feasible && !r.stopped) ++counters_.infeasible[l];
   counters_.seconds[l] += r.seconds;
   if (on_solve_) on_solve_(counters_);
 }
@@ -92,6 +92,10 @@ const motion::BoundResult& SceneEvaluator::key_bound(const std::vector<logic::Ac
   r.problem.reset();
   r.solver.x.clear();
   r.solver.x.shrink_to_fit();
+  if (r.stopped) {
+    stopped_ = std::make_shared<motion::BoundResult>(std::move(r));
+    return *stopped_;
+  }
   Entry& e = entry(sequence);
   std::shared_ptr<motion::BoundResult>& slot = level == BoundLevel::kPose ? e.pose : e.sequence;
   slot = std::make_shared<motion::BoundResult>(std::move(r));
@@ -99,15 +103,37 @@ const motion::BoundResult& SceneEvaluator::key_bound(const std::vector<logic::Ac
 }
 
 logic::Evaluation SceneEvaluator::evaluate(const logic::Task& task, const std::vector<logic::ActionId>& skeleton,
-                                           BoundLevel level) {
+                                           BoundLevel level, const core::Deadline& deadline) {
   DVR_DEMAND(&task == &task_, "SceneEvaluator called with another task than its own");
+  options_.deadline = deadline;
+  logic::Evaluation out = evaluate_within(skeleton, level);
+  options_.deadline = core::Deadline();
+  stopped_.reset();
+  return out;
+}
+
+namespace {
+
+void mark_stopped(logic::Evaluation& out) {
+  out.feasible = false;
+  out.stopped = true;
+  out.reason = "stopped before a verdict: the time budget ran out or an interrupt came";
+}
+
+}  // namespace
+
+logic::Evaluation SceneEvaluator::evaluate_within(const std::vector<logic::ActionId>& skeleton, BoundLevel level) {
   core::Stopwatch watch;
   logic::Evaluation out;
   if (level != BoundLevel::kPath) {
     const motion::BoundResult& r = key_bound(skeleton, level);
     out.feasible = r.feasible;
     out.cost = r.cost;
-    if (!r.feasible) out.reason = infeasibility_reason(r);
+    if (r.stopped) {
+      mark_stopped(out);
+    } else if (!r.feasible) {
+      out.reason = infeasibility_reason(r);
+    }
     out.time = watch.seconds();
     return out;
   }
@@ -123,6 +149,11 @@ logic::Evaluation SceneEvaluator::evaluate(const logic::Task& task, const std::v
   }
   const motion::BoundResult& sequence = key_bound(skeleton, BoundLevel::kSequence);
   std::shared_ptr<const motion::BoundResult> solved;
+  if (sequence.stopped) {
+    mark_stopped(out);
+    out.time = watch.seconds();
+    return out;
+  }
   if (!sequence.feasible && !options_.solve_infeasible_paths) {
     out.feasible = false;
     out.cost = sequence.cost;
@@ -134,6 +165,11 @@ logic::Evaluation SceneEvaluator::evaluate(const logic::Task& task, const std::v
     count(BoundLevel::kPath, skeleton, *r);
     out.feasible = r->feasible;
     out.cost = r->cost;
+    if (r->stopped) {
+      mark_stopped(out);
+      out.time = watch.seconds();
+      return out;
+    }
     if (!r->feasible) {
       out.reason = infeasibility_reason(*r);
     } else {

@@ -42,8 +42,10 @@ class SceneEvaluator final : public logic::SkeletonEvaluator {
   // The scene and task must outlive the evaluator.
   SceneEvaluator(const PlanningScene& scene, const logic::Task& task, motion::BoundOptions options);
 
+  // Every solve of this call is capped by `deadline` (motion::BoundOptions::deadline); a result
+  // it cut short is returned as stopped and not cached, so that a later call solves it again.
   logic::Evaluation evaluate(const logic::Task& task, const std::vector<logic::ActionId>& skeleton,
-                             core::BoundLevel level) override;
+                             core::BoundLevel level, const core::Deadline& deadline) override;
 
   // The spec builder of a sequence (its first n actions), for callers that solve by hand.
   motion::SpecBuilder builder(const std::vector<logic::ActionId>& sequence) const;
@@ -65,13 +67,17 @@ class SceneEvaluator final : public logic::SkeletonEvaluator {
     std::shared_ptr<const motion::BoundResult> solved_path;  // feasible paths only
   };
   Entry& entry(const std::vector<logic::ActionId>& sequence);
+  // The cached bound, or the solved one (cached unless stopped; a stopped one lives in stopped_
+  // until the next call).
   const motion::BoundResult& key_bound(const std::vector<logic::ActionId>& sequence, core::BoundLevel level);
+  logic::Evaluation evaluate_within(const std::vector<logic::ActionId>& skeleton, core::BoundLevel level);
   void count(core::BoundLevel level, const std::vector<logic::ActionId>& sequence, const motion::BoundResult& r);
 
   const PlanningScene& scene_;
   const logic::Task& task_;
   motion::BoundOptions options_;
   std::map<std::vector<logic::ActionId>, Entry> cache_;
+  std::shared_ptr<motion::BoundResult> stopped_;
   EvaluatorCounters counters_;
   std::function<void(const EvaluatorCounters&)> on_solve_;
 };

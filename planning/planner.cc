@@ -62,6 +62,7 @@ PlanResult plan_scene(const PlanningScene& scene, const PlannerConfig& config, c
     case logic::SearchStatus::kExhausted: out.status = "infeasible"; break;
     case logic::SearchStatus::kBudgetExhausted: out.status = "budget"; break;
     case logic::SearchStatus::kInterrupted: out.status = "interrupted"; break;
+    case logic::SearchStatus::kGaveUp: out.status = "gave_up"; break;
   }
   if (out.solved) {
     const logic::Solution& s = out.search.solutions.front();
@@ -113,6 +114,7 @@ int plan_exit_code(const PlanResult& r) {
   if (r.solved) return 0;
   if (r.status == "budget") return 4;
   if (r.status == "interrupted") return 130;
+  if (r.status == "gave_up") return 5;
   return 3;
 }
 

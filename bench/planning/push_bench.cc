@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < seqs.size(); ++k) {
         for (int r = 0; r < repeat; ++r) {
           planning::SceneEvaluator evaluator(scene, task, options);
-          const logic::Evaluation e = evaluator.evaluate(task, seqs[k], core::BoundLevel::kPath);
+          const logic::Evaluation e = evaluator.evaluate(task, seqs[k], core::BoundLevel::kPath, core::Deadline());
           // The path NLP, and the sequence bound that starts it (solved first by the evaluator).
           const double seconds = evaluator.counters().seconds[2];
           times.push_back(seconds);

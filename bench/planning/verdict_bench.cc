@@ -177,7 +177,7 @@ Verdict decide(const Case& c, const motion::BoundOptions& options, bool prefixes
   bool pruned = false;
   for (std::size_t k = 1; prefixes && k < sequence.size() && !pruned; ++k) {
     const std::vector<logic::ActionId> prefix(sequence.begin(), sequence.begin() + static_cast<long>(k));
-    const logic::Evaluation p = evaluator.evaluate(task, prefix, core::BoundLevel::kSequence);
+    const logic::Evaluation p = evaluator.evaluate(task, prefix, core::BoundLevel::kSequence, core::Deadline());
     if (!p.feasible) {
       v.reason = "prefix of " + std::to_string(k) + " actions: " + p.reason;
       v.decided_by_sequence = true;
@@ -185,7 +185,7 @@ Verdict decide(const Case& c, const motion::BoundOptions& options, bool prefixes
     }
   }
   if (!pruned) {
-    const logic::Evaluation e = evaluator.evaluate(task, sequence, core::BoundLevel::kPath);
+    const logic::Evaluation e = evaluator.evaluate(task, sequence, core::BoundLevel::kPath, core::Deadline());
     v.feasible = e.feasible;
     v.reason = e.reason;
     v.decided_by_sequence = evaluator.counters().decided[static_cast<std::size_t>(core::BoundLevel::kPath)] > 0;
@@ -197,7 +197,7 @@ Verdict decide(const Case& c, const motion::BoundOptions& options, bool prefixes
   v.seconds = watch.seconds();
   v.cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
   // The pose-bound chain (what multibound prunes with), not part of the verdict's time.
-  if (prefixes) v.pose_feasible = evaluator.evaluate(task, sequence, core::BoundLevel::kPose).feasible;
+  if (prefixes) v.pose_feasible = evaluator.evaluate(task, sequence, core::BoundLevel::kPose, core::Deadline()).feasible;
   return v;
 }
 
@@ -222,7 +222,7 @@ void handover_frequency(const std::vector<std::pair<std::string, std::string>>& 
           const std::vector<logic::ActionId> seq = {task.find_action(action("grasp", a, "b1", mode(k))),
                                                     task.find_action(action("grasp", b, "b1", mode(l))),
                                                     task.find_action(action("place", b, "b1", "goal"))};
-          const logic::Evaluation e = evaluator.evaluate(task, seq, core::BoundLevel::kSequence);
+          const logic::Evaluation e = evaluator.evaluate(task, seq, core::BoundLevel::kSequence, core::Deadline());
           if (e.feasible) candidates.emplace_back(e.cost, seq);
         }
       }
@@ -230,7 +230,7 @@ void handover_frequency(const std::vector<std::pair<std::string, std::string>>& 
     std::sort(candidates.begin(), candidates.end());
     bool found = false;
     for (const auto& [cost, seq] : candidates) {
-      if (evaluator.evaluate(task, seq, core::BoundLevel::kPath).feasible) {
+      if (evaluator.evaluate(task, seq, core::BoundLevel::kPath, core::Deadline()).feasible) {
         found = true;
         break;
       }

@@ -199,7 +199,7 @@ constexpr const char* kCourierProblem = R"((define (problem deliver) (:domain co
 class DoorEvaluator final : public dvr::logic::SkeletonEvaluator {
  public:
   dvr::logic::Evaluation evaluate(const dvr::logic::Task& task, const std::vector<dvr::logic::ActionId>& skeleton,
-                                  dvr::logic::BoundLevel level) override {
+                                  dvr::logic::BoundLevel level, const dvr::core::Deadline&) override {
     dvr::logic::Evaluation e;
     e.feasible = true;
     for (auto a : skeleton) e.feasible = e.feasible && task.action_name(a) != "(move a c)";

@@ -29,12 +29,18 @@ class FakeEvaluator : public SkeletonEvaluator {
 
   FakeEvaluator(std::map<std::string, double> feasible_paths) : feasible_(std::move(feasible_paths)) {}
 
-  Evaluation evaluate(const Task& task, const std::vector<ActionId>& skeleton, BoundLevel level) override {
+  Evaluation evaluate(const Task& task, const std::vector<ActionId>& skeleton, BoundLevel level,
+                      const core::Deadline& deadline) override {
     const std::string text = sequence_text(task, skeleton);
     calls.push_back({text, level});
+    budgets.push_back(deadline.budget());
     if (sleep_seconds > 0) std::this_thread::sleep_for(std::chrono::duration<double>(sleep_seconds));
     Evaluation e;
     e.time = 0.001;
+    if (stop_when_expired && deadline.expired()) {
+      e.stopped = true;  // like a solver cut short by the deadline: no verdict
+      return e;
+    }
     if (level == BoundLevel::kPath) {
       auto it = feasible_.find(text);
       e.feasible = it != feasible_.end();
@@ -63,6 +69,8 @@ class FakeEvaluator : public SkeletonEvaluator {
   std::vector<std::pair<std::string, BoundLevel>> calls;
   Rule bound_rule;
   double sleep_seconds = 0;
+  bool stop_when_expired = false;  // after the sleep: a stopped evaluation once the deadline expired
+  std::vector<double> budgets;     // the deadline's budget of every call
 
  private:
   std::map<std::string, double> feasible_;

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -214,6 +215,33 @@ TEST(AllStrategies, StopWhenTheTimeBudgetIsSpent) {
   }
 }
 
+// An evaluation that the deadline cuts short (Evaluation::stopped) is no verdict: every strategy
+// stops at once with kBudgetExhausted, records no bound for that node and prunes nothing after
+// it, and the evaluator is handed the search's own budget.
+TEST(AllStrategies, StoppedEvaluationEndsTheSearchWithoutAVerdict) {
+  for (const std::string name : {"bfs", "multibound", "guided", "classifier", "cost"}) {
+    FakeEvaluator evaluator({{kShortest, 2.0}});
+    evaluator.bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
+    evaluator.sleep_seconds = 0.2;
+    evaluator.stop_when_expired = true;
+    FakePredictor predictor([](const std::string&) { return 0.7; }, kind_for(name));
+    SearchOptions o = options_for(name, 4);
+    o.time_budget = 0.05;
+    SearchResult r = run(o, pushing4(), evaluator, &predictor);
+    EXPECT_EQ(r.status, SearchStatus::kBudgetExhausted) << name;
+    ASSERT_EQ(evaluator.calls.size(), 1u) << name;  // the first evaluation outlasts the budget
+    EXPECT_EQ(evaluator.budgets[0], 0.05) << name;
+    EXPECT_EQ(r.counters.infeasible[0] + r.counters.infeasible[1] + r.counters.infeasible[2], 0) << name;
+    EXPECT_EQ(r.counters.pruned, 0) << name;
+    EXPECT_TRUE(r.solutions.empty()) << name;
+    for (NodeId id = 0; id < static_cast<NodeId>(r.tree->size()); ++id) {
+      for (int l = 0; l < kNumBoundLevels; ++l) {
+        EXPECT_EQ(r.tree->node(id).bound(static_cast<BoundLevel>(l)), BoundStatus::kUnknown) << name << " node " << id;
+      }
+    }
+  }
+}
+
 // A time budget of zero, a negative one and +inf all mean "no budget" (logic/search.h): bfs runs
 // to its answer (kShortest after the 8 length-3 leaves) whatever the clock says; NaN is refused.
 // The YAML forms 0 and .inf read the same way.
@@ -245,8 +273,9 @@ class InterruptingEvaluator : public FakeEvaluator {
   explicit InterruptingEvaluator(std::size_t at_call) : FakeEvaluator({}), at_call_(at_call) {
     bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
   }
-  Evaluation evaluate(const Task& task, const std::vector<ActionId>& skeleton, BoundLevel level) override {
-    Evaluation e = FakeEvaluator::evaluate(task, skeleton, level);
+  Evaluation evaluate(const Task& task, const std::vector<ActionId>& skeleton, BoundLevel level,
+                      const core::Deadline& deadline) override {
+    Evaluation e = FakeEvaluator::evaluate(task, skeleton, level, deadline);
     if (calls.size() == at_call_) core::request_interrupt();
     return e;
   }
@@ -328,7 +357,7 @@ TEST(MultiboundSearch, DefersPoseInfeasibleNodesAndStaysComplete) {
   SearchOptions o = options_for("multibound", 2);
   o.pose_infeasible = SearchOptions::PoseInfeasible::kPrune;
   const SearchResult p = run(o, pick_place(1), pruning);
-  EXPECT_EQ(p.status, SearchStatus::kExhausted);
+  EXPECT_EQ(p.status, SearchStatus::kGaveUp);  // the pose bound cut the only plan: no proof
   EXPECT_EQ(p.counters.nlps[0], 8);
   EXPECT_EQ(p.counters.nlps[1], 0);
 }
@@ -433,7 +462,7 @@ TEST(GuidedSearch, WithoutRelaxationTheAdversaryWins) {
   o.threshold = 0.5;
   o.threshold_mode = ThresholdMode::kFixed;
   SearchResult r = run(o, pushing4(), evaluator, &predictor);
-  EXPECT_EQ(r.status, SearchStatus::kExhausted);
+  EXPECT_EQ(r.status, SearchStatus::kGaveUp);  // leaves below the fixed threshold were never tried
   EXPECT_TRUE(r.solutions.empty());
   EXPECT_EQ(r.counters.nlps[2], 71);  // all leaves at 0.6, never the one at 0
   EXPECT_EQ(r.counters.relaxations, 0);
@@ -510,8 +539,46 @@ TEST(ClassifierSearch, IsNotCompleteWhenTheClassifierIsWrong) {
   FakePredictor predictor([](const std::string& t) { return is_prefix(t, kLong) && t != "(grasp hook)" ? 0.1 : 0.9; },
                           PredictionKind::kClassifier);
   SearchResult r = run(options_for("classifier", 4), pushing4(), evaluator, &predictor);
-  EXPECT_EQ(r.status, SearchStatus::kExhausted);
+  EXPECT_EQ(r.status, SearchStatus::kGaveUp);  // not "no plan exists": one does
   EXPECT_TRUE(r.solutions.empty());
+}
+
+// Exhaustion is reported as a proof (kExhausted) only when nothing was cut by a test that proves
+// nothing: with no feasible sequence at all, the classifier that admits everything, bfs pruning
+// by the sequence bound and guided with a fixed threshold that every leaf passes exhaust; bfs
+// pruning by the pose bound, the classifier below its threshold and multibound with
+// pose_infeasible: prune give up.
+TEST(AllStrategies, ExhaustionIsAProofOnlyWithoutUnprovenCuts) {
+  const auto all_infeasible = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return false; };
+  struct Case {
+    std::string strategy;
+    double prediction;
+    SearchStatus expected;
+    std::function<void(SearchOptions&)> tweak;
+  };
+  const std::vector<Case> cases = {
+      {"classifier", 0.9, SearchStatus::kExhausted, [](SearchOptions&) {}},
+      {"classifier", 0.1, SearchStatus::kGaveUp, [](SearchOptions&) {}},
+      {"bfs", 0.5, SearchStatus::kExhausted, [](SearchOptions& o) { o.prune = SearchOptions::Prune::kSequence; }},
+      {"bfs", 0.5, SearchStatus::kGaveUp, [](SearchOptions& o) { o.prune = SearchOptions::Prune::kPose; }},
+      {"multibound", 0.5, SearchStatus::kExhausted, [](SearchOptions&) {}},
+      {"multibound", 0.5, SearchStatus::kGaveUp,
+       [](SearchOptions& o) { o.pose_infeasible = SearchOptions::PoseInfeasible::kPrune; }},
+      {"guided", 0.9, SearchStatus::kExhausted, [](SearchOptions& o) { o.threshold_mode = ThresholdMode::kFixed; }},
+      {"guided", 0.9, SearchStatus::kExhausted, [](SearchOptions&) {}},
+  };
+  for (const Case& c : cases) {
+    FakeEvaluator evaluator({});
+    if (c.strategy != "classifier" && c.strategy != "guided") evaluator.bound_rule = all_infeasible;
+    const double value = c.prediction;
+    FakePredictor predictor([value](const std::string&) { return value; }, kind_for(c.strategy));
+    SearchOptions o = options_for(c.strategy, 3);
+    c.tweak(o);
+    SearchResult r = run(o, pick_place(1), evaluator, &predictor);
+    EXPECT_EQ(r.status, c.expected) << c.strategy << " " << search_status_name(c.expected) << " expected, got "
+                                    << search_status_name(r.status);
+    EXPECT_TRUE(r.solutions.empty()) << c.strategy;
+  }
 }
 
 // ------------------------------------------------------------------------------------- trace

@@ -2,6 +2,9 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -335,6 +338,90 @@ TEST(BoundsTest, BackendsAgreeOnFeasibility) {
       }
     }
   }
+}
+
+// A backend that solves nothing: it records the time limit it is given and returns as if that
+// limit had run out at its start point (infeasible there).
+std::vector<double>& recorded_time_limits() {
+  static std::vector<double> limits;
+  return limits;
+}
+
+class TimeLimitRecorder final : public solvers::Solver {
+ public:
+  std::string id() const override { return "test/time_limit_recorder"; }
+  std::string version() const override { return "0"; }
+  solvers::Capabilities capabilities() const override { return {true, true, true, true, false, true, ""}; }
+  solvers::BackendDefaults defaults() const override { return {}; }
+  void validate_options(const std::map<std::string, std::string>&) const override {}
+  solvers::Result solve(const solvers::Program&, const std::vector<double>& x0, const solvers::Options& o) override {
+    recorded_time_limits().push_back(o.time_limit_seconds);
+    solvers::Result r;
+    r.status = solvers::Status::kTimeLimit;
+    r.x = x0;
+    r.max_violation = 1.0;
+    r.solver_id = id();
+    return r;
+  }
+};
+
+BoundOptions recorder_options(double deadline_seconds, std::optional<double> attempt_limit) {
+  static const bool registered = [] {
+    solvers::solver_registry().add("test/time_limit_recorder", [] { return std::make_unique<TimeLimitRecorder>(); });
+    return true;
+  }();
+  (void)registered;
+  BoundOptions o = options("test/time_limit_recorder");
+  for (BoundLevel level : {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath}) {
+    o.levels.at(level).attempts.front().time_limit_seconds = attempt_limit;
+  }
+  o.deadline = core::Deadline(deadline_seconds);
+  return o;
+}
+
+// BoundOptions::deadline caps every attempt's time limit at what is left: a solve it cuts short
+// is stopped (no verdict); one cut by the attempt's own smaller limit is an infeasible verdict;
+// with the budget spent, no backend is called at all.
+TEST(BoundsTest, TheDeadlineCapsEachAttemptsTimeLimit) {
+  const domains::pick_place::MotionScene s = scene("pick_place");
+  recorded_time_limits().clear();
+  BoundResult r = solve_sequence_bound(s.builder(), 2, recorder_options(100.0, std::nullopt));
+  ASSERT_EQ(recorded_time_limits().size(), 1u);
+  EXPECT_GT(recorded_time_limits()[0], 0.0);
+  EXPECT_LE(recorded_time_limits()[0], 100.0);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_TRUE(r.stopped) << r.summary();
+
+  recorded_time_limits().clear();
+  r = solve_sequence_bound(s.builder(), 2, recorder_options(100.0, 2.0));  // the attempt's own limit binds
+  ASSERT_EQ(recorded_time_limits().size(), 1u);
+  EXPECT_EQ(recorded_time_limits()[0], 2.0);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_FALSE(r.stopped) << r.summary();
+
+  recorded_time_limits().clear();
+  r = solve_sequence_bound(s.builder(), 2, recorder_options(500.0, 1000.0));  // the deadline binds
+  ASSERT_EQ(recorded_time_limits().size(), 1u);
+  EXPECT_LE(recorded_time_limits()[0], 500.0);
+  EXPECT_TRUE(r.stopped) << r.summary();
+
+  recorded_time_limits().clear();
+  BoundOptions spent = recorder_options(1e-9, std::nullopt);
+  while (!spent.deadline.expired()) {
+  }
+  r = solve_path(s.builder(), 2, spent);
+  EXPECT_TRUE(recorded_time_limits().empty());
+  EXPECT_FALSE(r.feasible);
+  EXPECT_TRUE(r.stopped) << r.summary();
+
+  // Without a deadline the attempt's time limit is passed through unchanged (none: 0).
+  recorded_time_limits().clear();
+  BoundOptions none = recorder_options(1.0, std::nullopt);
+  none.deadline = core::Deadline();
+  r = solve_sequence_bound(s.builder(), 2, none);
+  ASSERT_EQ(recorded_time_limits().size(), 1u);
+  EXPECT_EQ(recorded_time_limits()[0], 0.0);
+  EXPECT_FALSE(r.stopped);
 }
 
 }  // namespace

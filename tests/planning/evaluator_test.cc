@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/interrupt.h"
+
 #include "tests/testing/test_paths.h"
 
 namespace dvr::planning {
@@ -14,6 +16,7 @@ using core::BoundLevel;
 constexpr auto kPose = static_cast<std::size_t>(BoundLevel::kPose);
 constexpr auto kSeq = static_cast<std::size_t>(BoundLevel::kSequence);
 constexpr auto kPath = static_cast<std::size_t>(BoundLevel::kPath);
+const core::Deadline kNoBudget;
 
 PlanningScene scene(const std::string& name) {
   return load_planning_scene(dvr::testing::source_dir() + "/domains/pick_place/scenes/" + name + ".yaml");
@@ -32,27 +35,27 @@ TEST(SceneEvaluator, SolvesEachPrefixOncePerLevel) {
   const auto seq = actions(task, {"(grasp right b1 m1)", "(place right b1 goal)"});
 
   // The pose bound of the 2-action prefix needs its parent's first: two solves.
-  logic::Evaluation e = ev.evaluate(task, seq, BoundLevel::kPose);
+  logic::Evaluation e = ev.evaluate(task, seq, BoundLevel::kPose, kNoBudget);
   EXPECT_TRUE(e.feasible) << e.reason;
   EXPECT_EQ(ev.counters().solves[kPose], 2);
   ASSERT_NE(ev.cached_bound({seq[0]}, BoundLevel::kPose), nullptr);
   EXPECT_TRUE(ev.cached_bound({seq[0]}, BoundLevel::kPose)->feasible);
   // The parent's pose bound is now cached: asking for it costs no solve.
-  e = ev.evaluate(task, {seq[0]}, BoundLevel::kPose);
+  e = ev.evaluate(task, {seq[0]}, BoundLevel::kPose, kNoBudget);
   EXPECT_TRUE(e.feasible);
   EXPECT_EQ(ev.counters().solves[kPose], 2);
   EXPECT_EQ(ev.counters().cached[kPose], 1);
 
   // The path solves its sequence bound once and starts from it.
-  e = ev.evaluate(task, seq, BoundLevel::kPath);
+  e = ev.evaluate(task, seq, BoundLevel::kPath, kNoBudget);
   EXPECT_TRUE(e.feasible) << e.reason;
   EXPECT_GT(e.cost, 0.0);
   EXPECT_EQ(ev.counters().solves[kSeq], 1);
   EXPECT_EQ(ev.counters().solves[kPath], 1);
-  e = ev.evaluate(task, seq, BoundLevel::kSequence);
+  e = ev.evaluate(task, seq, BoundLevel::kSequence, kNoBudget);
   EXPECT_TRUE(e.feasible);
   EXPECT_EQ(ev.counters().solves[kSeq], 1);  // cached
-  e = ev.evaluate(task, seq, BoundLevel::kPath);
+  e = ev.evaluate(task, seq, BoundLevel::kPath, kNoBudget);
   EXPECT_TRUE(e.feasible);
   EXPECT_EQ(ev.counters().solves[kPath], 1);  // cached
   EXPECT_EQ(ev.counters().cached[kPath], 1);
@@ -74,17 +77,58 @@ TEST(SceneEvaluator, InfeasibleParentsAndSequenceBoundsDecideWithoutASolve) {
   const logic::Task task = s.domain->make_task(s);
   SceneEvaluator ev(s, task, motion::BoundOptions{});
   const auto seq = actions(task, {"(grasp left b1 m3)", "(place left b1 goal)"});
-  logic::Evaluation e = ev.evaluate(task, seq, BoundLevel::kPose);
+  logic::Evaluation e = ev.evaluate(task, seq, BoundLevel::kPose, kNoBudget);
   EXPECT_FALSE(e.feasible);
   EXPECT_NE(e.reason.find(".width"), std::string::npos) << e.reason;  // the reason names the row
   EXPECT_EQ(ev.counters().solves[kPose], 1);  // the parent only
   EXPECT_EQ(ev.counters().decided[kPose], 1);
-  e = ev.evaluate(task, seq, BoundLevel::kPath);
+  e = ev.evaluate(task, seq, BoundLevel::kPath, kNoBudget);
   EXPECT_FALSE(e.feasible);
   EXPECT_EQ(ev.counters().solves[kSeq], 1);
   EXPECT_EQ(ev.counters().solves[kPath], 0);  // the sequence bound decided
   EXPECT_EQ(ev.counters().decided[kPath], 1);
   EXPECT_EQ(ev.solved_path(seq), nullptr);
+}
+
+// A solve that the caller's deadline cuts short is no verdict: reported as stopped, counted as a
+// solve but not as infeasible, and not cached, so that a later call with time solves it again
+// and finds the sequence feasible. The budget is far below one Ipopt solve of this path.
+TEST(SceneEvaluator, ADeadlineStopsTheSolveWithoutAVerdictAndCachesNothing) {
+  const PlanningScene s = scene("direct");
+  const logic::Task task = s.domain->make_task(s);
+  SceneEvaluator ev(s, task, motion::BoundOptions{});
+  const auto seq = actions(task, {"(grasp right b1 m1)", "(place right b1 goal)"});
+  for (const BoundLevel level : {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath}) {
+    logic::Evaluation e = ev.evaluate(task, seq, level, core::Deadline(1e-4));
+    EXPECT_TRUE(e.stopped) << core::bound_level_name(level);
+    EXPECT_FALSE(e.feasible) << core::bound_level_name(level);
+  }
+  EXPECT_EQ(ev.counters().infeasible[kPose] + ev.counters().infeasible[kSeq] + ev.counters().infeasible[kPath], 0);
+  EXPECT_EQ(ev.cached_bound(seq, BoundLevel::kPose), nullptr);
+  EXPECT_EQ(ev.cached_bound(seq, BoundLevel::kSequence), nullptr);
+  EXPECT_EQ(ev.solved_path(seq), nullptr);
+  logic::Evaluation e = ev.evaluate(task, seq, BoundLevel::kPath, kNoBudget);
+  EXPECT_FALSE(e.stopped);
+  EXPECT_TRUE(e.feasible) << e.reason;
+  ASSERT_NE(ev.cached_bound(seq, BoundLevel::kSequence), nullptr);
+  EXPECT_TRUE(ev.cached_bound(seq, BoundLevel::kSequence)->feasible);
+}
+
+// An interrupt stops a solve the same way (the backend returns at its next iteration).
+TEST(SceneEvaluator, AnInterruptStopsTheSolveWithoutAVerdict) {
+  const PlanningScene s = scene("direct");
+  const logic::Task task = s.domain->make_task(s);
+  SceneEvaluator ev(s, task, motion::BoundOptions{});
+  const auto seq = actions(task, {"(grasp right b1 m1)", "(place right b1 goal)"});
+  core::request_interrupt();
+  logic::Evaluation e = ev.evaluate(task, seq, BoundLevel::kPath, kNoBudget);
+  core::clear_interrupt();
+  EXPECT_TRUE(e.stopped);
+  EXPECT_FALSE(e.feasible);
+  EXPECT_EQ(ev.cached_bound(seq, BoundLevel::kSequence), nullptr);
+  e = ev.evaluate(task, seq, BoundLevel::kPath, kNoBudget);
+  EXPECT_FALSE(e.stopped);
+  EXPECT_TRUE(e.feasible) << e.reason;
 }
 
 }  // namespace

@@ -165,7 +165,7 @@ PlanResult solve_sequence(const PlanningScene& s, const PlannerConfig& c, const 
   SceneEvaluator evaluator(s, *r.task, c.bounds);
   std::vector<logic::ActionId> sequence;
   for (const std::string& n : names) sequence.push_back(r.task->find_action(n));
-  r.solved = evaluator.evaluate(*r.task, sequence, core::BoundLevel::kPath).feasible;
+  r.solved = evaluator.evaluate(*r.task, sequence, core::BoundLevel::kPath, core::Deadline()).feasible;
   if (r.solved) r.path = evaluator.solved_path(sequence);
   return r;
 }
