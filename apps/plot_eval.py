@@ -175,7 +175,10 @@ def plot_failures(runs, strategies, out_dir, numbers, budget):
     ax.set_xticklabels(strategies)
     ax.set_ylabel("scenes without a plan (count)")
     ax.set_title("Scenes not solved")
-    ax.legend(fontsize="small")
+    # Headroom above the tallest bar for the legend, so that it covers no bar or label.
+    tallest = max([spent[k] + none[k] + gave[k] for k in range(len(strategies))] + [1])
+    ax.set_ylim(0, tallest * 1.45)
+    ax.legend(fontsize="small", loc="upper left")
     save(fig, os.path.join(out_dir, "failures.png"))
     numbers["failures"] = counts
 
