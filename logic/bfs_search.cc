@@ -35,7 +35,8 @@ class BfsSearch : public SearchStrategy {
           const BoundLevel level =
               options_.prune == SearchOptions::Prune::kPose ? BoundLevel::kPose : BoundLevel::kSequence;
           if (!run.evaluate(c, level)) {
-            run.prune(c, level == BoundLevel::kSequence);  // a pose bound proves nothing
+            // A pose bound proves nothing; a sequence bound does when it is a relaxation.
+            run.prune(c, level == BoundLevel::kSequence && run.sequence_bound_proves());
             continue;
           }
         }

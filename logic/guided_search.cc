@@ -8,6 +8,11 @@
 // fixed (no relaxation: leaves below the threshold are never solved, and the search gives up,
 // SearchStatus::kGaveUp, when only such leaves are left).
 //
+// Prefix refutation (SearchOptions::refute_prefixes, default): a leaf whose path is infeasible
+// because its sequence bound is has its prefixes bounded upward; the shortest infeasible one is
+// cut with its subtree (a relaxation: a proof). Where the refuting rows lie (Evaluation::
+// refuted_prefix) decides which prefix is bounded. Nodes in the queues below a cut are skipped.
+//
 // cost: the same with a predicted cost, lowest first: a leaf passes when its predicted cost is
 // at most the cost threshold, and relaxation raises the threshold (threshold / discount).
 #include <cmath>
@@ -49,13 +54,20 @@ class GuidedSearch : public SearchStrategy {
     MaxHeap expandable, leaves;
     if (tree.has_leaves()) expandable.emplace(std::numeric_limits<double>::infinity(), tree.root());
     const ThresholdMode mode = options_.threshold_mode;
+    auto drop_pruned = [&tree](MaxHeap& heap) {
+      while (!heap.empty() && tree.node(heap.top().second).pruned()) heap.pop();
+    };
     for (;;) {
       if (run.should_stop()) break;
+      drop_pruned(leaves);
+      drop_pruned(expandable);
       if (!leaves.empty() && leaves.top().first >= threshold) {
         const NodeId leaf = leaves.top().second;
         leaves.pop();
-        if (run.evaluate(leaf, BoundLevel::kPath) && run.add_solution(leaf)) {
-          return run.finish(SearchStatus::kSolved, reported());
+        if (run.evaluate(leaf, BoundLevel::kPath)) {
+          if (run.add_solution(leaf)) return run.finish(SearchStatus::kSolved, reported());
+        } else if (options_.refute_prefixes && run.sequence_bound_proves()) {
+          refute_prefixes(run, leaf);
         }
         continue;
       }
@@ -96,6 +108,39 @@ class GuidedSearch : public SearchStrategy {
   }
 
  private:
+  // `leaf`'s path is infeasible. When its sequence bound is too (the evaluator solved it before the
+  // path), its prefixes are bounded upward while infeasible and the shortest infeasible one is
+  // cut. An evaluator's Evaluation::refuted_prefix says where the refuting rows lie: rows of the
+  // last action (an occupied goal) say nothing of the shorter prefixes, which are not bounded;
+  // rows of an earlier action (an impossible grasp) send the climb straight to the prefix that
+  // ends with it. A verdict found by a solve names no rows: the parent is bounded next.
+  static void refute_prefixes(SearchRun& run, NodeId leaf) {
+    const Tree& tree = run.tree();
+    int rows_within = 0;
+    if (run.should_stop() || run.evaluate(leaf, BoundLevel::kSequence, &rows_within) || run.should_stop()) return;
+    NodeId cut = kNoNode;
+    NodeId a = next_prefix(tree, leaf, rows_within);
+    while (a != kNoNode) {
+      if (run.evaluate(a, BoundLevel::kSequence, &rows_within)) break;
+      if (run.should_stop()) return;  // stopped without a verdict
+      cut = a;
+      a = next_prefix(tree, a, rows_within);
+    }
+    if (cut != kNoNode) run.prune(cut, true);
+  }
+
+  // The prefix of `id` to bound after `id`'s infeasible one: its ancestor of depth rows_within
+  // when that is shorter, none when the rows are `id`'s own last action's, else the parent (none
+  // at the root).
+  static NodeId next_prefix(const Tree& tree, NodeId id, int rows_within) {
+    const int depth = tree.node(id).depth;
+    if (rows_within >= depth) return kNoNode;
+    const int target = rows_within > 0 ? rows_within : depth - 1;
+    NodeId a = id;
+    while (a != kNoNode && tree.node(a).depth > target) a = tree.node(a).parent;
+    return a == tree.root() ? kNoNode : a;
+  }
+
   SearchOptions options_;
   bool by_cost_;
 };

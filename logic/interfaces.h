@@ -26,6 +26,10 @@ struct Evaluation {
   // The deadline passed (or an interrupt came) before a verdict: `feasible` is false but says
   // nothing, and the search stops without recording a bound.
   bool stopped = false;
+  // Infeasible, and the evaluator found the rows that refute it within the first refuted_prefix
+  // actions (1 .. skeleton size): the bound of that prefix is infeasible too (e.g. a constant row
+  // of an impossible grasp). 0: unknown. A hint for which prefix to bound next, not a verdict.
+  int refuted_prefix = 0;
 };
 
 // Solves the NLP of an action sequence (a skeleton) at one bound level.
@@ -39,6 +43,11 @@ class SkeletonEvaluator {
   // ignore it. Throws only on programming errors; an infeasible NLP is a result, not an error.
   virtual Evaluation evaluate(const Task& task, const std::vector<ActionId>& skeleton, BoundLevel level,
                               const core::Deadline& deadline) = 0;
+  // True when an infeasible sequence bound of a prefix proves every completion infeasible (it is a
+  // relaxation of their paths), so that a search may cut the subtree as a proof. False (e.g. a
+  // domain whose key-level bounds only start its paths): such a cut proves nothing; bfs and
+  // multibound then report an exhausted search as given up, and guided refutes no prefixes.
+  virtual bool sequence_bound_is_relaxation() const { return true; }
 };
 
 // The opaque recurrent state of a predictor (e.g. libtorch tensors in learning/). logic/ only

@@ -4,7 +4,8 @@
 // step of each per round; stop at max_solutions path-feasible leaves. A node whose pose bound is
 // infeasible is deferred (SearchOptions::pose_infeasible, default): once nothing else is left,
 // deferred nodes are taken in creation order; a deferred node whose sequence bound is infeasible
-// is cut with its subtree (a relaxation), a deferred leaf with a feasible one joins the path
+// is cut with its subtree (a relaxation: a proof when SkeletonEvaluator::
+// sequence_bound_is_relaxation(), else the search gives up rather than proves), a deferred leaf with a feasible one joins the path
 // queue, a deferred inner node is expanded (its children inherit the infeasible pose chain and
 // are deferred in turn). So every sequence up to max_length is reachable: complete. With
 // pose_infeasible: prune, an infeasible pose bound cuts the subtree at once (the rai code), and an
@@ -54,7 +55,7 @@ class MultiboundSearch : public SearchStrategy {
         const NodeId id = deferred_.front();
         deferred_.pop_front();
         if (!run.evaluate(id, BoundLevel::kSequence)) {
-          run.prune(id, true);
+          run.prune(id, run.sequence_bound_proves());
         } else if (tree.node(id).is_leaf()) {
           sequence_leaves.emplace(tree.node(id).cost[static_cast<int>(BoundLevel::kSequence)], id);
         } else if (tree.can_expand(id)) {
@@ -93,7 +94,7 @@ class MultiboundSearch : public SearchStrategy {
         if (run.evaluate(leaf, BoundLevel::kSequence)) {
           sequence_leaves.emplace(tree.node(leaf).cost[static_cast<int>(BoundLevel::kSequence)], leaf);
         } else {
-          run.prune(leaf, true);
+          run.prune(leaf, run.sequence_bound_proves());  // its path is never solved
         }
       }
       if (run.should_stop()) break;

@@ -65,7 +65,8 @@ void validate_search_options(const SearchOptions& o, const core::InputLocation& 
 
 SearchOptions parse_search_options(const core::ConfigNode& section) {
   section.require_only_keys({"strategy", "time_budget", "max_length", "max_solutions", "threshold_mode", "threshold",
-                             "cost_threshold", "discount", "classifier_threshold", "prune", "pose_infeasible", "trace"});
+                             "cost_threshold", "discount", "classifier_threshold", "prune", "pose_infeasible",
+                             "refute_prefixes", "trace"});
   SearchOptions o;
   o.strategy = section.get<std::string>("strategy", o.strategy);
   o.time_budget = section.get<double>("time_budget", o.time_budget);
@@ -109,6 +110,7 @@ SearchOptions parse_search_options(const core::ConfigNode& section) {
   o.cost_threshold = section.get<double>("cost_threshold", o.cost_threshold);
   o.discount = section.get<double>("discount", o.discount);
   o.classifier_threshold = section.get<double>("classifier_threshold", o.classifier_threshold);
+  o.refute_prefixes = section.get<bool>("refute_prefixes", o.refute_prefixes);
   o.trace = section.get<bool>("trace", o.trace);
   // Range errors point at the offending key's line.
   auto check = [&](const char* key, bool ok, const std::string& expected, double got) {
@@ -170,7 +172,7 @@ std::string trace_json(const SearchResult& result, const Task& task) {
                     {"time_budget", std::isfinite(o.time_budget) ? ordered_json(o.time_budget) : ordered_json(nullptr)},
                     {"threshold_mode", threshold_mode_name(o.threshold_mode)}, {"threshold", o.threshold},
                     {"cost_threshold", o.cost_threshold}, {"discount", o.discount},
-                    {"classifier_threshold", o.classifier_threshold}};
+                    {"classifier_threshold", o.classifier_threshold}, {"refute_prefixes", o.refute_prefixes}};
   const auto& c = result.counters;
   out["counters"] = {{"nlps", {{"pose", c.nlps[0]}, {"sequence", c.nlps[1]}, {"path", c.nlps[2]}}},
                      {"infeasible", {{"pose", c.infeasible[0]}, {"sequence", c.infeasible[1]}, {"path", c.infeasible[2]}}},

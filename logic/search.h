@@ -46,12 +46,18 @@ struct SearchOptions {
   // bound is not a relaxation, so that can lose feasible sequences; docs/architecture.md).
   enum class PoseInfeasible { kDefer, kPrune };
   PoseInfeasible pose_infeasible = PoseInfeasible::kDefer;
+  // guided and cost: when a leaf's sequence bound is infeasible, bound its prefixes upward
+  // (parent, grandparent, ...) while they are infeasible and cut the subtree of the shortest
+  // infeasible one. A prefix's sequence bound is a relaxation of every completion, so the cut is
+  // a proof and the search stays complete; one solve per distinct prefix refutes every leaf
+  // below it. false: the paper's Algorithm 1 (leaves only).
+  bool refute_prefixes = true;
   bool trace = true;
 };
 
 // Reads a "search" section: strategy, time_budget, max_length, max_solutions, threshold_mode
 // (relaxed | none | fixed), threshold, cost_threshold, discount, classifier_threshold, prune
-// (none | pose | sequence), pose_infeasible (defer | prune), trace.
+// (none | pose | sequence), pose_infeasible (defer | prune), refute_prefixes, trace.
 // Unknown keys and out-of-range values throw core::InputError naming file, line and key.
 SearchOptions parse_search_options(const core::ConfigNode& section);
 // Throws InputError(key) for inconsistent values (shared by the parser and programmatic use).

@@ -67,7 +67,8 @@ std::pair<NodeId, NodeId> SearchRun::expand(NodeId id) {
   return range;
 }
 
-bool SearchRun::evaluate(NodeId id, BoundLevel level) {
+bool SearchRun::evaluate(NodeId id, BoundLevel level, int* refuted_prefix) {
+  if (refuted_prefix) *refuted_prefix = 0;
   const Node& n = tree_->node(id);
   BoundStatus cached = n.bound(level);
   if (cached != BoundStatus::kUnknown) return cached == BoundStatus::kFeasible;
@@ -75,17 +76,16 @@ bool SearchRun::evaluate(NodeId id, BoundLevel level) {
   DVR_DEMAND(!scratch_.empty(), "the root has no skeleton to evaluate");
   const Evaluation evaluation = inputs_.evaluator->evaluate(*inputs_.task, scratch_, level, deadline_);
   const int l = static_cast<int>(level);
+  ++result_.counters.nlps[l];
+  result_.counters.nlp_seconds += evaluation.time;
   if (evaluation.stopped) {
     // No verdict: the node keeps an unknown bound and the search stops (prune() is a no-op now).
-    ++result_.counters.nlps[l];
-    result_.counters.nlp_seconds += evaluation.time;
     stopped_ = core::interrupt_requested() ? SearchStatus::kInterrupted : SearchStatus::kBudgetExhausted;
     return false;
   }
   tree_->set_bound(id, level, evaluation);
-  ++result_.counters.nlps[l];
   if (!evaluation.feasible) ++result_.counters.infeasible[l];
-  result_.counters.nlp_seconds += evaluation.time;
+  if (!evaluation.feasible && refuted_prefix) *refuted_prefix = evaluation.refuted_prefix;
   event(TraceKind::kEvaluate, id, static_cast<std::uint8_t>(l), evaluation.feasible, evaluation.cost);
   return evaluation.feasible;
 }

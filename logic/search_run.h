@@ -22,6 +22,8 @@ class SearchRun {
   Tree& tree() { return *tree_; }
   const Task& task() const { return *inputs_.task; }
   const SearchOptions& options() const { return options_; }
+  // Whether an infeasible sequence bound is a proof (SkeletonEvaluator::sequence_bound_is_relaxation).
+  bool sequence_bound_proves() const { return inputs_.evaluator->sequence_bound_is_relaxation(); }
 
   // True once the budget is spent or an interrupt was requested; finish() then reports it.
   bool should_stop();
@@ -32,8 +34,10 @@ class SearchRun {
   std::pair<NodeId, NodeId> expand(NodeId id);
   // The bound of `id` at `level`, solved once (cached in the node) and counted; the evaluator gets
   // the search's deadline. An evaluation stopped by it (or by an interrupt) returns false, records
-  // no bound and makes should_stop() true.
-  bool evaluate(NodeId id, BoundLevel level);
+  // no bound and makes should_stop() true. `refuted_prefix` (optional) receives the evaluator's
+  // Evaluation::refuted_prefix of an infeasible verdict solved now, 0 otherwise (also when the
+  // node's bound was known).
+  bool evaluate(NodeId id, BoundLevel level, int* refuted_prefix = nullptr);
   // Encodes the scene for the root (once).
   void start_predictor();
   // One predictor step from the parent's stored state; the value is stored in the child.

@@ -191,7 +191,7 @@ BoundResult solve_once(const std::shared_ptr<PathProblem>& problem, const std::v
   // Violated constant rows (a grasp wider than the gripper opens, an object too low to grasp,
   // crossed hands, a region out of reach) decide without a solve: every point violates them, at
   // this level and at the path, whose rows include them.
-  std::vector<solvers::Violation> fixed = problem->constant_violations(feasibility_tolerance);
+  std::vector<solvers::Violation> fixed = problem->constant_violations(feasibility_tolerance, &out.refuted_prefix);
   if (fixed.empty() && spent) {
     out.solver.status = solvers::Status::kTimeLimit;
     out.solver.message = "the caller's time budget was spent before the solve";

@@ -141,6 +141,10 @@ struct BoundResult {
   // configured limit did not bind) or by an interrupt (core::request_interrupt). Not a verdict:
   // callers must not cache or report it as infeasible.
   bool stopped = false;
+  // Infeasible by constant rows (decided without a solve) that lie within the first
+  // refuted_prefix actions: that prefix's bound is infeasible as well. 0: decided by a solve, or
+  // feasible.
+  int refuted_prefix = 0;
   bool from_sequence_bound = false;  // path level: infeasible because the sequence bound is
                                      // (violations, keys and solver fields are the sequence's)
   int collision_rounds = 0;      // path level: re-solves after adding collision pairs that the

@@ -720,13 +720,14 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
       std::move(variables), std::move(sparsity), std::move(contributions), scale, target, label_slice,
       curvature && spec_.constraint_curvature && constraint,
       std::move(reads)));
-  if (constant_rows) constant_evaluators_.push_back(&e);
+  if (constant_rows) constant_evaluators_.emplace_back(&e, label_slice);
 }
 
-std::vector<solvers::Violation> PathProblem::constant_violations(double tolerance) const {
+std::vector<solvers::Violation> PathProblem::constant_violations(double tolerance, int* within_phases) const {
   std::vector<solvers::Violation> out;
   std::vector<double> rows, x;
-  for (const solvers::Evaluator* e : constant_evaluators_) {
+  if (within_phases) *within_phases = 0;
+  for (const auto& [e, slice] : constant_evaluators_) {
     rows.assign(static_cast<std::size_t>(e->num_rows()), 0.0);
     x.assign(static_cast<std::size_t>(std::max(1, e->num_local_variables())), 0.0);  // read by no row
     e->evaluate(x.data(), rows.data(), nullptr);
@@ -734,6 +735,11 @@ std::vector<solvers::Violation> PathProblem::constant_violations(double toleranc
       const double v = rows[static_cast<std::size_t>(r)];
       if (e->row_type() == RowType::kEquality ? std::abs(v) > tolerance : v > tolerance) {
         out.push_back({e->row_label(r), e->row_type(), v});
+        if (within_phases) {
+          // Phase time (i, i + 1] belongs to action i (a small tolerance for the slice arithmetic).
+          const int n = std::max(1, static_cast<int>(std::ceil(timing_.time_of_slice(slice) - 1e-9)));
+          *within_phases = *within_phases == 0 ? n : std::min(*within_phases, n);
+        }
       }
     }
   }

@@ -244,8 +244,10 @@ class PathProblem {
   int num_collision_rows() const { return num_collision_rows_; }
   // Equality and inequality rows that no variable moves (constant features, e.g. a grasp wider
   // than the gripper opens) violated by more than `tolerance`: every point of the problem
-  // violates them.
-  std::vector<solvers::Violation> constant_violations(double tolerance) const;
+  // violates them. `within_phases` (optional) receives the smallest n such that a violated row
+  // lies in the first n phases (phase time <= n), 0 when none is violated: with phase i + 1 ending
+  // action i, the rows of a prefix of n actions already refute it.
+  std::vector<solvers::Violation> constant_violations(double tolerance, int* within_phases = nullptr) const;
   // Total FK sweeps over all cached slice states (for tests and benchmarks).
   long forward_count() const;
   int num_slice_states() const;
@@ -302,7 +304,7 @@ class PathProblem {
   int max_coordinates_ = 0;
   std::unique_ptr<CollisionState> collisions_;
   int num_collision_rows_ = 0;
-  std::vector<const solvers::Evaluator*> constant_evaluators_;
+  std::vector<std::pair<const solvers::Evaluator*, int>> constant_evaluators_;  // with their slice
 };
 
 }  // namespace dvr::motion

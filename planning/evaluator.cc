@@ -133,6 +133,7 @@ logic::Evaluation SceneEvaluator::evaluate_within(const std::vector<logic::Actio
       mark_stopped(out);
     } else if (!r.feasible) {
       out.reason = infeasibility_reason(r);
+      out.refuted_prefix = r.refuted_prefix;
     }
     out.time = watch.seconds();
     return out;
@@ -158,6 +159,7 @@ logic::Evaluation SceneEvaluator::evaluate_within(const std::vector<logic::Actio
     out.feasible = false;
     out.cost = sequence.cost;
     out.reason = infeasibility_reason(sequence);
+    out.refuted_prefix = sequence.refuted_prefix;
     ++counters_.decided[l];
   } else {
     auto r = std::make_shared<motion::BoundResult>(
@@ -172,6 +174,7 @@ logic::Evaluation SceneEvaluator::evaluate_within(const std::vector<logic::Actio
     }
     if (!r->feasible) {
       out.reason = infeasibility_reason(*r);
+      out.refuted_prefix = r->refuted_prefix;
     } else {
       const std::string why = scene_.domain->check_solution(scene_, task_, skeleton, *r);
       if (!why.empty()) {

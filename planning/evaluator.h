@@ -54,6 +54,9 @@ class SceneEvaluator final : public logic::SkeletonEvaluator {
   // The cached result of `sequence` at a key level (pose or sequence), or nullptr.
   const motion::BoundResult* cached_bound(const std::vector<logic::ActionId>& sequence, core::BoundLevel level) const;
 
+  // BoundOptions::solve_infeasible_paths says the sequence bound decides no path.
+  bool sequence_bound_is_relaxation() const override { return !options_.solve_infeasible_paths; }
+
   const EvaluatorCounters& counters() const { return counters_; }
   const motion::BoundOptions& options() const { return options_; }
   // Called after every NLP solve (for progress lines).

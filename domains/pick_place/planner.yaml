@@ -5,6 +5,9 @@ search:
   time_budget: 600       # seconds, wall clock
   max_solutions: 1
   prune: sequence        # bfs only: cut subtrees whose sequence bound is infeasible (a relaxation)
+  # guided and cost: a leaf refuted by its sequence bound has its prefixes bounded too, and the
+  # shortest infeasible one is cut (a proof); false: the paper's Algorithm 1, leaves only.
+  refute_prefixes: true
 bounds:                  # motion/configs/bounds.yaml is the base; these keys replace its values
   steps_per_phase: 10
   phase_duration: 1.0

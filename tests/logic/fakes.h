@@ -50,8 +50,11 @@ class FakeEvaluator : public SkeletonEvaluator {
     }
     e.feasible = bound_rule ? bound_rule(text, skeleton, level) : is_prefix_of_feasible(text);
     e.cost = static_cast<double>(skeleton.size());
+    if (!e.feasible && refuted_rule) e.refuted_prefix = refuted_rule(task, skeleton);
     return e;
   }
+
+  bool sequence_bound_is_relaxation() const override { return relaxation; }
 
   bool is_prefix_of_feasible(const std::string& text) const {
     for (const auto& kv : feasible_) {
@@ -68,6 +71,9 @@ class FakeEvaluator : public SkeletonEvaluator {
 
   std::vector<std::pair<std::string, BoundLevel>> calls;
   Rule bound_rule;
+  bool relaxation = true;  // sequence_bound_is_relaxation()
+  // Evaluation::refuted_prefix of an infeasible pose or sequence bound (default: 0, unknown).
+  std::function<int(const Task&, const std::vector<ActionId>&)> refuted_rule;
   double sleep_seconds = 0;
   bool stop_when_expired = false;  // after the sleep: a stopped evaluation once the deadline expired
   std::vector<double> budgets;     // the deadline's budget of every call

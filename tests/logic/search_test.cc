@@ -140,6 +140,9 @@ TEST(SearchOptionsConfig, ReadsAllKeysAndRejectsBadOnesWithTheirLine) {
   EXPECT_EQ(o.pose_infeasible, SearchOptions::PoseInfeasible::kDefer);
   auto prune = core::ConfigNode::load_string("search:\n  max_length: 4\n  pose_infeasible: prune\n", "s.yaml");
   EXPECT_EQ(parse_search_options(prune["search"]).pose_infeasible, SearchOptions::PoseInfeasible::kPrune);
+  EXPECT_TRUE(o.refute_prefixes);
+  auto leaves_only = core::ConfigNode::load_string("search:\n  max_length: 4\n  refute_prefixes: false\n", "s.yaml");
+  EXPECT_FALSE(parse_search_options(leaves_only["search"]).refute_prefixes);
   auto wrong = core::ConfigNode::load_string("search:\n  max_length: 4\n  pose_infeasible: skip\n", "s.yaml");
   try {
     parse_search_options(wrong["search"]);
@@ -446,6 +449,7 @@ TEST(GuidedSearch, WithRelaxationFindsTheLeafAnAdversarialPredictorScoresLowest)
   SearchOptions o = options_for("guided", 4);
   o.threshold = 0.9;
   o.discount = 0.5;
+  o.refute_prefixes = false;  // the paper's Algorithm 1: every leaf is solved before the last
   SearchResult r = run(o, pushing4(), evaluator, &predictor);
   ASSERT_EQ(r.status, SearchStatus::kSolved);
   EXPECT_EQ(solution_text(r, pushing4()), kLong);
@@ -461,6 +465,7 @@ TEST(GuidedSearch, WithoutRelaxationTheAdversaryWins) {
   SearchOptions o = options_for("guided", 4);
   o.threshold = 0.5;
   o.threshold_mode = ThresholdMode::kFixed;
+  o.refute_prefixes = false;
   SearchResult r = run(o, pushing4(), evaluator, &predictor);
   EXPECT_EQ(r.status, SearchStatus::kGaveUp);  // leaves below the fixed threshold were never tried
   EXPECT_TRUE(r.solutions.empty());
@@ -480,6 +485,98 @@ TEST(GuidedSearch, NoThresholdSolvesLeavesAsSoonAsTheyAreBest) {
   EXPECT_EQ(solution_text(r, pushing4()), kLong);
   EXPECT_EQ(r.counters.nlps[2], 2);
   EXPECT_EQ(evaluator.calls.front().first, "(grasp hook) (push hook_shaft o1 o1_f1) (final o1)");
+}
+
+// Prefix refutation. The adversary scores kLong's prefixes below grasp 0.1 and everything else
+// 0.9; no threshold, so each leaf is solved as soon as it exists. Sequence bounds are feasible
+// exactly for kLong's prefixes. By hand: grasp's 8 pushes are expanded best first, shaft f1 (0.1)
+// last. Under each of the other 7, the final leaf is solved (path infeasible), then its sequence
+// bound (infeasible), its parent's (infeasible) and grasp's (feasible, once): the push is cut with
+// its 8 unsolved pushes below. Under shaft f1: its final leaf (parent feasible: no cut), then the
+// 7 pushes scored 0.9, each expanded, its leaf solved and the push cut (its parent shaft f1 is
+// feasible), then blade f2's leaf, kLong. Paths 7 + 1 + 7 + 1 = 16 (72 without refutation);
+// sequence bounds 7 * 2 + 1 + 2 + 7 * 2 = 31; cuts 7 + 7.
+TEST(GuidedSearch, RefutingAPrefixCutsEveryLeafBelowIt) {
+  for (const int variant : {0, 1, 2}) {
+    const bool refute = variant == 0;  // 1: refute_prefixes off; 2: a sequence bound that proves nothing
+    FakeEvaluator evaluator({{kLong, 1.0}});
+    evaluator.relaxation = variant != 2;
+    FakePredictor predictor([](const std::string& t) { return t != "(grasp hook)" && is_prefix(t, kLong) ? 0.1 : 0.9; });
+    SearchOptions o = options_for("guided", 4);
+    o.threshold_mode = ThresholdMode::kNone;
+    o.refute_prefixes = variant != 1;
+    SearchResult r = run(o, pushing4(), evaluator, &predictor);
+    ASSERT_EQ(r.status, SearchStatus::kSolved) << variant;
+    EXPECT_EQ(solution_text(r, pushing4()), kLong);
+    if (!refute) {
+      EXPECT_EQ(r.counters.nlps[2], 72) << variant;
+      EXPECT_EQ(r.counters.nlps[1], 0) << variant;
+      continue;
+    }
+    EXPECT_EQ(r.counters.nlps[2], 16);
+    EXPECT_EQ(r.counters.nlps[1], 31);
+    EXPECT_EQ(r.counters.pruned, 14);
+    // Nothing below a cut prefix is evaluated after the cut.
+    std::set<std::string> cut;
+    for (const TraceEvent& e : r.trace) {
+      if (e.kind == TraceKind::kPrune) cut.insert(testing::sequence_text(pushing4(), r.tree->sequence(e.node)));
+      if (e.kind != TraceKind::kEvaluate) continue;
+      const std::string text = testing::sequence_text(pushing4(), r.tree->sequence(e.node));
+      for (const auto& c : cut) EXPECT_FALSE(is_prefix(c, text)) << text << " below the cut " << c;
+    }
+    EXPECT_EQ(cut.size(), 14u);
+  }
+}
+
+// Where the refuting rows lie steers the climb. The same search as above. (a) Every infeasible
+// bound is refuted by rows of its own last action: no prefix is bounded, nothing is cut, and all
+// 72 leaves are solved (71 sequence bounds). (b) The evaluator names the shortest infeasible
+// prefix: each climb goes straight to it (never to grasp or shaft f1, which are feasible): paths
+// 16, sequence bounds 7 * 2 + 1 + 7 * 2 = 29, cuts 14.
+TEST(GuidedSearch, RefutingRowsOfAnEarlierActionSendTheClimbStraightToItsPrefix) {
+  for (const bool own_rows : {true, false}) {
+    FakeEvaluator evaluator({{kLong, 1.0}});
+    evaluator.refuted_rule = [&](const Task& task, const std::vector<ActionId>& skeleton) {
+      if (own_rows) return static_cast<int>(skeleton.size());
+      for (std::size_t n = 1; n <= skeleton.size(); ++n) {
+        const std::vector<ActionId> prefix(skeleton.begin(), skeleton.begin() + static_cast<long>(n));
+        if (!evaluator.is_prefix_of_feasible(testing::sequence_text(task, prefix))) return static_cast<int>(n);
+      }
+      return 0;
+    };
+    FakePredictor predictor([](const std::string& t) { return t != "(grasp hook)" && is_prefix(t, kLong) ? 0.1 : 0.9; });
+    SearchOptions o = options_for("guided", 4);
+    o.threshold_mode = ThresholdMode::kNone;
+    SearchResult r = run(o, pushing4(), evaluator, &predictor);
+    ASSERT_EQ(r.status, SearchStatus::kSolved) << own_rows;
+    EXPECT_EQ(solution_text(r, pushing4()), kLong);
+    EXPECT_EQ(r.counters.nlps[2], own_rows ? 72 : 16) << own_rows;
+    EXPECT_EQ(r.counters.nlps[1], own_rows ? 71 : 29) << own_rows;
+    EXPECT_EQ(r.counters.pruned, own_rows ? 0 : 14) << own_rows;
+    for (const auto& call : evaluator.calls) {
+      if (!own_rows) EXPECT_TRUE(call.first != "(grasp hook)" && call.first != "(grasp hook) (push hook_shaft o1 o1_f1)");
+    }
+  }
+}
+
+// With nothing feasible, the first leaf's refutation climbs to grasp and cuts the whole tree:
+// one path NLP, three sequence bounds, and the exhaustion is a proof.
+TEST(GuidedSearch, RefutationProvesANoSolutionTaskWithOneLeaf) {
+  FakeEvaluator evaluator({});
+  FakePredictor predictor([](const std::string&) { return 0.9; });
+  SearchResult r = run(options_for("guided", 4), pushing4(), evaluator, &predictor);
+  EXPECT_EQ(r.status, SearchStatus::kExhausted);
+  EXPECT_EQ(r.counters.nlps[2], 1);
+  EXPECT_EQ(r.counters.nlps[1], 3);
+  EXPECT_EQ(r.counters.pruned, 1);
+
+  // The same with a sequence bound feasible everywhere: nothing is cut, all 72 leaves are solved.
+  FakeEvaluator loose({});
+  loose.bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
+  const SearchResult all = run(options_for("guided", 4), pushing4(), loose, &predictor);
+  EXPECT_EQ(all.status, SearchStatus::kExhausted);
+  EXPECT_EQ(all.counters.nlps[2], 72);
+  EXPECT_EQ(all.counters.pruned, 0);
 }
 
 TEST(GuidedSearch, NeedsAFeasibilityPredictor) {
@@ -510,7 +607,9 @@ TEST(CostSearch, WithRelaxationFindsTheLeafPredictedMostExpensive) {
   FakeEvaluator evaluator({{kLong, 1.0}});
   FakePredictor predictor([](const std::string& t) { return t != "(grasp hook)" && is_prefix(t, kLong) ? 100.0 : 2.0; },
                           PredictionKind::kCost);
-  SearchResult r = run(options_for("cost", 4), pushing4(), evaluator, &predictor);
+  SearchOptions o = options_for("cost", 4);
+  o.refute_prefixes = false;
+  SearchResult r = run(o, pushing4(), evaluator, &predictor);
   ASSERT_EQ(r.status, SearchStatus::kSolved);
   EXPECT_EQ(solution_text(r, pushing4()), kLong);
   EXPECT_EQ(r.counters.nlps[2], 72);
@@ -547,7 +646,8 @@ TEST(ClassifierSearch, IsNotCompleteWhenTheClassifierIsWrong) {
 // nothing: with no feasible sequence at all, the classifier that admits everything, bfs pruning
 // by the sequence bound and guided with a fixed threshold that every leaf passes exhaust; bfs
 // pruning by the pose bound, the classifier below its threshold and multibound with
-// pose_infeasible: prune give up.
+// pose_infeasible: prune give up. With an evaluator whose sequence bound is no relaxation, bfs
+// pruning by it and multibound give up too, while guided (which then solves every path) exhausts.
 TEST(AllStrategies, ExhaustionIsAProofOnlyWithoutUnprovenCuts) {
   const auto all_infeasible = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return false; };
   struct Case {
@@ -555,6 +655,7 @@ TEST(AllStrategies, ExhaustionIsAProofOnlyWithoutUnprovenCuts) {
     double prediction;
     SearchStatus expected;
     std::function<void(SearchOptions&)> tweak;
+    bool relaxation = true;
   };
   const std::vector<Case> cases = {
       {"classifier", 0.9, SearchStatus::kExhausted, [](SearchOptions&) {}},
@@ -566,9 +667,13 @@ TEST(AllStrategies, ExhaustionIsAProofOnlyWithoutUnprovenCuts) {
        [](SearchOptions& o) { o.pose_infeasible = SearchOptions::PoseInfeasible::kPrune; }},
       {"guided", 0.9, SearchStatus::kExhausted, [](SearchOptions& o) { o.threshold_mode = ThresholdMode::kFixed; }},
       {"guided", 0.9, SearchStatus::kExhausted, [](SearchOptions&) {}},
+      {"bfs", 0.5, SearchStatus::kGaveUp, [](SearchOptions& o) { o.prune = SearchOptions::Prune::kSequence; }, false},
+      {"multibound", 0.5, SearchStatus::kGaveUp, [](SearchOptions&) {}, false},
+      {"guided", 0.9, SearchStatus::kExhausted, [](SearchOptions&) {}, false},
   };
   for (const Case& c : cases) {
     FakeEvaluator evaluator({});
+    evaluator.relaxation = c.relaxation;
     if (c.strategy != "classifier" && c.strategy != "guided") evaluator.bound_rule = all_infeasible;
     const double value = c.prediction;
     FakePredictor predictor([value](const std::string&) { return value; }, kind_for(c.strategy));
@@ -576,7 +681,7 @@ TEST(AllStrategies, ExhaustionIsAProofOnlyWithoutUnprovenCuts) {
     c.tweak(o);
     SearchResult r = run(o, pick_place(1), evaluator, &predictor);
     EXPECT_EQ(r.status, c.expected) << c.strategy << " " << search_status_name(c.expected) << " expected, got "
-                                    << search_status_name(r.status);
+                                    << search_status_name(r.status) << (c.relaxation ? "" : " (no relaxation)");
     EXPECT_TRUE(r.solutions.empty()) << c.strategy;
   }
 }

@@ -88,6 +88,36 @@ TEST(SceneEvaluator, InfeasibleParentsAndSequenceBoundsDecideWithoutASolve) {
   EXPECT_EQ(ev.counters().solves[kPath], 0);  // the sequence bound decided
   EXPECT_EQ(ev.counters().decided[kPath], 1);
   EXPECT_EQ(ev.solved_path(seq), nullptr);
+  // The refuting row (the grasp's width, a constant) lies in the first action: the sequence
+  // bound and the path name the 1-action prefix, whose own bound is infeasible without a solve.
+  EXPECT_EQ(e.refuted_prefix, 1);
+  e = ev.evaluate(task, seq, BoundLevel::kSequence, kNoBudget);
+  EXPECT_EQ(e.refuted_prefix, 1);
+  e = ev.evaluate(task, {seq[0]}, BoundLevel::kSequence, kNoBudget);
+  EXPECT_FALSE(e.feasible);
+  EXPECT_EQ(e.refuted_prefix, 1);
+  EXPECT_EQ(ev.counters().solves[kSeq], 2);
+}
+
+// A goal occupied since the start refutes the place on it by a constant row of that action (the
+// last): the sequence names itself, and its 1-action prefix is feasible.
+TEST(SceneEvaluator, AnOccupiedGoalIsRefutedByTheRowsOfThePlaceItself) {
+  const PlanningScene s = scene("occupied");
+  const logic::Task task = s.domain->make_task(s);
+  SceneEvaluator ev(s, task, motion::BoundOptions{});
+  const auto seq = actions(task, {"(grasp right b1 m1)", "(place right b1 goal)"});
+  logic::Evaluation e = ev.evaluate(task, seq, BoundLevel::kSequence, kNoBudget);
+  ASSERT_FALSE(e.feasible);
+  EXPECT_NE(e.reason.find(".occupied"), std::string::npos) << e.reason;
+  EXPECT_EQ(e.refuted_prefix, 2);
+  e = ev.evaluate(task, {seq[0]}, BoundLevel::kSequence, kNoBudget);
+  EXPECT_TRUE(e.feasible) << e.reason;
+  EXPECT_EQ(e.refuted_prefix, 0);
+  // Its sequence bound is a relaxation of the path, unless the options solve infeasible paths.
+  EXPECT_TRUE(ev.sequence_bound_is_relaxation());
+  motion::BoundOptions keys_only;
+  keys_only.solve_infeasible_paths = true;
+  EXPECT_FALSE(SceneEvaluator(s, task, keys_only).sequence_bound_is_relaxation());
 }
 
 // A solve that the caller's deadline cuts short is no verdict: reported as stopped, counted as a

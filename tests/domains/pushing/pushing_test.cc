@@ -249,8 +249,10 @@ TEST(PushingPlan, AGoalOutOfReachHasNoSolutionWithoutAPathNlp) {
   }
   ASSERT_EQ(sequence.size(), 3u);
   const motion::PathProblem p(s.domain->spec(s, task, sequence, 3), motion::Timing{3, 10, 1.0, 2});
-  const std::vector<solvers::Violation> v = p.constant_violations(1e-3);
+  int within = -1;
+  const std::vector<solvers::Violation> v = p.constant_violations(1e-3, &within);
   ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(within, 3);  // the reach row is the third action's, (final box)
   EXPECT_NE(v[0].label.find("final(box).reach"), std::string::npos) << v[0].label;
   EXPECT_NEAR(v[0].value, 1.73 - 1.50, 0.01);  // the margin derived in the scene file
 }
