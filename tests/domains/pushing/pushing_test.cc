@@ -198,6 +198,33 @@ TEST(PushingPlan, CeresAuglagFindsTheBoxPushPhysically) {
   expect_physical_push(s, r, read_goal(scene_path("box_one_push")), c.bounds.phase_duration / c.bounds.steps_per_phase);
 }
 
+// The issue asks that the two backends agree on the verdicts of the shipped scenes. They agree
+// on every one-push sequence of box_one_push (1 feasible, 7 infeasible) and of the goal out of
+// reach (8 infeasible, by its constant reach row); on the prism, the pentagon and box_two_push
+// ceres/auglag misses the pushes Ipopt finds (docs/benchmarks.md, "Why ceres/auglag misses the
+// prism's push"), so those are not compared.
+TEST(PushingPlan, IpoptAndCeresAuglagAgreeOnEveryOnePushOfTheBoxScenes) {
+  if (!solvers::solver_available("ceres/auglag")) GTEST_SKIP() << "ceres/auglag not in this build";
+  for (const std::string name : {"box_one_push", "out_of_reach"}) {
+    SCOPED_TRACE(name);
+    const PlanningScene s = load_planning_scene(scene_path(name));
+    const PlannerConfig ipopt = config(s, 3);
+    PlannerConfig auglag = config(s, 3);
+    auglag.bounds.use_backend("ceres/auglag");
+    int feasible = 0;
+    for (const std::string part : {"hook_shaft", "hook_blade"}) {
+      for (int face = 1; face <= 4; ++face) {
+        const std::vector<std::string> sequence = {
+            "(grasp hook)", "(push " + part + " box box_f" + std::to_string(face) + ")", "(final box)"};
+        const bool by_ipopt = solve_sequence(s, ipopt, sequence).solved;
+        EXPECT_EQ(solve_sequence(s, auglag, sequence).solved, by_ipopt) << sequence[1];
+        feasible += by_ipopt;
+      }
+    }
+    EXPECT_EQ(feasible, name == "box_one_push" ? 1 : 0);
+  }
+}
+
 // box_two_push: the goal is 35 cm ahead and one push moves the box by at most 30 cm (6 contact
 // slices of 0.1 s at 0.5 m/s, the scene file's derivation), so no one-push path exists, and
 // two pushes on the near face reach it, physically.
