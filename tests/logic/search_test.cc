@@ -457,6 +457,17 @@ TEST(GuidedSearch, WithRelaxationFindsTheLeafAnAdversarialPredictorScoresLowest)
   EXPECT_EQ(evaluator.calls.back().first, kLong);
   EXPECT_GE(r.counters.relaxations, 1);
   EXPECT_LE(r.final_threshold, 0.0);
+
+  // With prefix refutation (the default) the adversary is beaten too, with fewer path NLPs: the
+  // cuts are proofs, so relaxation still reaches the leaf scored lowest.
+  FakeEvaluator refuting({{kLong, 1.0}});
+  o.refute_prefixes = true;
+  const SearchResult c = run(o, pushing4(), refuting, &predictor);
+  ASSERT_EQ(c.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(c, pushing4()), kLong);
+  EXPECT_LT(c.counters.nlps[2], 72);
+  EXPECT_GT(c.counters.pruned, 0);
+  EXPECT_GE(c.counters.relaxations, 1);
 }
 
 TEST(GuidedSearch, WithoutRelaxationTheAdversaryWins) {
@@ -471,6 +482,13 @@ TEST(GuidedSearch, WithoutRelaxationTheAdversaryWins) {
   EXPECT_TRUE(r.solutions.empty());
   EXPECT_EQ(r.counters.nlps[2], 71);  // all leaves at 0.6, never the one at 0
   EXPECT_EQ(r.counters.relaxations, 0);
+  // Prefix refutation does not rescue a fixed threshold: the leaf is still never tried.
+  FakeEvaluator refuting({{kLong, 1.0}});
+  o.refute_prefixes = true;
+  const SearchResult c = run(o, pushing4(), refuting, &predictor);
+  EXPECT_EQ(c.status, SearchStatus::kGaveUp);
+  EXPECT_TRUE(c.solutions.empty());
+  for (const auto& call : refuting.calls) EXPECT_NE(call.first, kLong);
 }
 
 TEST(GuidedSearch, NoThresholdSolvesLeavesAsSoonAsTheyAreBest) {
