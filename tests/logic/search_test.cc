@@ -572,7 +572,9 @@ TEST(GuidedSearch, RefutingRowsOfAnEarlierActionSendTheClimbStraightToItsPrefix)
     EXPECT_EQ(r.counters.nlps[1], own_rows ? 71 : 29) << own_rows;
     EXPECT_EQ(r.counters.pruned, own_rows ? 0 : 14) << own_rows;
     for (const auto& call : evaluator.calls) {
-      if (!own_rows) EXPECT_TRUE(call.first != "(grasp hook)" && call.first != "(grasp hook) (push hook_shaft o1 o1_f1)");
+      if (!own_rows) {
+        EXPECT_TRUE(call.first != "(grasp hook)" && call.first != "(grasp hook) (push hook_shaft o1 o1_f1)");
+      }
     }
   }
 }
