@@ -341,19 +341,32 @@ void KinematicTree::resize_buffers() {
     step.mimic_source = f.mimic_source;
     step.mimic_multiplier = f.mimic_multiplier;
     step.mimic_offset = f.mimic_offset;
+    step.dof = f.q_index >= 0 ? f.dof : 0;
     step.type = f.type;
     step.axis_code = axis_code(f.axis, &step.axis_sign);
     step.rotation_identity = step.origin_rotation == Eigen::Matrix3d::Identity();
     step.translation_zero = step.origin_translation == Eigen::Vector3d::Zero();
     steps_.push_back(step);
   }
+  fk_q_.setZero(num_coordinates());
+  fk_dirty_.assign(frames_.size(), 0);
+  fk_valid_ = false;
 }
 
 void KinematicTree::forward(const Eigen::Ref<const Eigen::VectorXd>& q) {
   DVR_DEMAND(q.size() == num_coordinates(),
              "q has " << q.size() << " entries, the tree has " << num_coordinates() << " coordinates");
+  const bool incremental = fk_valid_;
+  if (incremental && q == fk_q_) return;  // (a NaN entry never compares equal: a full sweep)
   world_[kRoot].setIdentity();
   for (const FkStep& f : steps_) {
+    if (incremental) {
+      bool dirty = fk_dirty_[f.parent] != 0;
+      for (int d = 0; d < f.dof && !dirty; ++d) dirty = q[f.q_index + d] != fk_q_[f.q_index + d];
+      if (!dirty && f.mimic_source >= 0) dirty = q[f.mimic_source] != fk_q_[f.mimic_source];
+      fk_dirty_[f.index] = dirty ? 1 : 0;
+      if (!dirty) continue;
+    }
     const Eigen::Isometry3d& parent = world_[f.parent];
     Eigen::Isometry3d& out = world_[f.index];
     Eigen::Matrix3d rotation;
@@ -405,6 +418,8 @@ void KinematicTree::forward(const Eigen::Ref<const Eigen::VectorXd>& q) {
     out.linear() = rotation;
     out.translation() = translation;
   }
+  fk_q_ = q;  // same size: no allocation
+  fk_valid_ = true;
 }
 
 namespace {
@@ -500,6 +515,21 @@ void KinematicTree::frame_jacobian(int frame, const Eigen::Vector3d& point, Eige
                       const Eigen::Vector3d& center) {
                     out.col(column).head<3>() += scale * (linear + omega.cross(p - center));
                     out.col(column).tail<3>() += scale * omega;
+                  });
+}
+
+void KinematicTree::add_projected_position_jacobian(int frame, const Eigen::Vector3d& point,
+                                                    const Eigen::Vector3d& direction, double weight,
+                                                    Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row) const {
+  DVR_DEMAND(frame >= 0 && frame < num_frames(), "frame index " << frame);
+  DVR_DEMAND(row.size() == num_coordinates(), "row has " << row.size() << " entries, expected " << num_coordinates());
+  const Eigen::Vector3d p = world_[frame] * point;
+  const Eigen::Vector3d d = weight * direction;
+  // d . (linear + omega x r) = d . linear + omega . (r x d)
+  for_each_column(frames_, world_, joint_rotation_, free_omega_, frame,
+                  [&](int column, double scale, const Eigen::Vector3d& omega, const Eigen::Vector3d& linear,
+                      const Eigen::Vector3d& center) {
+                    row[column] += scale * (d.dot(linear) + omega.dot((p - center).cross(d)));
                   });
 }
 

@@ -148,7 +148,8 @@ class KinematicTree {
   // ("joint4 = 0.5 is outside [-3.0718, -0.0698]"), or nullopt when all are inside.
   std::optional<std::string> limit_violation(const Eigen::VectorXd& q, double tolerance = 0.0) const;
 
-  // Forward kinematics of every frame. q.size() == num_coordinates(). Allocation-free.
+  // Forward kinematics of every frame. q.size() == num_coordinates(). Allocation-free. Only the
+  // frames below coordinates that changed since the last call are recomputed.
   void forward(const Eigen::Ref<const Eigen::VectorXd>& q);
   // World pose of a frame from the last forward().
   const Eigen::Isometry3d& pose(int frame) const { return world_[frame]; }
@@ -164,6 +165,13 @@ class KinematicTree {
   void axis_jacobian(int frame, const Eigen::Vector3d& axis, Eigen::Ref<Eigen::MatrixXd> out) const;
   // Rows 0-2: position Jacobian of `point`; rows 3-5: rotation Jacobian.
   void frame_jacobian(int frame, const Eigen::Vector3d& point, Eigen::Ref<Eigen::MatrixXd> out) const;
+  // Adds weight * direction^T (d world position of `point` given in `frame`'s coordinates / dq)
+  // to `row` (length num_coordinates()), touching only the coordinates on the frame's path to the
+  // root: one row of a projected Jacobian (a distance along a normal) without a zeroed 3 x n
+  // block. Allocation-free.
+  void add_projected_position_jacobian(int frame, const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+                                       double weight,
+                                       Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row) const;
 
   // Kinematic switch: re-attaches `frame` (and its subtree) to `new_parent` with a new joint of
   // type fixed, planar or free whose initial coordinates keep every world pose unchanged. `q` is
@@ -202,12 +210,20 @@ class KinematicTree {
     Eigen::Vector3d axis;
     Eigen::Matrix3d reference_rotation;
     int index, parent, q_index, mimic_source;
+    int dof;  // coordinates of the frame's own joint (0: fixed or mimic)
     double mimic_multiplier, mimic_offset, axis_sign;
     JointType type;
     int axis_code;  // 0/1/2: revolute axis is +-x/y/z (fast path), 3: general
     bool rotation_identity, translation_zero;
   };
   std::vector<FkStep> steps_;
+  // Incremental sweeps: the configuration of the last forward() (its poses are in world_) and,
+  // per frame, whether the current sweep changed its pose. A sweep recomputes only the frames
+  // below a coordinate that differs from fk_q_ (bit for bit the poses a full sweep gives, since
+  // every frame's pose is a function of its parent's pose and its own coordinates).
+  Eigen::VectorXd fk_q_;
+  std::vector<char> fk_dirty_;
+  bool fk_valid_ = false;
 };
 
 // SO(3) helpers (exposed for tests and for the motion layer).

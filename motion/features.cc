@@ -315,10 +315,6 @@ class NegativeDistanceFeature final : public Feature {
   std::string name() const override { return name_; }
   int dim() const override { return 1; }
   std::vector<int> frames(int, int) const override { return {fa_, fb_}; }
-  void reserve(int n) override {
-    ensure_cols(ja_, 3, n);
-    ensure_cols(jb_, 3, n);
-  }
   void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override {
     SliceState& s = *states[0];
     s.ensure_forward();
@@ -327,11 +323,11 @@ class NegativeDistanceFeature final : public Feature {
     const geometry::DistanceResult r = geometry::signed_distance(sa_, wa * pa_, sb_, wb * pb_);
     y[0] = -r.distance;
     if (!J) return;
-    auto ja = cols(ja_, s);
-    auto jb = cols(jb_, s);
-    s.tree.position_jacobian(fa_, wa.inverse(Eigen::Isometry) * r.point_a, ja);
-    s.tree.position_jacobian(fb_, wb.inverse(Eigen::Isometry) * r.point_b, jb);
-    J[0]->row(0).noalias() = -r.normal.transpose() * (jb - ja);
+    // -n^T (J_b - J_a), written along the two kinematic chains only.
+    auto row = J[0]->row(0);
+    row.setZero();
+    s.tree.add_projected_position_jacobian(fa_, wa.inverse(Eigen::Isometry) * r.point_a, r.normal, 1.0, row);
+    s.tree.add_projected_position_jacobian(fb_, wb.inverse(Eigen::Isometry) * r.point_b, r.normal, -1.0, row);
   }
 
  private:
@@ -339,7 +335,6 @@ class NegativeDistanceFeature final : public Feature {
   int fa_, fb_;
   geometry::DistanceShape sa_, sb_;
   Eigen::Isometry3d pa_, pb_;
-  Eigen::MatrixXd ja_, jb_;
 };
 
 class ConstantFeature final : public Feature {
@@ -496,11 +491,6 @@ std::vector<int> CollisionFeature::frames(int, int row) const {
   return {shapes_[i].frame, shapes_[j].frame};
 }
 
-void CollisionFeature::reserve(int n) {
-  ensure_cols(ja_, 3, n);
-  ensure_cols(jb_, 3, n);
-}
-
 void CollisionFeature::evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) {
   SliceState& s = *states[0];
   s.ensure_forward();
@@ -523,11 +513,11 @@ void CollisionFeature::evaluate(SliceState* const* states, double* y, Eigen::Mat
     }
     y[r] = margin_ - d.distance;
     if (!J) continue;
-    auto ja = cols(ja_, s);
-    auto jb = cols(jb_, s);
-    s.tree.position_jacobian(a.frame, wa.inverse(Eigen::Isometry) * d.point_a, ja);
-    s.tree.position_jacobian(b.frame, wb.inverse(Eigen::Isometry) * d.point_b, jb);
-    J[0]->row(static_cast<long>(r)).noalias() = -d.normal.transpose() * (jb - ja);
+    // -n^T (J_b - J_a), written along the two kinematic chains only.
+    auto row = J[0]->row(static_cast<long>(r));
+    row.setZero();
+    s.tree.add_projected_position_jacobian(a.frame, wa.inverse(Eigen::Isometry) * d.point_a, d.normal, 1.0, row);
+    s.tree.add_projected_position_jacobian(b.frame, wb.inverse(Eigen::Isometry) * d.point_b, d.normal, -1.0, row);
   }
 }
 

@@ -87,7 +87,6 @@ class CollisionFeature final : public Feature {
   int dim() const override { return static_cast<int>(pairs_.size()); }
   std::string row_name(int row) const override;
   std::vector<int> frames(int s, int row) const override;
-  void reserve(int max_coordinates) override;
   void evaluate(SliceState* const* states, double* y, Eigen::MatrixXd* const* J) override;
 
   double margin() const { return margin_; }
@@ -99,7 +98,6 @@ class CollisionFeature final : public Feature {
   std::vector<CollisionShape> shapes_;
   std::vector<std::pair<int, int>> pairs_;
   double margin_, cutoff_;
-  Eigen::MatrixXd ja_, jb_;
   int last_exact_ = 0;
 };
 

@@ -838,15 +838,20 @@ void PathProblem::add_collision_instance(int t, const std::vector<int>& pairs) {
   if (pairs.empty()) return;
   const int m = mode_of_slice(t);
   const CollisionCandidates& cand = collisions_->modes[static_cast<std::size_t>(m)];
-  std::vector<std::pair<int, int>> rows;
+  // One evaluator per pair: its finite-difference curvature then perturbs only the coordinates of
+  // the pair's two chains and re-evaluates only its own distance, and its Hessian block couples
+  // only those coordinates (one evaluator for all pairs of a slice perturbed the union of every
+  // pair's coordinates and recomputed every distance for each: docs/benchmarks.md).
   for (int p : pairs) {
-    rows.emplace_back(cand.pairs[static_cast<std::size_t>(p)].a, cand.pairs[static_cast<std::size_t>(p)].b);
+    const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
     collisions_->has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] = 1;
+    std::vector<CollisionShape> shapes{cand.shapes[static_cast<std::size_t>(pair.a)],
+                                       cand.shapes[static_cast<std::size_t>(pair.b)]};
+    auto f = std::make_shared<CollisionFeature>("collision", std::move(shapes), std::vector<std::pair<int, int>>{{0, 1}},
+                                                spec_.collisions.margin, std::numeric_limits<double>::infinity());
+    add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t, spec_.collisions.curvature);
   }
-  num_collision_rows_ += static_cast<int>(rows.size());
-  auto f = std::make_shared<CollisionFeature>("collision", cand.shapes, std::move(rows), spec_.collisions.margin,
-                                              std::numeric_limits<double>::infinity());
-  add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t, spec_.collisions.curvature);
+  num_collision_rows_ += static_cast<int>(pairs.size());
 }
 
 int PathProblem::add_collision_rows(const std::vector<double>& x, double select) {

@@ -11,6 +11,11 @@
 //   push_bench SCENE.yaml --all-sequences 4   (every goal-reaching sequence of at most 4 actions,
 //              depth first in action-id order, instead of --sequence; --list-sequences prints
 //              them and exits)
+// --evaluation-cost N solves each sequence's bounds again directly and then times (CPU) N rounds of
+// what one Newton iteration asks of the program at the solved path (every row with its Jacobian,
+// then the Lagrangian Hessian with every multiplier 1): milliseconds per round, the path's
+// iterations and variables. The work is the same whatever route the iterates took, so two builds
+// compare by it where their solves' iteration counts differ.
 // --trace solves each sequence's bounds again directly and prints the path's violated rows and,
 // per slice, the pushed object's pose (x, y, yaw) and the summed contact force (the object is
 // the argument of the sequence's last action); then, at the solved path, every evaluator's
@@ -18,6 +23,7 @@
 // 1e-8), with the evaluators that differ most.
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -182,6 +188,7 @@ int main(int argc, char** argv) {
   std::string backends = "domain";
   int repeat = 1;
   bool trace = false;
+  int evaluation_rounds = 0;
   std::string log_level = "warn";
   std::string config_file;
   app.add_option("scene", scene_file, "pushing scene file")->required()->check(CLI::ExistingFile);
@@ -195,6 +202,8 @@ int main(int argc, char** argv) {
   app.add_flag("--list-actions", list_actions, "print the grounded actions, one name per line in id order, and exit");
   app.add_option("--backends", backends, "comma-separated: domain (the planner config) or backend ids");
   app.add_option("--repeat", repeat, "solves per sequence and backend")->check(CLI::Range(1, 100));
+  app.add_option("--evaluation-cost", evaluation_rounds, "time this many Jacobian + Hessian rounds at each solved path")
+      ->check(CLI::Range(0, 100000));
   app.add_flag("--trace", trace, "print violated rows, the object's pose and the contact force per slice of each path");
   app.add_option("--config", config_file, "planner configuration (default: the domain's planner.yaml)")->check(CLI::ExistingFile);
   app.add_option("--log-level", log_level, "trace, debug (every NLP's verdict and violations), info, warn, error or off");
@@ -253,6 +262,27 @@ int main(int argc, char** argv) {
           times.push_back(seconds);
           std::printf("%-14s %-70s %-10s %9.3f %9.3f\n", backend.c_str(), sequences[k].c_str(),
                       e.feasible ? "feasible" : "infeasible", seconds, evaluator.counters().seconds[1]);
+          if (evaluation_rounds > 0) {
+            const motion::SpecBuilder build = evaluator.builder(seqs[k]);
+            const int n = static_cast<int>(seqs[k].size());
+            const motion::BoundResult key = motion::solve_sequence_bound(build, n, options);
+            const motion::BoundResult path = motion::solve_path(build, n, options, &key);
+            if (path.problem && !path.solver.x.empty()) {
+              solvers::ProgramAssembly assembly(path.problem->program());
+              const std::vector<double> ones(static_cast<std::size_t>(assembly.num_constraints()), 1.0);
+              std::vector<double> hessian(assembly.hessian_rows().size());
+              const std::clock_t start = std::clock();  // CPU time: other jobs may share the machine
+              for (int round = 0; round < evaluation_rounds; ++round) {
+                assembly.evaluate(path.solver.x.data(), true);
+                assembly.hessian(1.0, ones.data(), hessian.data());
+              }
+              std::printf("  evaluation: %.3f ms per Jacobian + Hessian round (%d rounds), path %s after %d iterations, "
+                          "%d variables, %d constraints, %zu Hessian entries\n",
+                          1e3 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC / evaluation_rounds, evaluation_rounds,
+                          path.feasible ? "feasible" : "infeasible", path.solver.iterations, assembly.num_variables(),
+                          assembly.num_constraints(), hessian.size());
+            }
+          }
           if (trace) {
             // The same bounds solved directly (the evaluator keeps feasible paths only), so that
             // an infeasible path's violations and trajectory show too.

@@ -41,10 +41,11 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
         options: {nlp_scaling_method: none, mu_strategy: adaptive, recalc_y: "yes", stall_iterations: 100,
                   stall_reduction: 0.05, keep_feasible_iterate: "yes", feasible_stall_iterations: 25,
                   obj_scaling_factor: 1.0e-4}
-  # With --solver ceres/auglag (BoundOptions::use_backend): the objective weighed 1e-6 against the
+  # With --solver ceres/auglag (BoundOptions::use_backend): the objective weighed 1e-5 against the
   # penalties, and at most 200 trust-region steps per outer round so that the multipliers move on.
-  # It finds box_one_push's push but not yet the others (docs/benchmarks.md, "Pushing", sixth round).
+  # It finds box_one_push's blade push but not yet the others (docs/benchmarks.md, "Pushing",
+  # sixth round; 1e-5 since the per-pair collision evaluators, where 1e-6 lost that push).
   backends:
     ceres/auglag:
-      sequence: [{solver: ceres/auglag, max_iterations: 20000, options: {objective_scale: 1.0e-6, max_inner_iterations: 200}}]
-      path: [{solver: ceres/auglag, max_iterations: 20000, options: {objective_scale: 1.0e-6, max_inner_iterations: 200}}]
+      sequence: [{solver: ceres/auglag, max_iterations: 20000, options: {objective_scale: 1.0e-5, max_inner_iterations: 200}}]
+      path: [{solver: ceres/auglag, max_iterations: 20000, options: {objective_scale: 1.0e-5, max_inner_iterations: 200}}]

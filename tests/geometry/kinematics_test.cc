@@ -180,6 +180,11 @@ void check_jacobians_by_finite_differences(KinematicTree& tree, const Eigen::Vec
   tree.rotation_jacobian(frame, jr);
   tree.axis_jacobian(frame, axis, ja);
   tree.frame_jacobian(frame, point, j6);
+  // The projected row accumulates: start from known values, add -1.5 direction^T J_p.
+  const Eigen::Vector3d direction(0.4, -0.8, 0.3);
+  Eigen::MatrixXd projected(2, n);  // row 1 of a column-major matrix: a strided row
+  for (int i = 0; i < n; ++i) projected(1, i) = 0.25 * i;
+  tree.add_projected_position_jacobian(frame, point, direction, -1.5, projected.row(1));
   const double h = 1e-6;
   for (int i = 0; i < n; ++i) {
     Eigen::VectorXd qp = q, qm = q;
@@ -195,6 +200,8 @@ void check_jacobians_by_finite_differences(KinematicTree& tree, const Eigen::Vec
     EXPECT_LT((jp.col(i) - dp).norm(), 1e-8) << "position column " << i << " (" << tree.coordinate(i).name << ")";
     EXPECT_LT((jr.col(i) - dr).norm(), 1e-8) << "rotation column " << i << " (" << tree.coordinate(i).name << ")";
     EXPECT_LT((ja.col(i) - da).norm(), 1e-8) << "axis column " << i << " (" << tree.coordinate(i).name << ")";
+    const double dd = direction.dot(pp * point - pm * point) / (2 * h);
+    EXPECT_NEAR(projected(1, i) - 0.25 * i, -1.5 * dd, 1e-8) << "projected column " << i;
     EXPECT_EQ(j6.col(i).head<3>(), jp.col(i));
     EXPECT_EQ(j6.col(i).tail<3>(), jr.col(i));
   }
@@ -214,6 +221,42 @@ TEST(KinematicTreeTest, JacobiansMatchFiniteDifferencesForAllJointTypes) {
   }
 }
 
+// forward() recomputes only the frames below changed coordinates: after any sequence of partial
+// changes (one or two coordinates, a mimicked one, a side branch, nothing at all), every pose and
+// Jacobian equals, bit for bit, those of a tree that sweeps the same configuration from scratch.
+TEST(KinematicTreeTest, IncrementalForwardMatchesAFullSweepExactly) {
+  TestTree walked = all_joint_types();
+  const int side = walked.tree.add_frame("side", "base", make_pose(0.3, 0, 0, 0, 0, 0), spec(JointType::kRevolute, "side_joint"));
+  walked.tree.add_frame("side_tip", "side", make_pose(0.1, 0.0, 0.2, 0.0, 0.4, 0.0));
+  const int n = walked.tree.num_coordinates();
+  core::Rng rng(23);
+  Eigen::VectorXd q(n);
+  for (int i = 0; i < n; ++i) q[i] = rng.uniform(-1.0, 1.0);
+  const int side_coordinate = walked.tree.frame(side).q_index;
+  Eigen::MatrixXd jw(3, n), jf(3, n);
+  for (int step = 0; step < 60; ++step) {
+    if (step % 7 == 3) {
+      // unchanged configuration
+    } else if (step % 5 == 0) {
+      q[side_coordinate] += 0.1;  // a branch no other frame depends on
+    } else {
+      for (int k = 0; k < 1 + step % 2; ++k) q[static_cast<int>(rng.uniform(0.0, n - 1e-9))] += rng.uniform(-0.3, 0.3);
+    }
+    walked.tree.forward(q);
+    TestTree fresh = all_joint_types();
+    fresh.tree.add_frame("side", "base", make_pose(0.3, 0, 0, 0, 0, 0), spec(JointType::kRevolute, "side_joint"));
+    fresh.tree.add_frame("side_tip", "side", make_pose(0.1, 0.0, 0.2, 0.0, 0.4, 0.0));
+    fresh.tree.forward(q);
+    for (int f = 0; f < walked.tree.num_frames(); ++f) {
+      ASSERT_TRUE(walked.tree.pose(f).matrix() == fresh.tree.pose(f).matrix())
+          << "step " << step << ", frame " << walked.tree.frame(f).name;
+    }
+    walked.tree.position_jacobian(walked.tip, Eigen::Vector3d(0.01, 0.02, 0.03), jw);
+    fresh.tree.position_jacobian(fresh.tip, Eigen::Vector3d(0.01, 0.02, 0.03), jf);
+    ASSERT_TRUE(jw == jf) << "step " << step;  // joint frames and free-joint rates too
+  }
+}
+
 TEST(KinematicTreeTest, JacobianColumnsOfJointsOutsideThePathAreZero) {
   TestTree t = all_joint_types();
   const int side = t.tree.add_frame("side", "base", make_pose(0.3, 0, 0, 0, 0, 0),
@@ -225,6 +268,11 @@ TEST(KinematicTreeTest, JacobianColumnsOfJointsOutsideThePathAreZero) {
   EXPECT_EQ(j.col(t.tree.frame(side).q_index).norm(), 0.0);
   t.tree.position_jacobian(side, Eigen::Vector3d::Zero(), j);
   EXPECT_EQ(j.col(t.tree.frame(t.object).q_index).norm(), 0.0);
+  // The projected row leaves the coordinates off the path as they were.
+  Eigen::MatrixXd row = Eigen::MatrixXd::Constant(1, t.tree.num_coordinates(), 7.0);
+  t.tree.add_projected_position_jacobian(t.tip, Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 1, 1), 1.0, row.row(0));
+  EXPECT_EQ(row(0, t.tree.frame(side).q_index), 7.0);
+  EXPECT_NE(row(0, t.tree.frame(t.object).q_index), 7.0);
 }
 
 TEST(KinematicTreeTest, PandaTcpJacobianMatchesFiniteDifferences) {
@@ -253,6 +301,7 @@ TEST(KinematicTreeTest, ForwardAndJacobiansAllocateNothing) {
     tree.rotation_jacobian(tcp, j3);
     t.tree.forward(q2);
     t.tree.position_jacobian(t.tip, Eigen::Vector3d(0.1, 0, 0), k3);
+    t.tree.add_projected_position_jacobian(t.tip, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::UnitX(), 2.0, k3.row(1));
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   // Positive control: the counter does see allocations.

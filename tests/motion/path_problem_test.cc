@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -172,6 +173,61 @@ TEST(PathProblemTest, ConstraintHessiansMatchFiniteDifferences) {
   for (std::uint64_t seed : {4u, 5u}) {
     EXPECT_TRUE(dvr::testing::derivatives_match_finite_differences(p.program(), random_point(p, seed), options));
   }
+}
+
+// Each collision row is its own evaluator, so its finite-difference curvature perturbs only the
+// joints of its pair's two chains: the Hessian block of a row between links of one arm and the
+// table (or the other arm) has joints of the robots it names only, whatever other pairs its
+// slice has.
+TEST(PathProblemTest, EachCollisionRowIsAnEvaluatorOverItsPairsChainsOnly) {
+  const domains::pick_place::MotionScene scene = domains::pick_place::load_motion_scene(dvr::testing::source_dir() + "/domains/pick_place/motion_scenes/handover.yaml");
+  PathSpec spec = scene.spec(static_cast<int>(scene.actions.size()));
+  spec.collisions.cutoff = 10.0;  // every allowed pair gets a row at every slice
+  const PathProblem p(spec, Timing{static_cast<int>(scene.actions.size()), 2, 1.0, 2});
+  ASSERT_GT(p.num_collision_rows(), 0);
+  std::map<int, std::string> joint_of;  // global variable -> active joint name
+  for (int t = 0; t < p.num_slices(); ++t) {
+    for (int j = 0; j < p.num_active(); ++j) {
+      if (p.slice_variable(t, j) >= 0) joint_of[p.slice_variable(t, j)] = spec.active[static_cast<std::size_t>(j)];
+    }
+  }
+  int rows = 0, checked = 0, both_arms = 0;
+  for (const auto& e : p.program().evaluators()) {
+    if (e->name().rfind("collision@", 0) != 0) continue;
+    ASSERT_EQ(e->num_rows(), 1) << e->name();
+    ++rows;
+    const std::string label = e->row_label(0);  // collision(shape a,shape b)@t
+    const std::string pair = label.substr(0, label.find('@'));
+    const std::size_t comma = pair.find(',');
+    const std::string a = pair.substr(pair.find('(') + 1, comma - pair.find('(') - 1);
+    const std::string b = pair.substr(comma + 1, pair.size() - comma - 2);
+    auto robot = [](const std::string& shape) -> std::string {
+      for (const char* prefix : {"left_", "right_"}) {
+        if (shape.rfind(prefix, 0) == 0) return prefix;
+      }
+      return shape.rfind("table", 0) == 0 ? "static" : "";
+    };
+    const std::string ra = robot(a), rb = robot(b);
+    if (ra.empty() || rb.empty()) continue;  // a held or resting object: its chain is a gripper's
+    ASSERT_TRUE(e->has_hessian()) << label;
+    std::set<int> curved;  // global variables of the row's Hessian block
+    for (const auto& [i, j] : e->hessian_sparsity()) {
+      curved.insert(e->variables()[static_cast<std::size_t>(i)]);
+      curved.insert(e->variables()[static_cast<std::size_t>(j)]);
+    }
+    std::set<std::string> robots;
+    for (int v : curved) {
+      ASSERT_TRUE(joint_of.count(v)) << label << ": variable " << v << " is not an arm joint";
+      robots.insert(joint_of[v].substr(0, joint_of[v].find('_') + 1));
+    }
+    for (const std::string& r : robots) EXPECT_TRUE(r == ra || r == rb) << label << " has joints of " << r;
+    EXPECT_FALSE(robots.empty()) << label;
+    both_arms += robots.size() == 2 ? 1 : 0;
+    ++checked;
+  }
+  EXPECT_EQ(rows, p.num_collision_rows());
+  EXPECT_GT(checked, 10);
+  EXPECT_GT(both_arms, 0);  // arm-vs-arm rows couple the two arms, and only they do
 }
 
 // Objective::curvature: an objective with it off gets no second derivatives (its evaluators
