@@ -15,6 +15,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_number.h"
 
 namespace dvr::learning {
 
@@ -102,7 +103,7 @@ Container decode(const std::string& path, const std::string& expected_kind) {
   }
   std::uint64_t payload_size = 0;
   try {
-    payload_size = c.header.at("payload_size").get<std::uint64_t>();
+    payload_size = core::json_integer<std::uint64_t>(c.header.at("payload_size"));
   } catch (const nlohmann::json::exception&) {
     fail("corrupt header (no payload size)");
   }
@@ -122,7 +123,8 @@ Container decode(const std::string& path, const std::string& expected_kind) {
     for (const auto& t : c.header.at("tensors")) {
       NamedArray a;
       a.name = t.at("name").get<std::string>();
-      a.shape = t.at("shape").get<std::vector<std::int64_t>>();
+      if (!t.at("shape").is_array()) fail("corrupt header (tensor " + a.name + ": shape is not an array)");
+      for (const auto& d : t.at("shape")) a.shape.push_back(core::json_integer<std::int64_t>(d));
       // The element count, checked against the payload dimension by dimension: the product of
       // the shape could overflow 64 bits and wrap to a small number.
       const std::uint64_t max_count = payload_size / sizeof(float);
@@ -133,7 +135,7 @@ Container decode(const std::string& path, const std::string& expected_kind) {
         if (n != 0 && count > max_count / n) fail("tensor " + a.name + " out of bounds");
         count *= n;
       }
-      const auto offset = t.at("offset").get<std::uint64_t>();
+      const auto offset = core::json_integer<std::uint64_t>(t.at("offset"));
       if (offset > payload_size || count * sizeof(float) > payload_size - offset) fail("tensor " + a.name + " out of bounds");
       a.values.resize(count);
       // (memcpy with the null data() of an empty vector is undefined even for 0 bytes.)
@@ -141,8 +143,8 @@ Container decode(const std::string& path, const std::string& expected_kind) {
       c.tensors.push_back(std::move(a));
     }
     for (const auto& b : c.header.at("blobs")) {
-      const auto offset = b.at("offset").get<std::uint64_t>();
-      const auto size = b.at("size").get<std::uint64_t>();
+      const auto offset = core::json_integer<std::uint64_t>(b.at("offset"));
+      const auto size = core::json_integer<std::uint64_t>(b.at("size"));
       if (offset > payload_size || size > payload_size - offset) fail("blob out of bounds");
       c.blobs[b.at("name").get<std::string>()] = bytes.substr(payload + offset, size);
     }
@@ -280,7 +282,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     }
   }
   try {
-    k.epochs_done = c.header.at("epochs_done").get<int>();
+    k.epochs_done = core::json_integer<int>(c.header.at("epochs_done"));
     k.fingerprint = c.header.at("fingerprint").get<std::string>();
     k.history_json = c.header.at("history").get<std::string>();
   } catch (const nlohmann::json::exception&) {

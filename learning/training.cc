@@ -15,6 +15,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/json_number.h"
 #include "core/stopwatch.h"
 #include "learning/model_file.h"
 
@@ -438,15 +439,15 @@ std::vector<EpochMetrics> history_from_json(const std::string& text, const std::
   try {
     for (const auto& e : nlohmann::json::parse(text)) {
       EpochMetrics m;
-      m.epoch = e.at("epoch").get<int>();
+      m.epoch = core::json_integer<int>(e.at("epoch"));
       m.train_loss = num(e.at("train_loss"));
       m.validation_loss = num(e.at("validation_loss"));
       m.validation.accuracy = num(e.at("accuracy"));
       m.validation.precision = num(e.at("precision"));
       m.validation.recall = num(e.at("recall"));
       m.validation.auc = num(e.at("auc"));
-      m.validation.count = e.at("validation_prefixes").get<std::size_t>();
-      m.validation.positives = e.at("validation_feasible").get<std::size_t>();
+      m.validation.count = core::json_integer<std::size_t>(e.at("validation_prefixes"));
+      m.validation.positives = core::json_integer<std::size_t>(e.at("validation_feasible"));
       m.seconds = e.at("seconds").get<double>();
       out.push_back(m);
     }

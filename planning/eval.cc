@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_number.h"
 
 namespace dvr::planning {
 
@@ -161,13 +162,13 @@ std::vector<RunRecord> read_run_records(const std::string& out_dir) {
       r.scene = j.at("scene").get<std::string>();
       r.strategy = j.at("strategy").get<std::string>();
       r.status = j.at("status").get<std::string>();
-      r.index = j.at("index").get<std::uint64_t>();
+      r.index = core::json_integer<std::uint64_t>(j.at("index"));
       r.solved = j.at("solved").get<bool>();
-      r.length = r.solved ? j.at("length").get<int>() : 0;
+      r.length = r.solved ? core::json_integer<int>(j.at("length")) : 0;
       r.sequence = j.at("sequence").get<std::vector<std::string>>();
       for (int l = 0; l < 3; ++l) {
         const char* level = core::bound_level_name(static_cast<core::BoundLevel>(l));
-        r.nlps[l] = j.at("nlps").at(level).get<long>();
+        r.nlps[l] = core::json_integer<long>(j.at("nlps").at(level));
         r.nlp_seconds[l] = j.at("nlp_seconds_per_level").at(level).get<double>();
       }
       r.seconds = j.at("seconds").get<double>();

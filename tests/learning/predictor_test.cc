@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -269,6 +271,42 @@ TEST(LearningModelFile, TensorShapesBeyondThePayloadAreRejected) {
     } catch (const core::InputError& e) {
       EXPECT_EQ(std::string(e.what()),
                 path + ": tensor w out of bounds (expected a dvr checkpoint file, see docs/datasets.md)");
+    }
+  }
+}
+
+// Found by fuzzing (fuzz/fuzz_model_file, UBSan): a header whose payload size is a float beyond
+// 64 bits reached an undefined float-to-integer cast inside the JSON library. Now a one-line
+// error. No libtorch needed.
+TEST(LearningModelFile, APayloadSizeThatIsNotAnIntegerIsAnInputError) {
+  Checkpoint k;
+  k.config = testing::small_model(4);
+  k.parameters = {{"w", {2}, {1.5f, -2}}};
+  k.optimizer_state = "x";
+  const std::string dir = dvr::testing::scratch_dir();
+  write_checkpoint(dir + "/good.ckpt", k);
+  const std::string bytes = core::read_file(dir + "/good.ckpt");
+  std::uint64_t header_size = 0;
+  std::memcpy(&header_size, bytes.data() + 12, 8);  // little-endian, as the format says
+  const std::string header = bytes.substr(20, header_size);
+  const std::size_t key = header.find("\"payload_size\":");
+  ASSERT_NE(key, std::string::npos);
+  const std::size_t start = key + std::string("\"payload_size\":").size();
+  const std::size_t end = header.find_first_of(",}", start);
+  for (const std::string value : {"4.44444e+20", "8.0", "-8", "\"8\""}) {
+    const std::string changed = header.substr(0, start) + value + header.substr(end);
+    const std::uint64_t changed_size = changed.size();
+    std::string out = bytes.substr(0, 12);
+    out.append(reinterpret_cast<const char*>(&changed_size), 8);
+    out += changed + bytes.substr(20 + header_size);
+    const std::string path = dir + "/float_size.ckpt";
+    core::write_file_atomically(path, out, true);
+    try {
+      read_checkpoint(path);
+      ADD_FAILURE() << "payload_size " << value << " was accepted";
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                path + ": corrupt header (no payload size) (expected a dvr checkpoint file, see docs/datasets.md)");
     }
   }
 }
