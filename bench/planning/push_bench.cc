@@ -179,6 +179,24 @@ void goal_sequences(const logic::Task& task, const logic::Word* state, int max_l
   }
 }
 
+// CPU milliseconds per round of every row with its Jacobian and then the Lagrangian Hessian with
+// every multiplier 1, at the solved path (--evaluation-cost).
+void print_evaluation_cost(const motion::BoundResult& path, int rounds) {
+  solvers::ProgramAssembly assembly(path.problem->program());
+  const std::vector<double> ones(static_cast<std::size_t>(assembly.num_constraints()), 1.0);
+  std::vector<double> hessian(assembly.hessian_rows().size());
+  const std::clock_t start = std::clock();  // CPU time: other jobs may share the machine
+  for (int round = 0; round < rounds; ++round) {
+    assembly.evaluate(path.solver.x.data(), true);
+    assembly.hessian(1.0, ones.data(), hessian.data());
+  }
+  const double ms = 1e3 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC / rounds;
+  std::printf("  evaluation: %.3f ms per Jacobian + Hessian round (%d rounds), path %s after %d iterations, "
+              "%d variables, %d constraints, %zu Hessian entries\n",
+              ms, rounds, path.feasible ? "feasible" : "infeasible", path.solver.iterations, assembly.num_variables(),
+              assembly.num_constraints(), hessian.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -262,44 +280,27 @@ int main(int argc, char** argv) {
           times.push_back(seconds);
           std::printf("%-14s %-70s %-10s %9.3f %9.3f\n", backend.c_str(), sequences[k].c_str(),
                       e.feasible ? "feasible" : "infeasible", seconds, evaluator.counters().seconds[1]);
-          if (evaluation_rounds > 0) {
-            const motion::SpecBuilder build = evaluator.builder(seqs[k]);
-            const int n = static_cast<int>(seqs[k].size());
-            const motion::BoundResult key = motion::solve_sequence_bound(build, n, options);
-            const motion::BoundResult path = motion::solve_path(build, n, options, &key);
-            if (path.problem && !path.solver.x.empty()) {
-              solvers::ProgramAssembly assembly(path.problem->program());
-              const std::vector<double> ones(static_cast<std::size_t>(assembly.num_constraints()), 1.0);
-              std::vector<double> hessian(assembly.hessian_rows().size());
-              const std::clock_t start = std::clock();  // CPU time: other jobs may share the machine
-              for (int round = 0; round < evaluation_rounds; ++round) {
-                assembly.evaluate(path.solver.x.data(), true);
-                assembly.hessian(1.0, ones.data(), hessian.data());
-              }
-              std::printf("  evaluation: %.3f ms per Jacobian + Hessian round (%d rounds), path %s after %d iterations, "
-                          "%d variables, %d constraints, %zu Hessian entries\n",
-                          1e3 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC / evaluation_rounds, evaluation_rounds,
-                          path.feasible ? "feasible" : "infeasible", path.solver.iterations, assembly.num_variables(),
-                          assembly.num_constraints(), hessian.size());
-            }
-          }
-          if (trace) {
+          if (trace || evaluation_rounds > 0) {
             // The same bounds solved directly (the evaluator keeps feasible paths only), so that
             // an infeasible path's violations and trajectory show too.
-            const std::vector<std::string> last = split(task.action_name(seqs[k].back()), ' ');
-            std::string object = last.back();
-            if (!object.empty() && object.back() == ')') object.pop_back();
             const motion::SpecBuilder build = evaluator.builder(seqs[k]);
             const int n = static_cast<int>(seqs[k].size());
             const motion::BoundResult key = motion::solve_sequence_bound(build, n, options);
             const motion::BoundResult path = motion::solve_path(build, n, options, &key);
-            std::printf("  trace: sequence bound %s, path %s\n", key.feasible ? "feasible" : "infeasible",
-                        path.feasible ? "feasible" : "infeasible");
-            for (const solvers::Violation& v : path.violations) std::printf("  violated %s = %.4g\n", v.label.c_str(), v.value);
-            if (path.problem && !path.solver.x.empty()) {
-              print_trace(path, object);
-              for (const double h : {1e-4, 1e-6, 1e-8}) check_derivatives(*path.problem, path.solver.x, h);
+            const bool solved = path.problem && !path.solver.x.empty();
+            if (trace) {
+              const std::vector<std::string> last = split(task.action_name(seqs[k].back()), ' ');
+              std::string object = last.back();
+              if (!object.empty() && object.back() == ')') object.pop_back();
+              std::printf("  trace: sequence bound %s, path %s\n", key.feasible ? "feasible" : "infeasible",
+                          path.feasible ? "feasible" : "infeasible");
+              for (const solvers::Violation& v : path.violations) std::printf("  violated %s = %.4g\n", v.label.c_str(), v.value);
+              if (solved) {
+                print_trace(path, object);
+                for (const double h : {1e-4, 1e-6, 1e-8}) check_derivatives(*path.problem, path.solver.x, h);
+              }
             }
+            if (evaluation_rounds > 0 && solved) print_evaluation_cost(path, evaluation_rounds);
           }
           std::fflush(stdout);
         }
