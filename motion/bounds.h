@@ -145,6 +145,10 @@ struct BoundResult {
   // refuted_prefix actions: that prefix's bound is infeasible as well. 0: decided by a solve, or
   // feasible.
   int refuted_prefix = 0;
+  // Key levels: infeasible because a shorter sequence's bound is, that sequence by name (set by
+  // a caller that knows the sequences, planning::SceneEvaluator's action relaxations; the
+  // violations and solver fields are that bound's). Empty otherwise.
+  std::string relaxation;
   bool from_sequence_bound = false;  // path level: infeasible because the sequence bound is
                                      // (violations, keys and solver fields are the sequence's)
   int collision_rounds = 0;      // path level: re-solves after adding collision pairs that the

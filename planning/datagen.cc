@@ -43,7 +43,7 @@ learning::SceneRecord label_scene(const PlanningScene& scene, const PlannerConfi
   out.parameters = std::move(parameters);
   LabelStats st;
   const logic::Task task = scene.domain->make_task(scene);
-  SceneEvaluator evaluator(scene, task, config.bounds);
+  SceneEvaluator evaluator(scene, task, config.bounds, config.evaluator);
   logic::Tree tree(task, options.max_length);
   std::deque<logic::NodeId> frontier;
   if (tree.has_leaves()) frontier.push_back(tree.root());

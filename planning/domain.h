@@ -66,6 +66,16 @@ class Domain {
   // i + 1): the scene's start plus each action's skills.
   virtual motion::PathSpec spec(const PlanningScene& scene, const logic::Task& task,
                                 const std::vector<logic::ActionId>& sequence, int num_actions) const = 0;
+  // A relaxation of one action at the key bound levels (pose and sequence): a shorter sequence R
+  // such that, at either level, an infeasible bound of R proves the bound of the first k + 1
+  // actions of `sequence` infeasible at that level. R must depend on `sequence`[0..k] only, and
+  // must differ from that prefix. Typical: an action that is the first to touch its objects,
+  // which meets the same rows on the same free variables as when it is the only action (e.g.
+  // pick_place's first grasp of an object from its start pose). The evaluator solves R once per
+  // scene (cached like any prefix) and lets its verdict refute every sequence that maps to it
+  // (SceneEvaluator, EvaluatorOptions::relax_actions). Empty: none (the default).
+  virtual std::vector<logic::ActionId> action_relaxation(const PlanningScene& scene, const logic::Task& task,
+                                                         const std::vector<logic::ActionId>& sequence, int k) const;
   // An independent check of a path-feasible solution of the whole `sequence`, from the solved
   // trajectory rather than the NLP's rows (e.g. the target lies in the goal region, upright).
   // Returns "" when the goal holds, otherwise what is wrong.

@@ -13,6 +13,7 @@ std::string infeasibility_reason(const motion::BoundResult& r) {
   std::ostringstream out;
   out << core::bound_level_name(r.level) << " bound infeasible";
   if (r.from_sequence_bound) out << " (decided by the sequence bound)";
+  if (!r.relaxation.empty()) out << " (decided by the bound of its relaxation " << r.relaxation << ")";
   if (!r.violations.empty()) {
     out << ":";
     for (std::size_t i = 0; i < r.violations.size() && i < 3; ++i) {
@@ -25,8 +26,9 @@ std::string infeasibility_reason(const motion::BoundResult& r) {
   return out.str();
 }
 
-SceneEvaluator::SceneEvaluator(const PlanningScene& scene, const logic::Task& task, motion::BoundOptions options)
-    : scene_(scene), task_(task), options_(std::move(options)) {
+SceneEvaluator::SceneEvaluator(const PlanningScene& scene, const logic::Task& task, motion::BoundOptions options,
+                               EvaluatorOptions evaluator)
+    : scene_(scene), task_(task), options_(std::move(options)), evaluator_options_(evaluator) {
   DVR_DEMAND(scene_.domain != nullptr, "planning scene '" << scene_.name << "' has no domain");
 }
 
@@ -66,8 +68,35 @@ const motion::BoundResult& SceneEvaluator::key_bound(const std::vector<logic::Ac
   }
   const int n = static_cast<int>(sequence.size());
   motion::BoundResult r;
-  bool solved = true;
-  if (level == BoundLevel::kPose) {
+  bool solved = true, relaxed = false;
+  if (evaluator_options_.relax_actions) {
+    for (int k = 0; k < n && !relaxed; ++k) {
+      const std::vector<logic::ActionId> relaxation = scene_.domain->action_relaxation(scene_, task_, sequence, k);
+      if (relaxation.empty()) continue;
+      // Strictly shorter than the prefix it relaxes: the recursion ends.
+      DVR_DEMAND(relaxation.size() <= static_cast<std::size_t>(k),
+                 "domain " << scene_.domain->name() << ": the relaxation of action " << k << " is not shorter than its prefix");
+      const motion::BoundResult& bound = key_bound(relaxation, level);
+      if (bound.stopped) return bound;
+      if (bound.feasible) continue;
+      // Infeasible for every sequence whose first k + 1 actions map to it, so for that prefix too.
+      r = bound;
+      r.num_actions = n;
+      r.keys.clear();
+      r.switch_values.clear();
+      r.key_slices.clear();
+      r.switch_keys.clear();
+      r.refuted_prefix = k + 1;
+      r.relaxation.clear();
+      for (logic::ActionId a : relaxation) r.relaxation += (r.relaxation.empty() ? "" : " ") + task_.action_name(a);
+      relaxed = true;
+      solved = false;
+      ++counters_.decided[l];
+    }
+  }
+  if (relaxed) {
+    // decided by a relaxation, no solve
+  } else if (level == BoundLevel::kPose) {
     const motion::BoundResult* parent = nullptr;
     if (n > 1) {
       const std::vector<logic::ActionId> prefix(sequence.begin(), sequence.end() - 1);

@@ -6,6 +6,10 @@
 //   pose:     the parent's pose bound (cached, or solved first) fixes the earlier keys; an
 //             infeasible parent decides without a solve;
 //   sequence: all keys of the prefix jointly;
+//   relaxed:  before a pose or sequence bound is solved, each action the domain relaxes to a
+//             shorter sequence (Domain::action_relaxation, e.g. the first grasp of an object)
+//             has that sequence's bound looked up (solved once, cached); an infeasible one
+//             decides the bound without a solve (EvaluatorOptions::relax_actions);
 //   path:     initialized from the sequence bound's keys (cached, or solved first); an
 //             infeasible sequence bound decides without a path solve (it is a relaxation);
 //             a feasible path must also pass the domain's independent goal check.
@@ -31,16 +35,26 @@ struct EvaluatorCounters {
   std::array<long, core::kNumBoundLevels> infeasible{};  // of which infeasible
   std::array<double, core::kNumBoundLevels> seconds{};   // time in those solves
   std::array<long, core::kNumBoundLevels> cached{};      // requests answered from the cache
-  std::array<long, core::kNumBoundLevels> decided{};     // decided by an earlier level (no solve)
+  std::array<long, core::kNumBoundLevels> decided{};     // decided without a solve: by an earlier level, an
+                                                         // infeasible pose parent or an action relaxation
   long goal_check_failures = 0;                          // feasible paths that missed the goal
   long total_solves() const { return solves[0] + solves[1] + solves[2]; }
   double total_seconds() const { return seconds[0] + seconds[1] + seconds[2]; }
 };
 
+// What the evaluator itself does beyond the bound levels (a planner configuration's
+// `evaluator:` section, planning/planner.h).
+struct EvaluatorOptions {
+  // Decide key bounds by the domain's action relaxations (see above). Off: every bound is solved
+  // (the verdicts are the same unless a local solver's verdicts differ between the two problems).
+  bool relax_actions = true;
+};
+
 class SceneEvaluator final : public logic::SkeletonEvaluator {
  public:
   // The scene and task must outlive the evaluator.
-  SceneEvaluator(const PlanningScene& scene, const logic::Task& task, motion::BoundOptions options);
+  SceneEvaluator(const PlanningScene& scene, const logic::Task& task, motion::BoundOptions options,
+                 EvaluatorOptions evaluator = {});
 
   // Every solve of this call is capped by `deadline` (motion::BoundOptions::deadline); a result
   // it cut short is returned as stopped and not cached, so that a later call solves it again.
@@ -79,6 +93,7 @@ class SceneEvaluator final : public logic::SkeletonEvaluator {
   const PlanningScene& scene_;
   const logic::Task& task_;
   motion::BoundOptions options_;
+  EvaluatorOptions evaluator_options_;
   std::map<std::vector<logic::ActionId>, Entry> cache_;
   std::shared_ptr<motion::BoundResult> stopped_;
   EvaluatorCounters counters_;

@@ -8,12 +8,16 @@
 namespace dvr::planning {
 
 PlannerConfig parse_planner_config(const core::ConfigNode& root) {
-  root.require_only_keys({"search", "bounds", "datagen"});
+  root.require_only_keys({"search", "bounds", "evaluator", "datagen"});
   PlannerConfig c;
   c.source = root.file();
   if (auto d = root.find("datagen")) {
     d->require_only_keys({"exhaustive"});
     c.datagen_exhaustive = d->get<bool>("exhaustive");
+  }
+  if (auto e = root.find("evaluator")) {
+    e->require_only_keys({"relax_actions"});
+    c.evaluator.relax_actions = e->get<bool>("relax_actions", c.evaluator.relax_actions);
   }
   c.search = logic::parse_search_options(root["search"]);
   if (auto b = root.find("bounds")) c.bounds = motion::parse_bound_options(*b);
@@ -42,7 +46,7 @@ PlanResult plan_scene(const PlanningScene& scene, const PlannerConfig& config, c
   out.strategy = config.search.strategy;
   auto task = std::make_shared<logic::Task>(scene.domain->make_task(scene));
   out.task = task;
-  SceneEvaluator evaluator(scene, *task, config.bounds);
+  SceneEvaluator evaluator(scene, *task, config.bounds, config.evaluator);
   if (progress) evaluator.set_on_solve([&](const EvaluatorCounters& c) { progress(c, watch.seconds()); });
   auto strategy = logic::make_search_strategy(config.search, core::InputLocation{config.source, 0, 0, "search.strategy"});
   std::unique_ptr<logic::Predictor> predictor;

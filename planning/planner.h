@@ -21,10 +21,12 @@ namespace dvr::planning {
 //   search: {strategy: multibound, max_length: 6, time_budget: 600, ...}   (logic/search.h)
 //   bounds: {steps_per_phase: 10, levels: {pose: [nlopt/slsqp]}, ...}      (motion::parse_bound_options,
 //                                                                           on top of motion/configs/bounds.yaml)
+//   evaluator: {relax_actions: true}                                       (planning/evaluator.h)
 struct PlannerConfig {
   std::string source;
   logic::SearchOptions search;
   motion::BoundOptions bounds;
+  EvaluatorOptions evaluator;
   // `datagen: {exhaustive: true}`: dvr datagen labels every leaf up to max_length with its path
   // NLP, without sequence-bound pruning or stopping after the shortest length (planning/datagen.h;
   // pushing, whose key-level bounds are not relaxations).

@@ -62,6 +62,11 @@ learning::SceneImages Domain::scene_images(const PlanningScene&, const logic::Ta
 
 std::vector<geometry::RasterItem> Domain::goal_shapes(const PlanningScene&) const { return {}; }
 
+std::vector<logic::ActionId> Domain::action_relaxation(const PlanningScene&, const logic::Task&,
+                                                       const std::vector<logic::ActionId>&, int) const {
+  return {};
+}
+
 motion::Region parse_region(const core::ConfigNode& r, const motion::MotionWorld& world) {
   r.require_only_keys({"surface", "center", "half"});
   motion::Region region;

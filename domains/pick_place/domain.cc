@@ -152,6 +152,27 @@ class PickPlaceDomain final : public planning::Domain {
     return spec;
   }
 
+  // The first grasp of an object (no earlier action names it; a handover is never the first)
+  // relaxes to the one-action sequence of that grasp from the start. Only grasps move objects,
+  // so the object still rests at its start pose; the grasp's rows (top_grasp's and the reach
+  // row) read that pose, the arm's key joints and the new grasp switch, which no earlier row
+  // constrains: the key levels have costs, not rows, between keys, and with key_collisions the
+  // one-action problem's table pairs are a subset (the other arm holds nothing). The arm is free
+  // in the start state, so the one-action sequence is valid.
+  std::vector<logic::ActionId> action_relaxation(const planning::PlanningScene&, const logic::Task& task,
+                                                 const std::vector<logic::ActionId>& sequence, int k) const override {
+    if (k <= 0 || k >= static_cast<int>(sequence.size())) return {};
+    const logic::ActionId a = sequence[static_cast<std::size_t>(k)];
+    if (task.schema(a).name != "grasp") return {};
+    const int object = task.arguments(a).at(1);
+    for (int i = 0; i < k; ++i) {
+      for (int arg : task.arguments(sequence[static_cast<std::size_t>(i)])) {
+        if (arg == object) return {};
+      }
+    }
+    return {a};
+  }
+
   std::string check_solution(const planning::PlanningScene& scene, const logic::Task&,
                              const std::vector<logic::ActionId>&, const motion::BoundResult& path) const override {
     const Goal& goal = scene.domain_data<Goal>();

@@ -8,6 +8,10 @@ search:
   # guided and cost: a leaf refuted by its sequence bound has its prefixes bounded too, and the
   # shortest infeasible one is cut (a proof); false: the paper's Algorithm 1, leaves only.
   refute_prefixes: true
+# A first grasp of an object is bounded once as the one-action sequence from the start, and an
+# infeasible one decides every sequence bound that contains it (planning/evaluator.h).
+evaluator:
+  relax_actions: true
 bounds:                  # motion/configs/bounds.yaml is the base; these keys replace its values
   steps_per_phase: 10
   phase_duration: 1.0

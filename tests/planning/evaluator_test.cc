@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/interrupt.h"
+#include "planning/planner.h"
 
 #include "tests/testing/test_paths.h"
 
@@ -159,6 +160,118 @@ TEST(SceneEvaluator, AnInterruptStopsTheSolveWithoutAVerdict) {
   e = ev.evaluate(task, seq, BoundLevel::kPath, kNoBudget);
   EXPECT_FALSE(e.stopped);
   EXPECT_TRUE(e.feasible) << e.reason;
+}
+
+// Two boxes: b1 at the edge of the left arm's reach, 0.83 m from its base and 1.39 m from the
+// right arm's, where no constant reach row decides (the sampler's reach model, 0.8 m, says
+// neither arm reaches it; sampled scene 104 of seed 1000); b2 within the right arm's reach.
+PlanningScene edge_of_reach_scene() {
+  const std::string text =
+      "name: edge_of_reach\n"
+      "domain: pick_place\n"
+      "world:\n"
+      "  frames: [ {name: table, parent: world, pose: {xyz: [0, 0, 0.6]}, shapes: [{name: table_top, pose: {xyz: [0, 0, -0.05]}, shape: {type: box, size: [2.3, 1.24, 0.1]}}]} ]\n"
+      "  robots:\n"
+      "    - {urdf: \"dvr:panda.urdf\", prefix: left_,  parent: table, pose: {xyz: [-0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}, home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]}\n"
+      "    - {urdf: \"dvr:panda.urdf\", prefix: right_, parent: table, pose: {xyz: [0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}, home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]}\n"
+      "  objects:\n"
+      "    - {name: b1, parent: table, pose: {xyz: [-0.8937, 0.3618, 0.0269], rpy: [0, 0, -0.146]}, shapes: [{shape: {type: box, size: [0.0533, 0.0584, 0.0538]}}]}\n"
+      "    - {name: b2, parent: table, pose: {xyz: [0.6, 0.1, 0.0538], rpy: [0, 0, 1.39]}, shapes: [{shape: {type: box, size: [0.0605, 0.0431, 0.1076]}}]}\n"
+      "regions:\n"
+      "  goal: {surface: table, center: [0.3, 0.25], half: [0.0563, 0.0563]}\n"
+      "goal: {object: b1, region: goal}\n";
+  return planning_scene_from_string(text, "edge_of_reach.yaml", dvr::testing::source_dir());
+}
+
+// The edge-of-reach scene with the pick_place planner's bound options, evaluated with the
+// domain's action relaxations and without them.
+struct RelaxedAndSolved {
+  static EvaluatorOptions without() {
+    EvaluatorOptions o;
+    o.relax_actions = false;
+    return o;
+  }
+  PlanningScene scene = edge_of_reach_scene();
+  logic::Task task = scene.domain->make_task(scene);
+  motion::BoundOptions options = default_planner_config(*scene.domain).bounds;
+  SceneEvaluator relaxed{scene, task, options}, solved{scene, task, options, without()};
+};
+
+// The first grasp of an object is bounded once, alone, and its infeasible bound refutes every
+// prefix that ends with it, at the pose and the sequence level, without a solve: the same
+// verdicts as solving each prefix (relax_actions off), from one solve instead of one per prefix.
+TEST(SceneEvaluator, AnInfeasibleFirstGraspIsBoundedOnceAndRefutesEveryPrefixEndingWithIt) {
+  RelaxedAndSolved t;
+  const logic::Task& task = t.task;
+  SceneEvaluator &relaxed = t.relaxed, &solved = t.solved;
+  const std::vector<std::vector<logic::ActionId>> prefixes = {
+      actions(task, {"(grasp right b2 m1)", "(place right b2 table)", "(grasp left b1 m3)"}),
+      actions(task, {"(grasp right b2 m2)", "(grasp left b1 m3)"}),
+      actions(task, {"(grasp right b2 m3)", "(place right b2 goal)", "(grasp left b1 m3)"}),
+  };
+  // The grasp alone: infeasible by a solve (no constant row names it: refuted_prefix 0).
+  const auto grasp = actions(task, {"(grasp left b1 m3)"});
+  const logic::Evaluation alone = solved.evaluate(task, grasp, BoundLevel::kSequence, kNoBudget);
+  ASSERT_FALSE(alone.feasible);
+  EXPECT_EQ(alone.refuted_prefix, 0) << alone.reason;
+  EXPECT_EQ(alone.reason.find(".reach"), std::string::npos) << alone.reason;
+  for (const BoundLevel level : {BoundLevel::kSequence, BoundLevel::kPose}) {
+    const auto l = static_cast<std::size_t>(level);
+    const long solves_before = relaxed.counters().solves[l];
+    for (const auto& prefix : prefixes) {
+      const logic::Evaluation a = relaxed.evaluate(task, prefix, level, kNoBudget);
+      const logic::Evaluation b = solved.evaluate(task, prefix, level, kNoBudget);
+      EXPECT_FALSE(b.feasible) << core::bound_level_name(level) << ": " << b.reason;
+      EXPECT_FALSE(a.feasible) << core::bound_level_name(level);
+      // The refuting action is the last: the prefix itself, whose bound is infeasible.
+      EXPECT_EQ(a.refuted_prefix, static_cast<int>(prefix.size())) << core::bound_level_name(level);
+      EXPECT_NE(a.reason.find("relaxation (grasp left b1 m3)"), std::string::npos) << a.reason;
+    }
+    // One solve (the grasp alone) decided all three.
+    EXPECT_EQ(relaxed.counters().solves[l] - solves_before, 1) << core::bound_level_name(level);
+    EXPECT_EQ(relaxed.counters().decided[l], 3) << core::bound_level_name(level);
+    EXPECT_GE(solved.counters().solves[l], 3) << core::bound_level_name(level);
+  }
+}
+
+// A feasible relaxation decides nothing: the prefix is solved, with the same verdict as without
+// relaxations; a grasp after the object was moved (a re-grasp, a handover) is not relaxed.
+TEST(SceneEvaluator, AFeasibleFirstGraspLeavesThePrefixToItsOwnSolve) {
+  RelaxedAndSolved t;
+  const logic::Task& task = t.task;
+  SceneEvaluator &relaxed = t.relaxed, &solved = t.solved;
+  const auto regrasp = actions(task, {"(grasp right b2 m1)", "(place right b2 table)", "(grasp right b2 m2)"});
+  const auto second = actions(task, {"(grasp left b1 m3)", "(grasp right b2 m1)"});
+  for (const auto& prefix : {regrasp, second}) {
+    const logic::Evaluation a = relaxed.evaluate(task, prefix, BoundLevel::kSequence, kNoBudget);
+    const logic::Evaluation b = solved.evaluate(task, prefix, BoundLevel::kSequence, kNoBudget);
+    EXPECT_EQ(a.feasible, b.feasible) << a.reason << " | " << b.reason;
+    EXPECT_EQ(a.reason.find("relaxation"), std::string::npos) << a.reason;
+  }
+  // The re-grasp is not relaxed (b2 was moved) and the first grasp (k = 0) is the prefix itself:
+  // each prefix is one solve. The second prefix's b2 grasp is relaxed, feasibly: one more solve.
+  EXPECT_EQ(relaxed.counters().solves[kSeq], 3);
+  EXPECT_EQ(solved.counters().solves[kSeq], 2);
+  EXPECT_EQ(relaxed.counters().decided[kSeq], 0);
+  ASSERT_NE(relaxed.cached_bound(actions(task, {"(grasp right b2 m1)"}), BoundLevel::kSequence), nullptr);
+  EXPECT_TRUE(relaxed.cached_bound(actions(task, {"(grasp right b2 m1)"}), BoundLevel::kSequence)->feasible);
+}
+
+// The domain's relaxations: the first grasp of an object after other actions, alone; nothing for
+// the first action, a place, a re-grasp or a handover.
+TEST(SceneEvaluator, PickPlaceRelaxesOnlyTheFirstGraspOfAnObject) {
+  const PlanningScene s = edge_of_reach_scene();
+  const logic::Task task = s.domain->make_task(s);
+  const auto seq = actions(task, {"(grasp right b2 m1)", "(place right b2 table)", "(grasp left b1 m2)",
+                                  "(grasp right b1 m4)", "(place right b1 goal)", "(grasp left b2 m3)"});
+  const std::vector<std::vector<logic::ActionId>> expected = {
+      {}, {}, {seq[2]}, {} /* handover */, {}, {} /* b2 again */};
+  for (int k = 0; k < static_cast<int>(seq.size()); ++k) {
+    EXPECT_EQ(s.domain->action_relaxation(s, task, seq, k), expected[static_cast<std::size_t>(k)]) << "action " << k;
+  }
+  // Only the first k + 1 actions matter.
+  const std::vector<logic::ActionId> shorter(seq.begin(), seq.begin() + 3);
+  EXPECT_EQ(s.domain->action_relaxation(s, task, shorter, 2), expected[2]);
 }
 
 }  // namespace

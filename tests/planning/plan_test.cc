@@ -118,7 +118,15 @@ TEST(PlannerConfig, BadFilesNameTheKey) {
   EXPECT_NE(e.find("magic"), std::string::npos) << e;
   e = error("search: {strategy: bfs, max_length: 4}\nplanner: 1\n");
   EXPECT_NE(e.find("planner"), std::string::npos) << e;
+  e = error("search: {strategy: bfs, max_length: 4}\nevaluator: {relax_actions: sometimes}\n");
+  EXPECT_NE(e.find("planner.yaml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("relax_actions"), std::string::npos) << e;
+  e = error("search: {strategy: bfs, max_length: 4}\nevaluator: {relax: true}\n");
+  EXPECT_NE(e.find("relax"), std::string::npos) << e;
   EXPECT_EQ(error("search: {strategy: bfs, max_length: 4}\n"), "");
+  EXPECT_FALSE(parse_planner_config(core::ConfigNode::load_string(
+                   "search: {strategy: bfs, max_length: 4}\nevaluator: {relax_actions: false}\n", "planner.yaml"))
+                   .evaluator.relax_actions);
 }
 
 // The labelling's budget counts CPU seconds (planning/datagen.h): a budget of 1 us has run out
