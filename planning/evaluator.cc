@@ -54,6 +54,36 @@ void SceneEvaluator::count(BoundLevel level, const std::vector<logic::ActionId>&
   if (on_solve_) on_solve_(counters_);
 }
 
+namespace {
+
+// An infeasible bound's verdict for a longer sequence of n actions: violations, solver fields,
+// refuted prefix and relaxation as they are; no keys (nothing continues from an infeasible bound).
+motion::BoundResult inherited_verdict(const motion::BoundResult& from, int n) {
+  motion::BoundResult r = from;
+  r.num_actions = n;
+  r.keys.clear();
+  r.switch_values.clear();
+  r.key_slices.clear();
+  r.switch_keys.clear();
+  return r;
+}
+
+}  // namespace
+
+SceneEvaluator::Refutation SceneEvaluator::refuting_relaxation(const std::vector<logic::ActionId>& sequence,
+                                                               BoundLevel level) {
+  for (int k = 0; k < static_cast<int>(sequence.size()); ++k) {
+    std::vector<logic::ActionId> relaxation = scene_.domain->action_relaxation(scene_, task_, sequence, k);
+    if (relaxation.empty()) continue;
+    // Strictly shorter than the prefix it relaxes: the recursion ends.
+    DVR_DEMAND(relaxation.size() <= static_cast<std::size_t>(k),
+               "domain " << scene_.domain->name() << ": the relaxation of action " << k << " is not shorter than its prefix");
+    const motion::BoundResult& bound = key_bound(relaxation, level);
+    if (bound.stopped || !bound.feasible) return {&bound, k, std::move(relaxation)};
+  }
+  return {};
+}
+
 const motion::BoundResult& SceneEvaluator::key_bound(const std::vector<logic::ActionId>& sequence, BoundLevel level) {
   DVR_DEMAND(!sequence.empty(), "a bound needs at least one action");
   DVR_DEMAND(level != BoundLevel::kPath, "key_bound is for the pose and sequence levels");
@@ -68,34 +98,17 @@ const motion::BoundResult& SceneEvaluator::key_bound(const std::vector<logic::Ac
   }
   const int n = static_cast<int>(sequence.size());
   motion::BoundResult r;
-  bool solved = true, relaxed = false;
-  if (evaluator_options_.relax_actions) {
-    for (int k = 0; k < n && !relaxed; ++k) {
-      const std::vector<logic::ActionId> relaxation = scene_.domain->action_relaxation(scene_, task_, sequence, k);
-      if (relaxation.empty()) continue;
-      // Strictly shorter than the prefix it relaxes: the recursion ends.
-      DVR_DEMAND(relaxation.size() <= static_cast<std::size_t>(k),
-                 "domain " << scene_.domain->name() << ": the relaxation of action " << k << " is not shorter than its prefix");
-      const motion::BoundResult& bound = key_bound(relaxation, level);
-      if (bound.stopped) return bound;
-      if (bound.feasible) continue;
-      // Infeasible for every sequence whose first k + 1 actions map to it, so for that prefix too.
-      r = bound;
-      r.num_actions = n;
-      r.keys.clear();
-      r.switch_values.clear();
-      r.key_slices.clear();
-      r.switch_keys.clear();
-      r.refuted_prefix = k + 1;
-      r.relaxation.clear();
-      for (logic::ActionId a : relaxation) r.relaxation += (r.relaxation.empty() ? "" : " ") + task_.action_name(a);
-      relaxed = true;
-      solved = false;
-      ++counters_.decided[l];
-    }
-  }
-  if (relaxed) {
-    // decided by a relaxation, no solve
+  bool solved = true;
+  const Refutation relaxed = evaluator_options_.relax_actions ? refuting_relaxation(sequence, level) : Refutation{};
+  if (relaxed.bound && relaxed.bound->stopped) return *relaxed.bound;
+  if (relaxed.bound) {
+    // Infeasible for every sequence whose first k + 1 actions map to it, so for that prefix too.
+    r = inherited_verdict(*relaxed.bound, n);
+    r.refuted_prefix = relaxed.k + 1;
+    r.relaxation.clear();
+    for (logic::ActionId a : relaxed.actions) r.relaxation += (r.relaxation.empty() ? "" : " ") + task_.action_name(a);
+    solved = false;
+    ++counters_.decided[l];
   } else if (level == BoundLevel::kPose) {
     const motion::BoundResult* parent = nullptr;
     if (n > 1) {
@@ -104,10 +117,7 @@ const motion::BoundResult& SceneEvaluator::key_bound(const std::vector<logic::Ac
     }
     if (parent && !parent->feasible) {
       // The chain of pose bounds cannot continue from an infeasible parent.
-      r = *parent;
-      r.num_actions = n;
-      r.keys.clear();
-      r.switch_values.clear();
+      r = inherited_verdict(*parent, n);
       solved = false;
       ++counters_.decided[l];
     } else {

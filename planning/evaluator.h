@@ -87,6 +87,15 @@ class SceneEvaluator final : public logic::SkeletonEvaluator {
   // The cached bound, or the solved one (cached unless stopped; a stopped one lives in stopped_
   // until the next call).
   const motion::BoundResult& key_bound(const std::vector<logic::ActionId>& sequence, core::BoundLevel level);
+  // The first of the domain's action relaxations of `sequence` whose bound at `level` is
+  // infeasible or stopped (solved or cached): that bound, the action k it relaxes and its
+  // actions. bound == nullptr when none.
+  struct Refutation {
+    const motion::BoundResult* bound = nullptr;
+    int k = -1;
+    std::vector<logic::ActionId> actions;
+  };
+  Refutation refuting_relaxation(const std::vector<logic::ActionId>& sequence, core::BoundLevel level);
   logic::Evaluation evaluate_within(const std::vector<logic::ActionId>& skeleton, core::BoundLevel level);
   void count(core::BoundLevel level, const std::vector<logic::ActionId>& sequence, const motion::BoundResult& r);
 
