@@ -28,6 +28,7 @@ struct PlanArgs {
   std::string scene;
   std::string config;
   std::string strategy;
+  std::string solver;  // one NLP backend for every bound level (BoundOptions::use_backend)
   int max_length = 0;
   double time_budget = -1;
   std::string json, trajectory, render, view;
@@ -72,6 +73,13 @@ int run(const PlanArgs& a) {
   }
   if (a.max_length > 0) config.search.max_length = a.max_length;
   if (a.time_budget >= 0) config.search.time_budget = a.time_budget;
+  if (!a.solver.empty()) {
+    try {
+      config.bounds.use_backend(a.solver);
+    } catch (const core::InputError& e) {
+      throw core::InputError({"", 0, 0, "--solver"}, e.message());
+    }
+  }
   if (!a.view.empty()) viewer::require_available();  // before planning, not after
   for (const std::string& out : {a.json, a.trajectory, a.render, a.view}) {
     if (!out.empty()) core::require_writable(out);
@@ -88,6 +96,7 @@ int run(const PlanArgs& a) {
   if (r.solved) {
     std::cout << "plan (" << r.length() << " actions, cost " << r.cost << "):\n";
     for (const std::string& s : r.sequence) std::cout << "  " << s << '\n';
+    if (r.path) std::cout << "path solved by " << r.path->solver.solver_id << '\n';
   } else if (r.status == "infeasible") {
     std::cout << "no feasible action sequence of length <= " << config.search.max_length << '\n';
   } else if (r.status == "gave_up") {
@@ -142,6 +151,9 @@ void add_plan(CLI::App& root, CommandContext& context) {
   plan->add_option("--config", args->config, "planner configuration (default: the domain's planner.yaml)")
       ->check(CLI::ExistingFile);
   plan->add_option("--strategy", args->strategy, "search strategy (bfs, multibound, ...)");
+  plan->add_option("--solver", args->solver,
+                   "one NLP backend for every bound level (ipopt, ceres/auglag, nlopt/slsqp, ...), with the attempts "
+                   "the config lists for it under bounds.backends (default: the config's levels)");
   plan->add_option("--max-length", args->max_length, "longest action sequence considered")->check(CLI::Range(1, 20));
   plan->add_option("--time-budget", args->time_budget, "seconds of wall clock (0: none)")
       ->check(CLI::Range(0.0, 1e7));

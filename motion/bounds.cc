@@ -47,6 +47,7 @@ void BoundOptions::use_backend(const std::string& id) {
     const bool configured = it != backend_levels.end() && !it->second.at(level).empty();
     levels.at(level) = configured ? it->second.at(level) : solvers::SolverPlan::single(id);
   }
+  levels.path_restarts = it != backend_levels.end() ? it->second.path_restarts : std::vector<PathRestart>{};
 }
 
 namespace {
@@ -54,9 +55,27 @@ namespace {
 constexpr BoundLevel kLevels[] = {BoundLevel::kPose, BoundLevel::kSequence, BoundLevel::kPath};
 
 LevelPlans parse_level_plans(const core::ConfigNode& node, LevelPlans plans) {
-  node.require_only_keys({"pose", "sequence", "path"});
+  node.require_only_keys({"pose", "sequence", "path", "path_restarts"});
   for (BoundLevel level : kLevels) {
     if (auto plan = node.find(to_string(level))) plans.at(level) = solvers::parse_plan(*plan);
+  }
+  if (auto restarts = node.find("path_restarts")) {
+    if (!restarts->is_sequence()) {
+      restarts->fail(core::expected_got("a list of {sequence: PLAN, path: PLAN}", "'" + restarts->scalar_text() + "'"));
+    }
+    plans.path_restarts.clear();
+    for (std::size_t i = 0; i < restarts->size(); ++i) {
+      const core::ConfigNode r = (*restarts)[i];
+      if (!r.is_map()) r.fail(core::expected_got("a map {sequence: PLAN, path: PLAN}", "'" + r.scalar_text() + "'"));
+      r.require_only_keys({"sequence", "path"});
+      PathRestart restart;
+      for (const char* key : {"sequence", "path"}) {
+        const auto plan = r.find(key);
+        if (!plan) r.fail(std::string("missing key '") + key + "' (a restart needs a sequence and a path plan)");
+        (std::string(key) == "sequence" ? restart.sequence : restart.path) = solvers::parse_plan(*plan);
+      }
+      plans.path_restarts.push_back(std::move(restart));
+    }
   }
   return plans;
 }
@@ -486,29 +505,69 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   }
   // The path starts from the keys of the sequence bound, or (path_start_key_collisions) from keys
   // solved again with collision rows when those are feasible.
-  const BoundResult* keys = sequence;
-  BoundResult start;
-  bool from_key_collisions = false;
-  if (options.path_start_key_collisions && spec.collisions.enabled) {
-    const PathSpec kc_spec = level_spec(build, n, true, true);
-    const Timing kc_timing{n, options.sequence_steps_per_phase, options.phase_duration, 1};
-    start = run_level_plan(BoundLevel::kSequence, options, [&](const std::string& id, const solvers::Options& so) {
-      auto problem = std::make_shared<PathProblem>(kc_spec, kc_timing);
-      return solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
-                                         options.feasibility_tolerance, options.deadline);
-    });
-    if (start.feasible) {
-      keys = &start;
-      from_key_collisions = true;
+  auto path_from = [&](const BoundResult& sequence_bound, const BoundOptions& opts) {
+    const BoundResult* keys = &sequence_bound;
+    BoundResult start;
+    bool from_key_collisions = false;
+    if (opts.path_start_key_collisions && spec.collisions.enabled) {
+      const PathSpec kc_spec = level_spec(build, n, true, true);
+      const Timing kc_timing{n, opts.sequence_steps_per_phase, opts.phase_duration, 1};
+      start = run_level_plan(BoundLevel::kSequence, opts, [&](const std::string& id, const solvers::Options& so) {
+        auto problem = std::make_shared<PathProblem>(kc_spec, kc_timing);
+        return solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
+                                           opts.feasibility_tolerance, opts.deadline);
+      });
+      if (start.feasible) {
+        keys = &start;
+        from_key_collisions = true;
+      }
     }
+    BoundResult r = run_level_plan(BoundLevel::kPath, opts, [&](const std::string& id, const solvers::Options& so) {
+      // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
+      auto problem = std::make_shared<PathProblem>(spec, timing);
+      return solve_with_collision_rounds(problem,
+                                         problem->interpolated_guess(keys->key_slices, keys->switch_values,
+                                                                     keys->switch_keys, keys->key_slices_per_phase),
+                                         BoundLevel::kPath, n, id, so, opts.feasibility_tolerance, opts.deadline);
+    });
+    r.started_from_key_collisions = from_key_collisions;
+    return r;
+  };
+  BoundResult r = path_from(*sequence, options);
+  // Restarts: another sequence bound (its own plan), then the path from it with the restart's plan.
+  // The first feasible path decides; otherwise the first path's verdict stands. Iterations and
+  // attempts of every solve are summed and reported in order.
+  const std::vector<PathRestart>& restarts = options.levels.path_restarts;
+  for (std::size_t i = 0; i < restarts.size() && !r.feasible && !r.stopped; ++i) {
+    BoundOptions restart_options = options;
+    restart_options.levels.sequence = restarts[i].sequence;
+    restart_options.levels.path = restarts[i].path;
+    restart_options.levels.path_restarts.clear();
+    BoundResult again = solve_sequence_bound(build, n, restart_options);
+    int iterations = again.solver.iterations;
+    std::vector<solvers::AttemptReport> attempts = again.attempts;
+    bool stopped = again.stopped;
+    if (!stopped && (again.feasible || options.solve_infeasible_paths)) {
+      BoundResult path = path_from(again, restart_options);
+      iterations += path.solver.iterations;
+      stopped = path.stopped;
+      if (path.feasible) {
+        path.path_restart = static_cast<int>(i) + 1;
+        path.solver.iterations += r.solver.iterations + again.solver.iterations;
+        attempts.insert(attempts.end(), path.attempts.begin(), path.attempts.end());
+        attempts.insert(attempts.begin(), r.attempts.begin(), r.attempts.end());
+        path.deciding_attempt = static_cast<int>(attempts.size()) - 1;
+        path.attempts = std::move(attempts);
+        r = std::move(path);
+        break;
+      }
+      attempts.insert(attempts.end(), path.attempts.begin(), path.attempts.end());
+    }
+    // Still infeasible: the first path's verdict and solution stand, with this restart's work added.
+    r.solver.iterations += iterations;
+    r.attempts.insert(r.attempts.end(), attempts.begin(), attempts.end());
+    r.stopped = stopped;  // cut short: the restart might have found one
   }
-  BoundResult r = run_level_plan(BoundLevel::kPath, options, [&](const std::string& id, const solvers::Options& so) {
-    // A fresh problem per attempt: the collision rounds of a failed attempt added rows.
-    auto problem = std::make_shared<PathProblem>(spec, timing);
-    return solve_with_collision_rounds(problem, problem->interpolated_guess(keys->key_slices, keys->switch_values, keys->switch_keys, keys->key_slices_per_phase), BoundLevel::kPath, n, id,
-                                       so, options.feasibility_tolerance, options.deadline);
-  });
-  r.started_from_key_collisions = from_key_collisions;
   r.seconds = watch.seconds();
   return r;
 }

@@ -38,9 +38,19 @@ namespace dvr::motion {
 using core::BoundLevel;
 inline const char* to_string(BoundLevel level) { return core::bound_level_name(level); }
 
-// One solver plan per bound level.
+// A second start for an infeasible path: the sequence bound solved again with `sequence` (the
+// cached sequence bound is not changed), then the path from its keys with `path`.
+struct PathRestart {
+  solvers::SolverPlan sequence, path;
+};
+
+// One solver plan per bound level, and the path's restarts.
 struct LevelPlans {
   solvers::SolverPlan pose, sequence, path;
+  // Tried in order when no attempt of `path` is feasible (and the path was solved, not decided
+  // by an infeasible sequence bound): local NLP verdicts depend on the start, and a sequence
+  // bound solved with other settings gives another one. Empty by default.
+  std::vector<PathRestart> path_restarts;
   const solvers::SolverPlan& at(BoundLevel level) const;
   solvers::SolverPlan& at(BoundLevel level);
 };
@@ -110,8 +120,9 @@ const BoundOptions& default_bound_options();
 //   of every attempt), steps_per_phase, sequence_steps_per_phase, phase_duration, order,
 //   collisions, key_collisions,
 //   solve_infeasible_paths,
-//   levels: {pose: PLAN, sequence: PLAN, path: PLAN}           (each optional)
-//   backends: {ID: {pose: PLAN, sequence: PLAN, path: PLAN}}  (use_backend's plans)
+//   levels: {pose: PLAN, sequence: PLAN, path: PLAN,           (each optional)
+//            path_restarts: [{sequence: PLAN, path: PLAN}, ...]}
+//   backends: {ID: {pose: PLAN, sequence: PLAN, path: PLAN, path_restarts: [...]}}  (use_backend's)
 // where PLAN is one attempt or a list (solvers/attempts.h): a backend id or {solver: ID,
 // options: {k: v}, max_iterations: n, tolerance: t, time_limit_seconds: s}. A null node gives
 // `base`. Unknown keys, out-of-range values, unknown backend ids and backend options the backend
@@ -133,10 +144,14 @@ struct BoundResult {
   int jacobian_nonzeros = 0;     // constraint + residual Jacobian entries
   // Every solver attempt run for this level, in order (BoundOptions::levels); the deciding one
   // (the first feasible, or the last) is attempts[deciding_attempt]. Path results decided by the
-  // sequence bound carry the sequence bound's attempts.
+  // sequence bound carry the sequence bound's attempts. With LevelPlans::path_restarts, each
+  // restart's sequence and path attempts follow; an infeasible path's deciding attempt stays the
+  // last of the first path plan.
   std::vector<solvers::AttemptReport> attempts;
   int deciding_attempt = -1;
   bool started_from_key_collisions = false;  // path level: see BoundOptions::path_start_key_collisions
+  int path_restart = 0;  // path level: 0 when decided from the given sequence bound, else the
+                         // 1-based index of the deciding LevelPlans::path_restarts entry
   // Infeasible only because the solve was cut short: by BoundOptions::deadline (the attempt's own
   // configured limit did not bind) or by an interrupt (core::request_interrupt). Not a verdict:
   // callers must not cache or report it as infeasible.

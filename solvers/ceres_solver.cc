@@ -23,6 +23,13 @@
 // Path NLPs whose control costs are large against millimetre constraint tolerances converge in
 // fewer rounds with s < 1, as with Ipopt's obj_scaling_factor.
 //
+// penalty_update per_row: one penalty per constraint row, grown only for a row whose own violation
+// (above the feasibility tolerance) did not fall below violation_decrease times its last value;
+// infeasible then needs V to stall with every violated row at max_penalty. (scalar: one penalty
+// for all rows, grown when V stalls.)
+// row_scaling gradient: each constraint row weighed by s_i = 1 / (its largest gradient entry at
+// the start), clamped to [1e-3, 1e3]; the residuals above read s_i g, V is judged unscaled.
+//
 // max_inner_iterations (0: none) caps each round's inner solve; a capped round is an inexact
 // inner solution whose multiplier update goes on, and it never ends the solve as a success.
 //
@@ -69,8 +76,9 @@ struct SharedState {
   const double* x = nullptr;  // the user memory Ceres evaluates at
   std::vector<double> residuals, constraints, residual_jac, constraint_jac;
   std::vector<double> lambda;
+  std::vector<double> mu;  // the penalty of each constraint row (all equal unless per_row_penalty)
+  std::vector<double> row_scale;  // each constraint row's weight s (row_scaling; 1 without)
   int m_eq = 0;
-  double mu = 10.0;
   double residual_scale = std::sqrt(2.0);  // sqrt(2 objective_scale)
   bool failed = false;  // evaluation at the current point threw
   std::exception_ptr error;
@@ -124,14 +132,16 @@ class RowCost : public ceres::CostFunction {
         scale = s.residual_scale;
         value = scale * s.residuals[row_];
         break;
-      case Kind::kEquality:
-        scale = std::sqrt(s.mu);
-        value = scale * s.constraints[row_] + s.lambda[row_] / scale;
+      case Kind::kEquality: {
+        const double root = std::sqrt(s.mu[row_]);
+        scale = root * s.row_scale[row_];
+        value = scale * s.constraints[row_] + s.lambda[row_] / root;
         break;
+      }
       case Kind::kInequality: {
-        const double t = s.constraints[row_] + s.lambda[row_] / s.mu;
-        scale = t > 0 ? std::sqrt(s.mu) : 0.0;
-        value = scale * t;
+        const double t = s.row_scale[row_] * s.constraints[row_] + s.lambda[row_] / s.mu[row_];
+        scale = t > 0 ? std::sqrt(s.mu[row_]) * s.row_scale[row_] : 0.0;
+        value = t > 0 ? std::sqrt(s.mu[row_]) * t : 0.0;
         break;
       }
     }
@@ -212,6 +222,8 @@ struct CeresSettings {
   double objective_scale;
   long max_outer;
   long max_inner;  // inner trust-region steps per outer round (0: all that remain)
+  bool per_row_penalty;
+  bool row_scaling;
   double function_tolerance, gradient_tolerance, parameter_tolerance;
   long num_threads;
   std::string linear_solver, strategy;
@@ -220,7 +232,7 @@ struct CeresSettings {
 const std::vector<std::string> kKnownOptions = {
     "function_tolerance", "gradient_tolerance", "initial_penalty",      "linear_solver",
     "max_inner_iterations", "max_outer_iterations", "max_penalty", "num_threads", "objective_scale", "parameter_tolerance",
-    "penalty_growth",     "trust_region_strategy", "violation_decrease"};
+    "penalty_growth",     "penalty_update",     "row_scaling",     "trust_region_strategy", "violation_decrease"};
 
 CeresSettings read_settings(const Options& options) {
   const BackendOptions bo(kId, options.backend, kKnownOptions);
@@ -232,6 +244,8 @@ CeresSettings read_settings(const Options& options) {
   st.objective_scale = bo.get_double("objective_scale", 1.0, 1e-12, 1e12);
   st.max_outer = bo.get_int("max_outer_iterations", 50, 1);
   st.max_inner = bo.get_int("max_inner_iterations", 0, 0);
+  st.row_scaling = bo.get_choice("row_scaling", "none", {"none", "gradient"}) == "gradient";
+  st.per_row_penalty = bo.get_choice("penalty_update", "scalar", {"scalar", "per_row"}) == "per_row";
   // Inner solves must be tighter than the outer tolerance: the multiplier update reads the
   // constraint values at the inner solution, and Ceres' relative cost-change test fires early on
   // an augmented Lagrangian whose remaining decrease is of order mu * violation^2.
@@ -288,7 +302,6 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
   SharedState state;
   state.assembly = &assembly;
   state.x = x.data();
-  state.mu = std::min(initial_penalty, max_penalty);
   state.residual_scale = std::sqrt(2.0 * st.objective_scale);
   state.m_eq = assembly.num_equalities();
   state.residuals.resize(static_cast<std::size_t>(assembly.num_residuals()));
@@ -296,6 +309,32 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
   state.residual_jac.resize(assembly.residual_jacobian_rows().size());
   state.constraint_jac.resize(assembly.constraint_jacobian_rows().size());
   state.lambda.assign(static_cast<std::size_t>(assembly.num_constraints()), 0.0);
+  state.mu.assign(static_cast<std::size_t>(assembly.num_constraints()), std::min(initial_penalty, max_penalty));
+  state.row_scale.assign(static_cast<std::size_t>(assembly.num_constraints()), 1.0);
+  if (st.row_scaling && assembly.num_constraints() > 0) {
+    // Each constraint row weighed by 1 / (the largest magnitude of its gradient at the start),
+    // clamped to [1e-3, 1e3]: rows in different units (a velocity row reads positions over tau)
+    // then weigh alike in the squared violation. Feasibility is still judged unscaled.
+    std::vector<double> largest(state.row_scale.size(), 0.0);
+    try {
+      assembly.evaluate(x.data(), true);
+      assembly.constraint_jacobian(state.constraint_jac.data());
+    } catch (const core::InternalError&) {
+      throw;
+    } catch (const std::exception&) {
+      state.constraint_jac.assign(state.constraint_jac.size(), 0.0);  // unscaled; the solve reports the error
+    }
+    const auto& rows = assembly.constraint_jacobian_rows();
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      double& l = largest[static_cast<std::size_t>(rows[k])];
+      l = std::max(l, std::abs(state.constraint_jac[k]));
+    }
+    for (std::size_t i = 0; i < largest.size(); ++i) {
+      if (largest[i] > 0 && std::isfinite(largest[i])) state.row_scale[i] = std::clamp(1.0 / largest[i], 1e-3, 1e3);
+    }
+  }
+  // Per-row mode: each row's last violation, against which its own decrease is judged.
+  std::vector<double> row_v_prev(static_cast<std::size_t>(assembly.num_constraints()), HUGE_VAL);
   AssemblyCallback callback(&state);
   // Cost functions and the callback outlive the problem (declared first, destroyed last).
   std::vector<std::unique_ptr<RowCost>> costs;
@@ -448,7 +487,9 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
       // block is held constant.
       result.iterations += std::max(0, static_cast<int>(summary.iterations.size()) - 1);
       if (options.verbosity >= 1) {
-        core::logger().info("{}: outer {} pass {} mu {:.3g}: {}", kId, outer, pass, state.mu, summary.BriefReport());
+        core::logger().info("{}: outer {} pass {} mu {:.3g}: {}", kId, outer, pass,
+                            state.mu.empty() ? 0.0 : *std::max_element(state.mu.begin(), state.mu.end()),
+                            summary.BriefReport());
       } else if (core::logger().should_log(spdlog::level::trace)) {
         core::logger().trace("{}: outer {} pass {}: {}", kId, outer, pass, summary.BriefReport());
       }
@@ -489,43 +530,62 @@ Result CeresAuglagSolver::solve(const Program& program, const std::vector<double
       break;
     }
     assembly.constraints(state.constraints.data());
+    const double tol = options.feasibility_tolerance;
+    bool violated_rows_at_cap = true;  // per-row mode: every row above the tolerance has mu at its cap
     for (int i = 0; i < assembly.num_constraints(); ++i) {
-      const double g = state.constraints[static_cast<std::size_t>(i)];
-      double& lambda = state.lambda[static_cast<std::size_t>(i)];
+      const std::size_t u = static_cast<std::size_t>(i);
+      const double g = state.row_scale[u] * state.constraints[u];
+      double& lambda = state.lambda[u];
+      double& mu = state.mu[u];
+      double vi = 0.0;
       if (!std::isfinite(g)) {
-        v = HUGE_VAL;
+        vi = HUGE_VAL;
       } else if (i < state.m_eq) {
-        v = std::max(v, std::abs(g));
-        lambda = std::clamp(lambda + state.mu * g, -kMaxMultiplier, kMaxMultiplier);
+        vi = std::abs(g);
+        lambda = std::clamp(lambda + mu * g, -kMaxMultiplier, kMaxMultiplier);
       } else {
-        v = std::max(v, std::abs(std::max(g, -lambda / state.mu)));
-        lambda = std::min(std::max(0.0, lambda + state.mu * g), kMaxMultiplier);
+        vi = std::abs(std::max(g, -lambda / mu));
+        lambda = std::min(std::max(0.0, lambda + mu * g), kMaxMultiplier);
       }
+      vi /= state.row_scale[u];  // judged in the row's own units
+      v = std::max(v, vi);
+      if (st.per_row_penalty && vi > tol) {
+        // A row whose own violation did not fall enough gets a larger penalty; the others keep
+        // theirs, so the inner solves weigh the rows that resist more (each row's weight in the
+        // squared violation moves, and with it the stationary points of that violation).
+        if (!(vi <= violation_decrease * row_v_prev[u])) mu = std::min(mu * penalty_growth, max_penalty);
+        if (mu < max_penalty) violated_rows_at_cap = false;
+      }
+      row_v_prev[u] = vi;
     }
+    const double mu_max = *std::max_element(state.mu.begin(), state.mu.end());
     if (options.verbosity >= 1) {
       core::logger().info("{}: outer {}: violation {:.3g}", kId, outer, v);
     } else {
-      core::logger().trace("{}: outer {}: violation {:.3g}, penalty {:.3g}{}", kId, outer, v, state.mu,
+      core::logger().trace("{}: outer {}: violation {:.3g}, penalty {:.3g}{}", kId, outer, v, mu_max,
                            inexact ? " (inner solve capped)" : "");
     }
-    if (v <= options.feasibility_tolerance && inexact) {
+    if (v <= tol && inexact) {
       v_prev = v;  // feasible but not yet stationary: another round at the same penalty
       continue;
     }
-    if (v <= options.feasibility_tolerance) {
+    if (v <= tol) {
       result.status = Status::kSuccess;
       result.message = "converged after " + std::to_string(outer + 1) + " outer iterations (violation " +
-                       std::to_string(v) + ", penalty " + std::to_string(state.mu) + ")";
+                       std::to_string(v) + ", penalty " + std::to_string(mu_max) + ")";
       break;
     }
     const bool stalled = !(v <= violation_decrease * v_prev);
-    if (stalled && state.mu >= max_penalty) {
+    const bool at_cap = st.per_row_penalty ? violated_rows_at_cap : mu_max >= max_penalty;
+    if (stalled && at_cap) {
       result.status = Status::kInfeasible;
       result.message = "constraint violation stalls at " + std::to_string(v) + " with the penalty at its cap " +
                        std::to_string(max_penalty);
       break;
     }
-    if (stalled) state.mu = std::min(state.mu * penalty_growth, max_penalty);
+    if (stalled && !st.per_row_penalty) {
+      for (double& mu : state.mu) mu = std::min(mu * penalty_growth, max_penalty);
+    }
     v_prev = v;
   }
   result.evaluations = assembly.evaluation_count();

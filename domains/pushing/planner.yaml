@@ -41,11 +41,25 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
         options: {nlp_scaling_method: none, mu_strategy: adaptive, recalc_y: "yes", stall_iterations: 100,
                   stall_reduction: 0.05, keep_feasible_iterate: "yes", feasible_stall_iterations: 25,
                   obj_scaling_factor: 1.0e-4}
-  # With --solver ceres/auglag (BoundOptions::use_backend): the objective weighed 1e-5 against the
-  # penalties, and at most 200 trust-region steps per outer round so that the multipliers move on.
-  # It finds box_one_push's blade push but not yet the others (docs/benchmarks.md, "Pushing",
-  # sixth round; 1e-5 since the per-pair collision evaluators, where 1e-6 lost that push).
+  # With --solver ceres/auglag (BoundOptions::use_backend): per-row penalties (each row's penalty
+  # grows only while its own violation stalls) and two starts. One scalar penalty let the squared
+  # violation settle in points where every row is a little off (the object drifting without force);
+  # per-row penalties leave them. The verdicts of these local solves depend on the start: the
+  # sequence bound with the objective weighed 1e-6 starts the prism's, the box's shaft and the
+  # two-push paths; the one weighed 1e-4 with rows scaled by their gradients starts the pentagon's.
+  # So the path is tried from one, then (path_restarts) from the other, each with both settings.
+  # With these the two backends agree on every one-push sequence of the shipped scenes
+  # (docs/benchmarks.md, "Pushing", "ceres/auglag with per-row penalties and a restart").
   backends:
     ceres/auglag:
-      sequence: [{solver: ceres/auglag, max_iterations: 20000, options: {objective_scale: 1.0e-5, max_inner_iterations: 200}}]
-      path: [{solver: ceres/auglag, max_iterations: 20000, options: {objective_scale: 1.0e-5, max_inner_iterations: 200}}]
+      sequence: &ceres_weak_objective
+        {solver: ceres/auglag, max_iterations: 20000,
+         options: {objective_scale: 1.0e-6, max_inner_iterations: 200, penalty_update: per_row}}
+      path:
+        - &ceres_scaled_rows
+          {solver: ceres/auglag, max_iterations: 20000,
+           options: {objective_scale: 1.0e-4, max_inner_iterations: 200, row_scaling: gradient, penalty_update: per_row}}
+        - *ceres_weak_objective
+      path_restarts:
+        - sequence: *ceres_scaled_rows
+          path: [*ceres_weak_objective, *ceres_scaled_rows]

@@ -46,6 +46,9 @@ levels:
 
 # Per backend: the attempts per level when one backend is chosen for every level. A level not
 # listed is one attempt with the backend's defaults; a backend not listed likewise at every level.
+# A section (and `levels:`) may also list path_restarts: [{sequence: PLAN, path: PLAN}], tried in
+# order when the path is infeasible: the sequence bound solved again with its own plan, then the
+# path from those keys (motion/bounds.h; domains/pushing/planner.yaml uses one for ceres/auglag).
 backends:
   ipopt:
     path: *ipopt_path

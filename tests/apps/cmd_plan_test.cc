@@ -23,6 +23,7 @@ TEST(PlanCli, DirectSceneIsPlannedWithResultTrajectoryAndPicture) {
   EXPECT_NE(r.out.find("plan (2 actions"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(place right b1 goal)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("NLPs: pose "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("path solved by ipopt\n"), std::string::npos) << r.out;
   const nlohmann::json j = nlohmann::json::parse(slurp(r.dir + "/result.json"));
   EXPECT_TRUE(j.at("solved").get<bool>());
   EXPECT_EQ(j.at("status").get<std::string>(), "solved");
@@ -79,6 +80,18 @@ TEST(PlanCli, SpentTimeBudgetExitsFour) {
   EXPECT_EQ(r.exit_code, 4) << r.out << r.err;
   const nlohmann::json j = nlohmann::json::parse(slurp(r.dir + "/result.json"));
   EXPECT_EQ(j.at("status").get<std::string>(), "budget");
+}
+
+// --solver puts one backend at every bound level (the config's `backends:` plans for it).
+TEST(PlanCli, SolverOptionPicksTheBackendOfEveryLevel) {
+  const DvrRun r = run_dvr("plan " + scene("direct") + " --solver nlopt/slsqp --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("plan (2 actions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("path solved by nlopt/slsqp\n"), std::string::npos) << r.out;
+  const DvrRun bad = run_dvr("plan " + scene("direct") + " --solver knitro");
+  EXPECT_EQ(bad.exit_code, 2) << bad.out << bad.err;
+  EXPECT_EQ(bad.err.rfind("dvr: error: --solver: unknown solver backend 'knitro' (known: ", 0), 0u) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
 }
 
 TEST(PlanCli, BadInputIsOneLineWithExitTwo) {

@@ -97,7 +97,9 @@ TEST(BoundOptionsTest, AFileChangesOnlyWhatItSays) {
       "  pose: nlopt/slsqp\n"
       "  sequence: [{solver: ipopt, max_iterations: 50}, ipopt]\n"
       "backends:\n"
-      "  ceres/auglag: {path: {solver: ceres/auglag, options: {penalty_growth: 5}}}\n"));
+      "  ceres/auglag:\n"
+      "    path: {solver: ceres/auglag, options: {penalty_growth: 5}}\n"
+      "    path_restarts: [{sequence: {solver: ceres/auglag, options: {objective_scale: 1.0e-4}}, path: [ceres/auglag, ipopt]}]\n"));
   EXPECT_EQ(o.steps_per_phase, 20);
   EXPECT_EQ(o.sequence_steps_per_phase, 4);
   EXPECT_EQ(default_bound_options().sequence_steps_per_phase, 1);
@@ -112,7 +114,13 @@ TEST(BoundOptionsTest, AFileChangesOnlyWhatItSays) {
   c.use_backend("ceres/auglag");
   EXPECT_EQ(c.levels.path.attempts.at(0).options.at("penalty_growth"), "5");
   expect_single(c.levels.pose, "ceres/auglag");
+  EXPECT_TRUE(o.levels.path_restarts.empty());  // a backend's restarts are its own
+  ASSERT_EQ(c.levels.path_restarts.size(), 1u);
+  EXPECT_EQ(c.levels.path_restarts[0].sequence.attempts.at(0).options.at("objective_scale"), "1.0e-4");
+  ASSERT_EQ(c.levels.path_restarts[0].path.attempts.size(), 2u);
+  EXPECT_EQ(c.levels.path_restarts[0].path.attempts[1].solver, "ipopt");
   c.use_backend("nlopt/slsqp");  // the default file's section is still there
+  EXPECT_TRUE(c.levels.path_restarts.empty());  // and no restarts of another backend
   EXPECT_EQ(c.levels.path.attempts.at(0).options.at("objective_scale"), "auto");
   // Nothing at all: the defaults.
   EXPECT_EQ(parse_bound_options(yaml("")).levels.path.describe(), default_bound_options().levels.path.describe());
@@ -148,6 +156,12 @@ TEST(BoundOptionsTest, BadFilesNameFileLineAndKey) {
   expect_error("levels:\n  pose: []\n", {"bounds.yaml:2", "levels.pose", "at least one solver attempt"});
   expect_error("backends:\n  knitro: {path: ipopt}\n", {"bounds.yaml:2", "backends.knitro", "unknown solver backend"});
   expect_error("backends:\n  ipopt: {pose: nlopt/slsqp, paths: ipopt}\n", {"backends.ipopt.paths", "unknown key"});
+  expect_error("levels:\n  path_restarts: ipopt\n", {"bounds.yaml:2", "levels.path_restarts", "a list of"});
+  expect_error("levels:\n  path_restarts:\n    - {sequence: ipopt}\n", {"bounds.yaml:3", "levels.path_restarts[0]", "missing key 'path'"});
+  expect_error("levels:\n  path_restarts:\n    - {sequence: ipopt, path: ipopt, start: keys}\n",
+               {"bounds.yaml:3", "levels.path_restarts[0].start", "unknown key"});
+  expect_error("levels:\n  path_restarts: [{sequence: ipopt, path: [warp]}]\n",
+               {"bounds.yaml:2", "levels.path_restarts[0].path[0]", "unknown solver backend 'warp'"});
   if (solvers::solver_available("ipopt")) {
     expect_error(
         "levels:\n"
@@ -235,6 +249,61 @@ TEST(BoundOptionsTest, PathFallbackDecidesAsItWouldAlone) {
   EXPECT_EQ(r.attempts[1].iterations, ref.solver.iterations);
   EXPECT_EQ(r.solver.x, ref.solver.x);
   EXPECT_EQ(r.cost, ref.cost);
+}
+
+// Path restarts (LevelPlans::path_restarts): a first path plan made to fail (two iterations)
+// and a restart whose sequence bound is solved again (its own plan) and whose path plan succeeds.
+// The path is the one that restart's sequence bound and path plan give alone; every attempt is
+// reported in order; a restart that fails as well leaves the first path's verdict and solution.
+TEST(BoundOptionsTest, APathRestartSolvesTheSequenceAgainAndDecidesAsItWouldAlone) {
+  REQUIRE_SOLVER("ipopt");
+  const domains::pick_place::MotionScene s = scene("pick_place");
+  BoundOptions alone;
+  alone.steps_per_phase = 5;
+  alone.levels.sequence = solvers::parse_plan(yaml("{solver: ipopt, options: {mu_strategy: adaptive}}"));
+  alone.levels.path = solvers::SolverPlan::single("ipopt");
+  BoundOptions o = alone;
+  o.levels.sequence = solvers::SolverPlan::single("ipopt");
+  o.levels.path = solvers::parse_plan(yaml("{solver: ipopt, max_iterations: 2}"));
+  o.levels.path_restarts = {PathRestart{alone.levels.sequence, alone.levels.path}};
+  const BoundResult seq = solve_sequence_bound(s.builder(), 2, o);
+  ASSERT_TRUE(seq.feasible) << seq.summary();
+  const BoundResult restart_seq = solve_sequence_bound(s.builder(), 2, alone);
+  ASSERT_TRUE(restart_seq.feasible) << restart_seq.summary();
+  ASSERT_NE(restart_seq.solver.iterations, seq.solver.iterations);  // another start indeed
+  const BoundResult ref = solve_path(s.builder(), 2, alone, &restart_seq);
+  ASSERT_TRUE(ref.feasible) << ref.summary();
+
+  const BoundResult r = solve_path(s.builder(), 2, o, &seq);
+  EXPECT_TRUE(r.feasible) << r.summary();
+  EXPECT_EQ(r.path_restart, 1);
+  EXPECT_EQ(r.solver.x, ref.solver.x);
+  EXPECT_EQ(r.cost, ref.cost);
+  // The first path (1 attempt), the restart's sequence bound (1) and its path (1).
+  ASSERT_EQ(r.attempts.size(), 3u) << r.summary();
+  EXPECT_EQ(r.attempts[0].status, solvers::Status::kIterationLimit);
+  EXPECT_EQ(r.attempts[0].iterations, 2);
+  EXPECT_EQ(r.attempts[1].iterations, restart_seq.solver.iterations);
+  EXPECT_EQ(r.attempts[2].iterations, ref.solver.iterations);
+  EXPECT_EQ(r.deciding_attempt, 2);
+  EXPECT_EQ(r.solver.iterations, 2 + restart_seq.solver.iterations + ref.solver.iterations);
+
+  // The restart's path made to fail too: the first path's verdict and solution stand.
+  BoundOptions both_fail = o;
+  both_fail.levels.path_restarts[0].path = o.levels.path;
+  const BoundResult first = solve_path(s.builder(), 2, [&] {
+    BoundOptions no_restart = o;
+    no_restart.levels.path_restarts.clear();
+    return no_restart;
+  }(), &seq);
+  ASSERT_FALSE(first.feasible) << first.summary();
+  const BoundResult f = solve_path(s.builder(), 2, both_fail, &seq);
+  EXPECT_FALSE(f.feasible);
+  EXPECT_EQ(f.path_restart, 0);
+  EXPECT_EQ(f.solver.x, first.solver.x);
+  EXPECT_EQ(f.attempts.size(), 3u);
+  EXPECT_EQ(f.deciding_attempt, 0);
+  EXPECT_EQ(f.solver.iterations, 2 + restart_seq.solver.iterations + 2);
 }
 
 // One attempt only: a verdict of the first attempt, no fallback to report.

@@ -221,6 +221,99 @@ TEST_F(CeresAuglag, PenaltyAndObjectiveScaleReachTheOuterLoop) {
   EXPECT_THROW(solver_->solve(t.program, t.x0, full), core::InputError);
 }
 
+// Two separable rows: min w0 (x0 - 2)^2 + w1 (x1 - 2)^2 s.t. c0 x0 <= c0, c1 x1 <= c1.
+Program two_bounded_targets(double w0, double w1, double c0, double c1) {
+  Program p("two_bounded_targets");
+  p.add_variables("x", 2);
+  const double r0 = std::sqrt(w0), r1 = std::sqrt(w1);
+  p.emplace<tp::FunctionEvaluator>("target", RowType::kSumOfSquares, 2, std::vector<int>{0, 1},
+                               [=](const double* x, double* r, double* j) {
+                                 r[0] = r0 * (x[0] - 2.0);
+                                 r[1] = r1 * (x[1] - 2.0);
+                                 if (j) {
+                                   j[0] = r0, j[1] = 0.0, j[2] = 0.0, j[3] = r1;
+                                 }
+                               });
+  p.emplace<tp::FunctionEvaluator>("x0<=1", RowType::kInequality, 1, std::vector<int>{0},
+                               [=](const double* x, double* r, double* j) {
+                                 r[0] = c0 * (x[0] - 1.0);
+                                 if (j) j[0] = c0;
+                               });
+  p.emplace<tp::FunctionEvaluator>("x1<=1", RowType::kInequality, 1, std::vector<int>{1},
+                               [=](const double* x, double* r, double* j) {
+                                 r[0] = c1 * (x[0] - 1.0);  // x: the evaluator's local variables
+                                 if (j) j[0] = c1;
+                               });
+  return p;
+}
+
+// penalty_update per_row: each row's penalty grows only when its own violation did not fall to a
+// quarter. Each round minimizes w (x - 2)^2 + mu / 2 (x - 1 + lambda / mu)^2 per row, so
+// x - 1 = e / (2 w + mu) with e = 2 w - lambda, and the update leaves e' = e 2 w / (2 w + mu)
+// (hand-derived). w0 = 100, w1 = 1, mu = 10: row 0 stalls (factor 200 / 210), row 1 falls to a
+// sixth. The scalar penalty grows for both after round 2, the per-row penalty for row 0 only:
+// after round 3, x1 - 1 = (1/18) / 102 with the scalar one, (1/18) / 12 per row; x0 - 1 =
+// (2/3) (200/210)^2 with either.
+TEST_F(CeresAuglag, PerRowPenaltiesGrowOnlyForTheRowsThatStall) {
+  const Program p = two_bounded_targets(100.0, 1.0, 1.0, 1.0);
+  const double x0_expected = 1.0 + (2.0 / 3.0) * (200.0 / 210.0) * (200.0 / 210.0);
+  for (const auto& [mode, x1_expected] : {std::pair<std::string, double>{"scalar", 1.0 + 1.0 / 1836.0},
+                                          {"per_row", 1.0 + 1.0 / 216.0}}) {
+    Options o;
+    o.backend["max_outer_iterations"] = "3";
+    o.backend["penalty_update"] = mode;
+    const Result r = solver_->solve(p, {0.0, 0.0}, o);
+    EXPECT_EQ(r.status, Status::kIterationLimit) << mode << ": " << r.message;
+    EXPECT_NEAR(r.x[0], x0_expected, 1e-6) << mode;
+    EXPECT_NEAR(r.x[1], x1_expected, 1e-6) << mode;
+  }
+  // Both reach the optimum x = (1, 1), f = 101, when allowed to finish, and an infeasible program
+  // is infeasible with per-row penalties too.
+  for (const std::string mode : {"scalar", "per_row"}) {
+    Options o;
+    o.backend["penalty_update"] = mode;
+    tp::TestProgram t{two_bounded_targets(100.0, 1.0, 1.0, 1.0), {0.0, 0.0}, 101.0, {1.0, 1.0}};
+    expect_optimum(solver_->solve(t.program, t.x0, o), t, 1e-3, 1e-6);  // f' = 200 at x0 = 1
+    tp::TestProgram h = tp::hs071_sum_of_squares();
+    expect_optimum(solver_->solve(h.program, h.x0, o), h, 1e-6, 1e-5);
+    for (bool equalities : {false, true}) {
+      tp::TestProgram inf = tp::infeasible(equalities);
+      const Result ri = solver_->solve(inf.program, inf.x0, o);
+      EXPECT_EQ(ri.status, Status::kInfeasible) << mode << ": " << ri.message;
+    }
+  }
+  Options bad;
+  bad.backend["penalty_update"] = "adaptive";
+  EXPECT_THROW(solver_->solve(p, {0.0, 0.0}, bad), core::InputError);
+}
+
+// row_scaling gradient weighs each constraint row by 1 / (its largest gradient entry at the start).
+// One round at mu = 10 on min (x0 - 2)^2 + (x1 - 2)^2 s.t. c (x0 - 1) <= 0, c (x1 - 1) <= 0 leaves
+// x - 1 = 2 / (2 + mu c^2) per row (hand-derived); with the scaling c counts as 1. c = 10: 2 / 1002
+// unscaled, 2 / 12 scaled; the reported violation is in the row's own units, c (x - 1).
+TEST_F(CeresAuglag, GradientRowScalingWeighsRowsByTheirGradient) {
+  const Program p = two_bounded_targets(1.0, 1.0, 10.0, 10.0);
+  for (const auto& [mode, expected] : {std::pair<std::string, double>{"none", 2.0 / 1002.0}, {"gradient", 2.0 / 12.0}}) {
+    Options o;
+    o.backend["max_outer_iterations"] = "1";
+    o.backend["row_scaling"] = mode;
+    const Result r = solver_->solve(p, {0.0, 0.0}, o);
+    EXPECT_NEAR(r.x[0] - 1.0, expected, 1e-6) << mode;
+    EXPECT_NEAR(r.x[1] - 1.0, expected, 1e-6) << mode;
+    EXPECT_NEAR(r.max_violation, 10.0 * expected, 1e-5) << mode;
+    Options full;
+    full.backend["row_scaling"] = mode;
+    tp::TestProgram t{two_bounded_targets(1.0, 1.0, 10.0, 10.0), {0.0, 0.0}, 2.0, {1.0, 1.0}};
+    expect_optimum(solver_->solve(t.program, t.x0, full), t, 1e-6, 1e-6);
+  }
+  // Scales are clamped to [1e-3, 1e3]: c = 1e5 counts as 100 (2 / (2 + 10 1e4)).
+  Options o;
+  o.backend["max_outer_iterations"] = "1";
+  o.backend["row_scaling"] = "gradient";
+  const Result r = solver_->solve(two_bounded_targets(1.0, 1.0, 1e5, 1e5), {0.0, 0.0}, o);
+  EXPECT_NEAR(r.x[0] - 1.0, 2.0 / (2.0 + 1e5), 1e-7);
+}
+
 TEST_F(CeresAuglag, ToleranceOptionChangesTheWorkDone) {
   tp::TestProgram t = tp::chained_rosenbrock(10);
   Options tight;

@@ -182,30 +182,52 @@ TEST(PushingPlan, OnePushBringsTheBoxToTheGoalPhysically) {
                        c.bounds.phase_duration / c.bounds.steps_per_phase);
 }
 
-// The same push with ceres/auglag at every level (the planner config's `backends:` plans for it,
-// BoundOptions::use_backend): its path is physical by the same checks. On the other shipped
-// pushes ceres/auglag does not yet find a path (docs/benchmarks.md, "Pushing", sixth round), so
-// the two backends' verdicts are compared here only where they agree.
-TEST(PushingPlan, CeresAuglagFindsTheBoxPushPhysically) {
-  if (!solvers::solver_available("ceres/auglag")) GTEST_SKIP() << "ceres/auglag not in this build";
-  const PlanningScene s = load_planning_scene(scene_path("box_one_push"));
-  PlannerConfig c = config(s, 3);
-  c.bounds.use_backend("ceres/auglag");
-  const PlanResult r = solve_sequence(s, c, {"(grasp hook)", "(push hook_blade box box_f4)", "(final box)"});
-  ASSERT_TRUE(r.solved);
-  ASSERT_NE(r.path, nullptr);
-  EXPECT_EQ(r.path->solver.solver_id, "ceres/auglag");
-  expect_physical_push(s, r, read_goal(scene_path("box_one_push")), c.bounds.phase_duration / c.bounds.steps_per_phase);
+// The issue asks that Ipopt and ceres/auglag agree on the verdicts of the shipped scenes. With
+// ceres/auglag at every level (the planner config's `backends:` plans: per-row penalties and a
+// path restart from a second sequence bound, BoundOptions::use_backend), each push Ipopt finds
+// on the shipped scenes is found by ceres/auglag too, and both paths are physical by the checks
+// above. On every other one-push sequence of the shipped scenes both say infeasible: tested here
+// on box_one_push and the goal out of reach (16 sequences), measured on all 40 in
+// docs/benchmarks.md ("ceres/auglag with per-row penalties and a restart").
+void expect_both_backends_find(const std::string& name, const std::vector<std::string>& sequence) {
+  SCOPED_TRACE(name + ": " + sequence[1]);
+  const PlanningScene s = load_planning_scene(scene_path(name));
+  const int length = static_cast<int>(sequence.size());
+  const PlannerConfig ipopt = config(s, length);
+  PlannerConfig auglag = config(s, length);
+  auglag.bounds.use_backend("ceres/auglag");
+  const FileGoal goal = read_goal(scene_path(name));
+  const double dt = ipopt.bounds.phase_duration / ipopt.bounds.steps_per_phase;
+  for (const PlannerConfig* c : std::vector<const PlannerConfig*>{&ipopt, &auglag}) {
+    const PlanResult r = solve_sequence(s, *c, sequence);
+    ASSERT_TRUE(r.solved) << c->bounds.levels.path.describe();
+    ASSERT_NE(r.path, nullptr);
+    EXPECT_EQ(r.path->solver.solver_id, c == &ipopt ? "ipopt" : "ceres/auglag");
+    expect_physical_push(s, r, goal, dt);
+  }
 }
 
-// The issue asks that the two backends agree on the verdicts of the shipped scenes. On the goal out
-// of reach they agree on all 8 one-push sequences (infeasible, by its constant reach row). On
-// box_one_push every path either backend finds is physical by the checks above, both find the
-// blade push on face 4, and ceres/auglag finds nothing that Ipopt misses; Ipopt also finds the
-// shaft push on face 4, which ceres/auglag misses. On the prism, the pentagon and box_two_push
-// ceres/auglag misses the pushes Ipopt finds (docs/benchmarks.md, "Why ceres/auglag misses the
-// prism's push"), so those are not compared.
-TEST(PushingPlan, OnePushVerdictsOfBothBackendsArePhysicalAndCeresAuglagFindsNoneIpoptMisses) {
+TEST(PushingBackends, BothFindTheBoxPushesPhysically) {
+  if (!solvers::solver_available("ceres/auglag")) GTEST_SKIP() << "ceres/auglag not in this build";
+  expect_both_backends_find("box_one_push", {"(grasp hook)", "(push hook_blade box box_f4)", "(final box)"});
+  expect_both_backends_find("box_one_push", {"(grasp hook)", "(push hook_shaft box box_f4)", "(final box)"});
+  expect_both_backends_find("box_two_push",
+                            {"(grasp hook)", "(push hook_blade box box_f4)", "(push hook_blade box box_f4)", "(final box)"});
+}
+
+TEST(PushingBackends, BothFindThePrismPushesPhysically) {
+  if (!solvers::solver_available("ceres/auglag")) GTEST_SKIP() << "ceres/auglag not in this build";
+  expect_both_backends_find("prism_one_push", {"(grasp hook)", "(push hook_blade prism prism_f1)", "(final prism)"});
+  expect_both_backends_find("pentagon_one_push",
+                            {"(grasp hook)", "(push hook_blade pentagon pentagon_f1)", "(final pentagon)"});
+  expect_both_backends_find("pentagon_one_push",
+                            {"(grasp hook)", "(push hook_shaft pentagon pentagon_f1)", "(final pentagon)"});
+}
+
+// Every one-push sequence of box_one_push and of the goal out of reach: the same verdict from
+// both backends, a physical path whenever one is found, exactly the two face-4 pushes feasible
+// on box_one_push (face 4 looks at the arm: the scene file's derivation), none out of reach.
+TEST(PushingBackends, AgreeOnEveryOnePushSequenceOfTheBoxAndTheGoalOutOfReach) {
   if (!solvers::solver_available("ceres/auglag")) GTEST_SKIP() << "ceres/auglag not in this build";
   for (const std::string name : {"box_one_push", "out_of_reach"}) {
     SCOPED_TRACE(name);
@@ -224,13 +246,8 @@ TEST(PushingPlan, OnePushVerdictsOfBothBackendsArePhysicalAndCeresAuglagFindsNon
         const PlanResult b = solve_sequence(s, auglag, sequence);
         if (a.solved) expect_physical_push(s, a, goal, dt);
         if (b.solved) expect_physical_push(s, b, goal, dt);
-        EXPECT_TRUE(a.solved || !b.solved) << "ceres/auglag finds a path that Ipopt misses";
-        if (name == "out_of_reach") {
-          EXPECT_FALSE(a.solved || b.solved);
-        }
-        if (name == "box_one_push" && sequence[1] == "(push hook_blade box box_f4)") {
-          EXPECT_TRUE(a.solved && b.solved);
-        }
+        EXPECT_EQ(a.solved, b.solved) << "Ipopt " << a.solved << ", ceres/auglag " << b.solved;
+        EXPECT_EQ(a.solved, name == "box_one_push" && face == 4);
       }
     }
   }
