@@ -43,13 +43,7 @@ motion::BoundLevel parse_level(const std::string& s) {
 int run(const MotionArgs& a, bool render) {
   const domains::pick_place::MotionScene scene = domains::pick_place::load_motion_scene(a.scene);
   motion::BoundOptions options = a.config.empty() ? motion::default_bound_options() : motion::load_bound_options(a.config);
-  if (!a.solver.empty()) {
-    try {
-      options.use_backend(a.solver);
-    } catch (const core::InputError& e) {
-      throw core::InputError({"", 0, 0, "--solver"}, e.message());
-    }
-  }
+  if (!a.solver.empty()) options.use_backend(a.solver, "--solver");
   if (a.steps > 0) options.steps_per_phase = a.steps;
   options.solver_options.verbosity = a.verbosity;
   if (a.max_iterations > 0) options.solver_options.max_iterations = a.max_iterations;

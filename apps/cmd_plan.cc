@@ -73,13 +73,7 @@ int run(const PlanArgs& a) {
   }
   if (a.max_length > 0) config.search.max_length = a.max_length;
   if (a.time_budget >= 0) config.search.time_budget = a.time_budget;
-  if (!a.solver.empty()) {
-    try {
-      config.bounds.use_backend(a.solver);
-    } catch (const core::InputError& e) {
-      throw core::InputError({"", 0, 0, "--solver"}, e.message());
-    }
-  }
+  if (!a.solver.empty()) config.bounds.use_backend(a.solver, "--solver");
   if (!a.view.empty()) viewer::require_available();  // before planning, not after
   for (const std::string& out : {a.json, a.trajectory, a.render, a.view}) {
     if (!out.empty()) core::require_writable(out);

@@ -37,9 +37,9 @@ BoundOptions::BoundOptions(NoDefaults) {
   solver_options.max_iterations = 0;  // the backend's own default
 }
 
-void BoundOptions::use_backend(const std::string& id) {
+void BoundOptions::use_backend(const std::string& id, const std::string& key) {
   if (!solvers::solver_registry().contains(id)) {
-    throw core::InputError({"", 0, 0, "solver"}, "unknown solver backend '" + id +
+    throw core::InputError({"", 0, 0, key}, "unknown solver backend '" + id +
                                                      "' (known: " + solvers::solver_registry().joined_names() + ")");
   }
   const auto it = backend_levels.find(id);

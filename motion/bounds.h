@@ -108,8 +108,9 @@ struct BoundOptions {
   std::map<std::string, LevelPlans> backend_levels;
 
   // Every level solved by backend `id`: backend_levels[id] where given, else the backend's
-  // defaults. Throws core::InputError (key "solver") for an unregistered id.
-  void use_backend(const std::string& id);
+  // defaults. Throws core::InputError (key `key`, e.g. a command's "--solver") for an
+  // unregistered id.
+  void use_backend(const std::string& id, const std::string& key = "solver");
 };
 
 // The shipped defaults (motion/configs/bounds.yaml, embedded at configure time), parsed once.
