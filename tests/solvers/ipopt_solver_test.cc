@@ -433,6 +433,36 @@ TEST(IpoptSolver, UnavailableLinearSolverIsAnInputError) {
   EXPECT_EQ(solver->solve(p, kHs071Start, o).status, Status::kSuccess);
 }
 
+TEST(IpoptSolver, MumpsOrderingOptionsReachIpopt) {
+  IPOPT_OR_SKIP(solver);
+  // Every fill-reducing ordering MUMPS offers in the Debian build (AMD, AMF, SCOTCH, PORD, METIS,
+  // QAMD, automatic) factors the same KKT systems: the same optimum of the chained Rosenbrock
+  // with an active box. An ordering Ipopt does not know (range 0-7) is a one-line InputError.
+  auto problem = testing::chained_rosenbrock(30);
+  for (int i = 0; i < 30; ++i) problem.program.set_bounds(i, -0.5, 0.9);
+  Options plain;
+  const Result reference = solver->solve(problem.program, problem.x0, plain);
+  ASSERT_EQ(reference.status, Status::kSuccess) << reference.message;
+  for (const char* order : {"0", "2", "3", "4", "5", "6", "7"}) {
+    Options o;
+    o.backend["mumps_pivot_order"] = order;
+    o.backend["mumps_scaling"] = "77";
+    o.backend["mumps_permuting_scaling"] = "7";
+    o.backend["mumps_pivtolmax"] = "0.1";
+    const Result r = solver->solve(problem.program, problem.x0, o);
+    ASSERT_EQ(r.status, Status::kSuccess) << "mumps_pivot_order " << order << ": " << r.message;
+    EXPECT_NEAR(r.cost, reference.cost, 1e-6) << "mumps_pivot_order " << order;
+  }
+  Options bad;
+  bad.backend["mumps_pivot_order"] = "8";
+  try {
+    solver->solve(problem.program, problem.x0, bad);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'mumps_pivot_order'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(IpoptSolver, MuStrategyReachesIpopt) {
   IPOPT_OR_SKIP(solver);
   // The barrier parameter matters only with bounds: a box that cuts off x* = 1 keeps many active.
