@@ -8,6 +8,7 @@
 #include <string>
 
 #include "apps/command.h"
+#include "core/allocator.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/log.h"
@@ -32,6 +33,7 @@ CLI::Validator fraction_check() {
 
 int main(int argc, char** argv) {
   using namespace dvr;
+  core::keep_freed_memory();  // path NLPs reuse large blocks every iteration (core/allocator.h)
   CLI::App app{"dvr: task and motion planning with learned feasibility (logic-geometric programming)"};
   app.require_subcommand(1);
   std::string log_level = "warn";

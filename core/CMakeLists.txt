@@ -1,5 +1,6 @@
 dvr_library(dvr_core
   SOURCES
+    allocator.cc
     atomic_file.cc
     config.cc
     error.cc

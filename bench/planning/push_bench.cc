@@ -34,6 +34,7 @@
 
 #include <cmath>
 
+#include "core/allocator.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "geometry/kinematics.h"
@@ -200,6 +201,7 @@ void print_evaluation_cost(const motion::BoundResult& path, int rounds) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dvr::core::keep_freed_memory();  // as dvr does (core/allocator.h)
   CLI::App app{"pushing path NLPs per backend"};
   std::string scene_file;
   std::vector<std::string> sequences;

@@ -31,6 +31,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/allocator.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/stopwatch.h"
@@ -356,6 +357,7 @@ std::string one_line(std::string s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dvr::core::keep_freed_memory();  // as dvr does (core/allocator.h)
   CLI::App app{"path verdicts: fast planner settings vs a full-budget reference"};
   int n_default = 30, n_low = 8, n_elongated = 8;
   std::uint64_t seed = 7;
