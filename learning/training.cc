@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <sstream>
 #include <unordered_map>
 
 #include "core/atomic_file.h"
@@ -100,6 +101,28 @@ std::vector<std::vector<float>> classifier_targets(const SceneRecord& scene) {
     out.push_back(std::move(y));
   }
   return out;
+}
+
+// The cost variant's targets are the cheapest feasible completion's path cost, capped at
+// dead_prefix_cost (the target of a prefix without one). A feasible cost at or above the cap
+// would be indistinguishable from a dead prefix, so it is bad input, named by its key.
+void check_dead_prefix_cost(const Dataset& data, const LearningConfig& config, const std::string& config_source,
+                            const std::string& data_source) {
+  if (config.model.variant != Variant::kCost) return;
+  double highest = -std::numeric_limits<double>::infinity();
+  for (const SceneRecord& scene : data.scenes) {
+    for (const EvaluatedSequence& q : scene.sequences) {
+      if (q.feasibility() == Verdict::kFeasible) highest = std::max(highest, q.path_cost);
+    }
+  }
+  const double cap = config.training.dead_prefix_cost;
+  if (highest >= cap) {
+    std::ostringstream m;
+    m << "expected a cost above every feasible path cost of the data, got " << cap << " (the highest in "
+      << (data_source.empty() ? std::string("the dataset") : data_source) << " is " << highest
+      << "; such targets would equal a dead prefix's)";
+    throw core::InputError({config_source, 0, 0, "training.dead_prefix_cost"}, m.str());
+  }
 }
 
 std::vector<TrainingSample> make_samples(const Dataset& data, const std::vector<std::size_t>& scenes, Variant variant,
@@ -487,6 +510,7 @@ TrainingResult train(const Dataset& data, SceneImageSource& source, const Learni
   require_torch();
   validate_dataset(data);
   validate_model_config(config.model);
+  check_dead_prefix_cost(data, config, "", "");
   const TrainingConfig& tc = config.training;
   if (tc.threads > 0) set_torch_threads(tc.threads);
   const core::Rng root(tc.seed);
@@ -604,6 +628,7 @@ TrainingResult train_to_file(
   const LearningConfig config = load_learning_config(request.config_path);
   core::require_writable(request.output_path);
   const Dataset data = read_dataset(request.data_path);
+  check_dead_prefix_cost(data, config, request.config_path, request.data_path);
   std::unique_ptr<SceneImageSource> source = source_for_domain(data.domain);
   DVR_DEMAND(source != nullptr, "no image source for domain " << data.domain);
   TrainingOptions options;

@@ -52,6 +52,12 @@ struct TrainingSample {
 std::vector<TrainingSample> make_samples(const Dataset& data, const std::vector<std::size_t>& scenes, Variant variant,
                                          const TrainingConfig& config);
 
+// The cost variant caps its targets at training.dead_prefix_cost, so a feasible path cost at or
+// above it would look like a dead prefix: core::InputError (file `config_source`, key
+// training.dead_prefix_cost) naming the highest feasible cost of the data. Other variants: no-op.
+void check_dead_prefix_cost(const Dataset& data, const LearningConfig& config, const std::string& config_source,
+                            const std::string& data_source);
+
 // One batch: `from_all` sample indices drawn without replacement from all samples (one epoch
 // walks a permutation), then the ones drawn with replacement from the feasible samples.
 struct Batch {

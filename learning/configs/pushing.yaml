@@ -16,7 +16,9 @@ model:
   step_width: 100
   hidden_size: 100
   head_widths: [100]
-  cost_scale: 10.0            # cost variant: prediction = cost_scale * softplus(output)
+  # cost variant: prediction = cost_scale * softplus(output). Pushing path costs are about 1e4
+  # (the highest feasible one of seed 11's first 26 scenes 632,853), so the scale is 1e4.
+  cost_scale: 1.0e4
 training:
   seed: 1
   epochs: 30
@@ -25,7 +27,7 @@ training:
   feasible_weight: 2.0
   learning_rate: 5.0e-4
   validation_fraction: 0.2
-  dead_prefix_cost: 100.0
+  dead_prefix_cost: 1.0e6     # above every feasible path cost (dvr train checks it)
   threads: 1
   checkpoint_every: 1
   select: auto                # the model keeps the epoch of the best validation ROC AUC

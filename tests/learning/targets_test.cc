@@ -127,6 +127,29 @@ TEST(LearningSamples, WeightsAreTwoForFeasibleTermsOneOtherwiseZeroWhenUnknown) 
   EXPECT_EQ(cost[1].weights, (std::vector<float>{2, 2, 1}));
 }
 
+TEST(LearningSamples, AFeasibleCostAtTheDeadPrefixCapIsBadInputNamingItsKey) {
+  Dataset d;
+  d.scenes = {hand_scene()};  // feasible costs 5 and 3
+  LearningConfig config;
+  config.model.variant = Variant::kCost;
+  config.training.dead_prefix_cost = 5.5;
+  EXPECT_NO_THROW(check_dead_prefix_cost(d, config, "cost.yaml", "data.h5"));
+  d.scenes[0].sequences[1].path_cost = 1e9;  // an infeasible sequence's cost is not a target
+  EXPECT_NO_THROW(check_dead_prefix_cost(d, config, "cost.yaml", "data.h5"));
+  config.training.dead_prefix_cost = 5.0;  // the cheapest completion of [1 2 3] would equal the cap
+  try {
+    check_dead_prefix_cost(d, config, "cost.yaml", "data.h5");
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("cost.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("training.dead_prefix_cost"), std::string::npos) << m;
+    EXPECT_NE(m.find("the highest in data.h5 is 5"), std::string::npos) << m;
+  }
+  config.model.variant = Variant::kFeasibility;  // probabilities: the cap plays no part
+  EXPECT_NO_THROW(check_dead_prefix_cost(d, config, "cost.yaml", "data.h5"));
+}
+
 TEST(LearningBatches, EachBatchIs32WithoutReplacementPlus16FeasibleWithReplacement) {
   const std::vector<std::size_t> feasible = {3, 7, 11};
   core::Rng rng(5);
