@@ -7,7 +7,8 @@
 // a pushing path's time was in the kernel and 9 % in memset (docs/benchmarks.md, "Keeping freed
 // memory"). keep_freed_memory() keeps up to 256 MB of freed memory in the heap and serves blocks
 // below 32 MB (glibc's largest mmap threshold) from it. The numbers do not change, only where the
-// memory comes from; peak resident memory stays within a few percent.
+// memory comes from; peak resident memory stays within a few percent. It saves kernel time: 12-19 %
+// of the CPU when the cores are oversubscribed, nothing measurable on a 2-worker evaluation.
 //
 // A parameter whose glibc environment variable (MALLOC_TRIM_THRESHOLD_, MALLOC_MMAP_THRESHOLD_)
 // is set is left to it. Without glibc the call does nothing.
