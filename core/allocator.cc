@@ -19,7 +19,6 @@ AllocatorPolicy keep_freed_memory() {
   if (std::getenv("MALLOC_MMAP_THRESHOLD_") == nullptr && mallopt(M_MMAP_THRESHOLD, static_cast<int>(kMmap)) == 1) {
     p.mmap_threshold = kMmap;
   }
-  p.applied = p.trim_threshold != 0 || p.mmap_threshold != 0;
 #endif
   return p;
 }

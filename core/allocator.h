@@ -19,9 +19,10 @@
 namespace dvr::core {
 
 struct AllocatorPolicy {
-  bool applied = false;               // false: not glibc, or both parameters left to the environment
-  std::size_t trim_threshold = 0;     // bytes set as M_TRIM_THRESHOLD (0: left as it was)
-  std::size_t mmap_threshold = 0;     // bytes set as M_MMAP_THRESHOLD (0: left as it was)
+  std::size_t trim_threshold = 0;  // bytes set as M_TRIM_THRESHOLD (0: left as it was)
+  std::size_t mmap_threshold = 0;  // bytes set as M_MMAP_THRESHOLD (0: left as it was)
+  // False: not glibc, or both parameters left to the environment.
+  bool applied() const { return trim_threshold != 0 || mmap_threshold != 0; }
 };
 
 // Call once at program start, before the first solve. Returns what it set.

@@ -510,7 +510,7 @@ TrainingResult train(const Dataset& data, SceneImageSource& source, const Learni
   require_torch();
   validate_dataset(data);
   validate_model_config(config.model);
-  check_dead_prefix_cost(data, config, "", "");
+  check_dead_prefix_cost(data, config, options.config_source, options.data_source);
   const TrainingConfig& tc = config.training;
   if (tc.threads > 0) set_torch_threads(tc.threads);
   const core::Rng root(tc.seed);
@@ -628,7 +628,6 @@ TrainingResult train_to_file(
   const LearningConfig config = load_learning_config(request.config_path);
   core::require_writable(request.output_path);
   const Dataset data = read_dataset(request.data_path);
-  check_dead_prefix_cost(data, config, request.config_path, request.data_path);
   std::unique_ptr<SceneImageSource> source = source_for_domain(data.domain);
   DVR_DEMAND(source != nullptr, "no image source for domain " << data.domain);
   TrainingOptions options;
@@ -636,6 +635,8 @@ TrainingResult train_to_file(
   options.resume = request.resume;
   options.progress = request.progress;
   options.on_epoch = request.on_epoch;
+  options.config_source = request.config_path;
+  options.data_source = request.data_path;
   TrainingResult result = train(data, *source, config, options);
   const std::string plot = request.plot_path.empty() ? request.output_path + ".loss.png" : request.plot_path;
   if (!result.history.empty()) write_loss_plot(plot, result.history);

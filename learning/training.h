@@ -125,6 +125,9 @@ struct TrainingOptions {
   int stop_after_epochs = 0;    // > 0: return after this many epochs of this run (as if killed)
   core::ProgressBar::Mode progress = core::ProgressBar::Mode::kAuto;
   std::function<void(const EpochMetrics&)> on_epoch;  // after each epoch
+  // Names of the inputs for error messages (the config file, the dataset file); "" = unnamed.
+  std::string config_source;
+  std::string data_source;
 };
 
 // The epoch (1-based) whose weights TrainingConfig::select keeps, given the history so far: the

@@ -19,7 +19,7 @@ TEST(Allocator, FreedBlocksStayInTheHeapInsteadOfFreshPages) {
     GTEST_SKIP() << "glibc's allocator is configured by the environment";
   }
   const AllocatorPolicy p = keep_freed_memory();
-  EXPECT_TRUE(p.applied);
+  EXPECT_TRUE(p.applied());
   EXPECT_EQ(p.trim_threshold, std::size_t{256} << 20);
   EXPECT_EQ(p.mmap_threshold, std::size_t{32} << 20);
 
@@ -47,7 +47,7 @@ TEST(Allocator, ParametersSetInTheEnvironmentAreLeftToIt) {
   EXPECT_EQ(p.trim_threshold, 0u);
   if (std::getenv("MALLOC_MMAP_THRESHOLD_") == nullptr) {
     EXPECT_EQ(p.mmap_threshold, std::size_t{32} << 20);
-    EXPECT_TRUE(p.applied);
+    EXPECT_TRUE(p.applied());
   }
   unsetenv("MALLOC_TRIM_THRESHOLD_");
 }
