@@ -13,11 +13,20 @@
 // cut with its subtree (a relaxation: a proof). Where the refuting rows lie (Evaluation::
 // refuted_prefix) decides which prefix is bounded. Nodes in the queues below a cut are skipped.
 //
+// Failure penalty (SearchOptions::failure_penalty < 1): an infeasible path records, for each
+// action whose rows it left violated, the pair (that action, the earlier actions that do not
+// involve its first object-part argument). A leaf's score is the prediction times the penalty
+// to the power of its most often recorded pair; scores in the leaf queue are brought up to date
+// lazily when a leaf reaches the top (they only fall).
+//
 // cost: the same with a predicted cost, lowest first: a leaf passes when its predicted cost is
 // at most the cost threshold, and relaxation raises the threshold (threshold / discount).
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
+#include <unordered_map>
 
 #include "logic/search_run.h"
 
@@ -57,18 +66,22 @@ class GuidedSearch : public SearchStrategy {
     auto drop_pruned = [&tree](MaxHeap& heap) {
       while (!heap.empty() && tree.node(heap.top().second).pruned()) heap.pop();
     };
+    Failures failures(run.task(), options_.failure_penalty);
+    std::vector<int> violated;
     for (;;) {
       if (run.should_stop()) break;
       drop_pruned(leaves);
+      failures.update_top(tree, leaves);
       drop_pruned(expandable);
       if (!leaves.empty() && leaves.top().first >= threshold) {
         const NodeId leaf = leaves.top().second;
         leaves.pop();
-        if (run.evaluate(leaf, BoundLevel::kPath)) {
+        if (run.evaluate(leaf, BoundLevel::kPath, nullptr, failures.active() ? &violated : nullptr)) {
           if (run.add_solution(leaf)) return run.finish(SearchStatus::kSolved, reported());
-        } else if (options_.refute_prefixes && run.sequence_bound_proves()) {
-          refute_prefixes(run, leaf);
+          continue;
         }
+        failures.record(tree, leaf, violated);
+        if (options_.refute_prefixes && run.sequence_bound_proves()) refute_prefixes(run, leaf);
         continue;
       }
       const bool may_expand = !expandable.empty() &&
@@ -83,7 +96,7 @@ class GuidedSearch : public SearchStrategy {
           const double value = values[c - children.first];
           const double score = by_cost_ ? -value : value;
           if (tree.node(c).is_leaf()) {
-            leaves.emplace(score, c);
+            leaves.emplace(failures.penalized(tree, c, score), c);
           } else if (tree.can_expand(c)) {
             expandable.emplace(score, c);
           }
@@ -108,6 +121,93 @@ class GuidedSearch : public SearchStrategy {
   }
 
  private:
+  // The failure penalty's records (see the file comment). Inactive (penalty 1): no records, no
+  // cost.
+  class Failures {
+   public:
+    Failures(const Task& task, double penalty) : task_(task), penalty_(penalty) {}
+    bool active() const { return penalty_ < 1.0; }
+
+    // Records the (action, independent earlier actions) pair of each violated action of `leaf`.
+    void record(const Tree& tree, NodeId leaf, const std::vector<int>& violated) {
+      if (!active() || violated.empty()) return;
+      tree.sequence(leaf, sequence_);
+      for (int k : violated) {
+        if (k < 1 || k > static_cast<int>(sequence_.size())) continue;
+        ++counts_[key(static_cast<std::size_t>(k - 1))];
+      }
+    }
+
+    // `score` (the leaf's prediction as a score) with the penalty of its most recorded pair.
+    double penalized(const Tree& tree, NodeId leaf, double score) {
+      if (!active()) return score;
+      base_[leaf] = score;
+      return apply(score, exponent(tree, leaf));
+    }
+
+    // Brings the top of the leaf queue up to date (scores only fall, so a current top is the
+    // best leaf).
+    void update_top(const Tree& tree, MaxHeap& leaves) {
+      if (!active() || counts_.empty()) return;
+      while (!leaves.empty()) {
+        const auto [score, leaf] = leaves.top();
+        if (tree.node(leaf).pruned()) {
+          leaves.pop();
+          continue;
+        }
+        const double now = apply(base_.at(leaf), exponent(tree, leaf));
+        if (!(now < score)) return;
+        leaves.pop();
+        leaves.emplace(now, leaf);
+      }
+    }
+
+   private:
+    double apply(double score, int n) const {
+      if (n == 0) return score;
+      const double f = std::pow(penalty_, n);
+      return score >= 0 ? score * f : score / f;
+    }
+
+    int exponent(const Tree& tree, NodeId leaf) {
+      if (counts_.empty()) return 0;
+      tree.sequence(leaf, sequence_);
+      int n = 0;
+      for (std::size_t j = 0; j < sequence_.size(); ++j) {
+        auto it = counts_.find(key(j));
+        if (it != counts_.end()) n = std::max(n, it->second);
+      }
+      return n;
+    }
+
+    // sequence_[j] followed by the earlier actions that do not involve its first object-part
+    // argument, in order.
+    const std::vector<ActionId>& key(std::size_t j) {
+      key_.assign(1, sequence_[j]);
+      const int object = first_object(sequence_[j]);
+      for (std::size_t i = 0; i < j; ++i) {
+        const std::vector<int>& args = task_.arguments(sequence_[i]);
+        const std::vector<int>& params = task_.schema(sequence_[i]).object_params;
+        const bool involves = object >= 0 && std::any_of(params.begin(), params.end(), [&](int p) {
+                                return args[static_cast<std::size_t>(p)] == object;
+                              });
+        if (!involves) key_.push_back(sequence_[i]);
+      }
+      return key_;
+    }
+
+    int first_object(ActionId a) const {
+      const std::vector<int>& params = task_.schema(a).object_params;
+      return params.empty() ? -1 : task_.arguments(a)[static_cast<std::size_t>(params.front())];
+    }
+
+    const Task& task_;
+    double penalty_;
+    std::map<std::vector<ActionId>, int> counts_;
+    std::unordered_map<NodeId, double> base_;  // leaf -> unpenalized score
+    std::vector<ActionId> sequence_, key_;
+  };
+
   // `leaf`'s path is infeasible. When its sequence bound is too (the evaluator solved it before the
   // path), its prefixes are bounded upward while infeasible and the shortest infeasible one is
   // cut. An evaluator's Evaluation::refuted_prefix says where the refuting rows lie: rows of the

@@ -30,6 +30,10 @@ struct Evaluation {
   // actions (1 .. skeleton size): the bound of that prefix is infeasible too (e.g. a constant row
   // of an impossible grasp). 0: unknown. A hint for which prefix to bound next, not a verdict.
   int refuted_prefix = 0;
+  // Infeasible path: the actions (1-based, ascending) whose rows the solver left violated, where
+  // the infeasibility shows (e.g. the placement that finds its goal taken). Empty: unknown. A hint
+  // for ordering the search (SearchOptions::failure_penalty), never a verdict on other sequences.
+  std::vector<int> violated_actions;
 };
 
 // Solves the NLP of an action sequence (a skeleton) at one bound level.

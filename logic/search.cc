@@ -61,12 +61,13 @@ void validate_search_options(const SearchOptions& o, const core::InputLocation& 
   demand(o.discount > 0 && o.discount < 1, "discount", "a factor in (0, 1)", o.discount);
   demand(o.classifier_threshold >= 0 && o.classifier_threshold <= 1, "classifier_threshold", "a probability in [0, 1]",
          o.classifier_threshold);
+  demand(o.failure_penalty > 0 && o.failure_penalty <= 1, "failure_penalty", "a factor in (0, 1]", o.failure_penalty);
 }
 
 SearchOptions parse_search_options(const core::ConfigNode& section) {
   section.require_only_keys({"strategy", "time_budget", "max_length", "max_solutions", "threshold_mode", "threshold",
                              "cost_threshold", "discount", "classifier_threshold", "prune", "pose_infeasible",
-                             "refute_prefixes", "trace"});
+                             "refute_prefixes", "failure_penalty", "trace"});
   SearchOptions o;
   o.strategy = section.get<std::string>("strategy", o.strategy);
   o.time_budget = section.get<double>("time_budget", o.time_budget);
@@ -111,6 +112,7 @@ SearchOptions parse_search_options(const core::ConfigNode& section) {
   o.discount = section.get<double>("discount", o.discount);
   o.classifier_threshold = section.get<double>("classifier_threshold", o.classifier_threshold);
   o.refute_prefixes = section.get<bool>("refute_prefixes", o.refute_prefixes);
+  o.failure_penalty = section.get<double>("failure_penalty", o.failure_penalty);
   o.trace = section.get<bool>("trace", o.trace);
   // Range errors point at the offending key's line.
   auto check = [&](const char* key, bool ok, const std::string& expected, double got) {
@@ -127,6 +129,7 @@ SearchOptions parse_search_options(const core::ConfigNode& section) {
   check("discount", o.discount > 0 && o.discount < 1, "a factor in (0, 1)", o.discount);
   check("classifier_threshold", o.classifier_threshold >= 0 && o.classifier_threshold <= 1, "a probability in [0, 1]",
         o.classifier_threshold);
+  check("failure_penalty", o.failure_penalty > 0 && o.failure_penalty <= 1, "a factor in (0, 1]", o.failure_penalty);
   validate_search_options(o, section.location());
   return o;
 }
@@ -172,7 +175,8 @@ std::string trace_json(const SearchResult& result, const Task& task) {
                     {"time_budget", std::isfinite(o.time_budget) ? ordered_json(o.time_budget) : ordered_json(nullptr)},
                     {"threshold_mode", threshold_mode_name(o.threshold_mode)}, {"threshold", o.threshold},
                     {"cost_threshold", o.cost_threshold}, {"discount", o.discount},
-                    {"classifier_threshold", o.classifier_threshold}, {"refute_prefixes", o.refute_prefixes}};
+                    {"classifier_threshold", o.classifier_threshold}, {"refute_prefixes", o.refute_prefixes},
+                    {"failure_penalty", o.failure_penalty}};
   const auto& c = result.counters;
   out["counters"] = {{"nlps", {{"pose", c.nlps[0]}, {"sequence", c.nlps[1]}, {"path", c.nlps[2]}}},
                      {"infeasible", {{"pose", c.infeasible[0]}, {"sequence", c.infeasible[1]}, {"path", c.infeasible[2]}}},

@@ -52,12 +52,22 @@ struct SearchOptions {
   // a proof and the search stays complete; one solve per distinct prefix refutes every leaf
   // below it. false: the paper's Algorithm 1 (leaves only).
   bool refute_prefixes = true;
+  // guided and cost: after an infeasible path, the actions whose rows it left violated
+  // (Evaluation::violated_actions) mark a failure of "that action after the same independent
+  // actions": the action together with the earlier actions that share no object-part argument
+  // with it (Task::object_part), in order. E.g. placing b1 on the goal while b2 has not moved,
+  // however b1 was grasped. A leaf's score is multiplied by failure_penalty once per recorded
+  // failure of its most failed (action, independent actions) pair (cost: its predicted cost is
+  // divided by it), so the next leaves tried differ where the failures showed. The factor is
+  // positive, so every leaf is still solved eventually (completeness is kept); 1 (default): off,
+  // the paper's Algorithm 1.
+  double failure_penalty = 1.0;  // in (0, 1]
   bool trace = true;
 };
 
 // Reads a "search" section: strategy, time_budget, max_length, max_solutions, threshold_mode
 // (relaxed | none | fixed), threshold, cost_threshold, discount, classifier_threshold, prune
-// (none | pose | sequence), pose_infeasible (defer | prune), refute_prefixes, trace.
+// (none | pose | sequence), pose_infeasible (defer | prune), refute_prefixes, failure_penalty, trace.
 // Unknown keys and out-of-range values throw core::InputError naming file, line and key.
 SearchOptions parse_search_options(const core::ConfigNode& section);
 // Throws InputError(key) for inconsistent values (shared by the parser and programmatic use).

@@ -67,8 +67,9 @@ std::pair<NodeId, NodeId> SearchRun::expand(NodeId id) {
   return range;
 }
 
-bool SearchRun::evaluate(NodeId id, BoundLevel level, int* refuted_prefix) {
+bool SearchRun::evaluate(NodeId id, BoundLevel level, int* refuted_prefix, std::vector<int>* violated_actions) {
   if (refuted_prefix) *refuted_prefix = 0;
+  if (violated_actions) violated_actions->clear();
   const Node& n = tree_->node(id);
   BoundStatus cached = n.bound(level);
   if (cached != BoundStatus::kUnknown) return cached == BoundStatus::kFeasible;
@@ -86,6 +87,7 @@ bool SearchRun::evaluate(NodeId id, BoundLevel level, int* refuted_prefix) {
   tree_->set_bound(id, level, evaluation);
   if (!evaluation.feasible) ++result_.counters.infeasible[l];
   if (!evaluation.feasible && refuted_prefix) *refuted_prefix = evaluation.refuted_prefix;
+  if (!evaluation.feasible && violated_actions) *violated_actions = evaluation.violated_actions;
   event(TraceKind::kEvaluate, id, static_cast<std::uint8_t>(l), evaluation.feasible, evaluation.cost);
   return evaluation.feasible;
 }

@@ -36,8 +36,9 @@ class SearchRun {
   // the search's deadline. An evaluation stopped by it (or by an interrupt) returns false, records
   // no bound and makes should_stop() true. `refuted_prefix` (optional) receives the evaluator's
   // Evaluation::refuted_prefix of an infeasible verdict solved now, 0 otherwise (also when the
-  // node's bound was known).
-  bool evaluate(NodeId id, BoundLevel level, int* refuted_prefix = nullptr);
+  // node's bound was known). `violated_actions` (optional) likewise receives the verdict's
+  // Evaluation::violated_actions (empty unless infeasible and solved now).
+  bool evaluate(NodeId id, BoundLevel level, int* refuted_prefix = nullptr, std::vector<int>* violated_actions = nullptr);
   // Encodes the scene for the root (once).
   void start_predictor();
   // One predictor step from the parent's stored state; the value is stored in the child.

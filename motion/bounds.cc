@@ -180,6 +180,31 @@ std::string BoundResult::summary() const {
   return out.str();
 }
 
+std::vector<int> BoundResult::violated_actions() const {
+  std::vector<int> out;
+  if (feasible) return out;
+  const int steps = std::max(1, key_slices_per_phase);
+  for (const solvers::Violation& v : violations) {
+    const std::size_t at = v.label.rfind('@');
+    if (at == std::string::npos || at + 1 >= v.label.size()) continue;
+    int slice = 0;
+    bool digits = true;
+    for (std::size_t i = at + 1; i < v.label.size() && digits; ++i) {
+      digits = v.label[i] >= '0' && v.label[i] <= '9' && slice < 100000000;
+      slice = slice * 10 + (v.label[i] - '0');
+    }
+    if (!digits) continue;
+    // Phase time (i - 1, i] belongs to action i (a small tolerance for the slice arithmetic).
+    const double time = (slice + 1.0) / steps;
+    const int action = std::max(1, static_cast<int>(std::ceil(time - 1e-9)));
+    if (num_actions > 0 && action > num_actions) continue;
+    out.push_back(action);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 namespace {
 
 bool has_budget(const core::Deadline& d) { return d.budget() > 0 && std::isfinite(d.budget()); }

@@ -179,6 +179,11 @@ struct BoundResult {
   std::map<int, std::vector<std::pair<double, Eigen::VectorXd>>> switch_keys;
   std::shared_ptr<PathProblem> problem;            // the solved problem (path level: trajectory)
   std::string summary() const;
+  // The actions (1-based, ascending, distinct) whose rows are among `violations`: a row at slice
+  // t belongs to the action whose phase holds the slice's end time (t + 1) / key_slices_per_phase
+  // (phase time (i - 1, i] is action i). Rows whose label carries no slice ("...@t") are left
+  // out. Empty when feasible. A hint of where the infeasibility shows, not a proof.
+  std::vector<int> violated_actions() const;
 };
 
 // Builds the spec of the first n actions (phase i + 1 ends action i).

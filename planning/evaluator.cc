@@ -199,6 +199,9 @@ logic::Evaluation SceneEvaluator::evaluate_within(const std::vector<logic::Actio
     out.cost = sequence.cost;
     out.reason = infeasibility_reason(sequence);
     out.refuted_prefix = sequence.refuted_prefix;
+    // A bound inherited from an action relaxation numbers its rows by the relaxed sequence.
+    out.violated_actions = sequence.relaxation.empty() ? sequence.violated_actions()
+                                                       : std::vector<int>{sequence.refuted_prefix};
     ++counters_.decided[l];
   } else {
     auto r = std::make_shared<motion::BoundResult>(
@@ -214,6 +217,7 @@ logic::Evaluation SceneEvaluator::evaluate_within(const std::vector<logic::Actio
     if (!r->feasible) {
       out.reason = infeasibility_reason(*r);
       out.refuted_prefix = r->refuted_prefix;
+      out.violated_actions = r->violated_actions();
     } else {
       const std::string why = scene_.domain->check_solution(scene_, task_, skeleton, *r);
       if (!why.empty()) {

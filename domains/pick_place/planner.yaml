@@ -8,6 +8,10 @@ search:
   # guided and cost: a leaf refuted by its sequence bound has its prefixes bounded too, and the
   # shortest infeasible one is cut (a proof); false: the paper's Algorithm 1, leaves only.
   refute_prefixes: true
+  # guided and cost: an infeasible path's violated actions lower the score of every leaf that
+  # repeats one of them after the same independent actions (placing b1 on the goal while b2 has
+  # not moved), by this factor per failure; a reordering, so the search stays complete. 1: off.
+  failure_penalty: 0.1
 # A first grasp of an object is bounded once as the one-action sequence from the start, and an
 # infeasible one decides every sequence bound that contains it (planning/evaluator.h).
 evaluator:

@@ -46,6 +46,7 @@ class FakeEvaluator : public SkeletonEvaluator {
       e.feasible = it != feasible_.end();
       e.cost = e.feasible ? it->second : 0;
       if (!e.feasible) e.reason = "fake: not in the feasible set";
+      if (!e.feasible && violated_rule) e.violated_actions = violated_rule(task, skeleton);
       return e;
     }
     e.feasible = bound_rule ? bound_rule(text, skeleton, level) : is_prefix_of_feasible(text);
@@ -74,6 +75,8 @@ class FakeEvaluator : public SkeletonEvaluator {
   bool relaxation = true;  // sequence_bound_is_relaxation()
   // Evaluation::refuted_prefix of an infeasible pose or sequence bound (default: 0, unknown).
   std::function<int(const Task&, const std::vector<ActionId>&)> refuted_rule;
+  // Evaluation::violated_actions of an infeasible path (default: none, unknown).
+  std::function<std::vector<int>(const Task&, const std::vector<ActionId>&)> violated_rule;
   double sleep_seconds = 0;
   bool stop_when_expired = false;  // after the sleep: a stopped evaluation once the deadline expired
   std::vector<double> budgets;     // the deadline's budget of every call

@@ -151,6 +151,20 @@ TEST(SearchOptionsConfig, ReadsAllKeysAndRejectsBadOnesWithTheirLine) {
     EXPECT_EQ(e.location().line, 3);
     EXPECT_NE(std::string(e.what()).find("defer or prune"), std::string::npos) << e.what();
   }
+  EXPECT_DOUBLE_EQ(o.failure_penalty, 1.0);
+  auto penalty = core::ConfigNode::load_string("search:\n  max_length: 4\n  failure_penalty: 0.1\n", "s.yaml");
+  EXPECT_DOUBLE_EQ(parse_search_options(penalty["search"]).failure_penalty, 0.1);
+  for (const char* value : {"0", "1.5", "-0.2"}) {
+    auto out_of_range =
+        core::ConfigNode::load_string(std::string("search:\n  max_length: 4\n  failure_penalty: ") + value + "\n", "s.yaml");
+    try {
+      parse_search_options(out_of_range["search"]);
+      FAIL() << "failure_penalty " << value << " accepted";
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.location().line, 3);
+      EXPECT_NE(std::string(e.what()).find("(0, 1]"), std::string::npos) << e.what();
+    }
+  }
   auto typo = core::ConfigNode::load_string("search:\n  max_length: 4\n  treshold: 0.5\n", "s.yaml");
   EXPECT_THROW(parse_search_options(typo["search"]), core::InputError);
   auto unknown = core::ConfigNode::load_string("search:\n  strategy: nope\n  max_length: 4\n", "s.yaml");
@@ -597,6 +611,71 @@ TEST(GuidedSearch, RefutationProvesANoSolutionTaskWithOneLeaf) {
   EXPECT_EQ(all.status, SearchStatus::kExhausted);
   EXPECT_EQ(all.counters.nlps[2], 72);
   EXPECT_EQ(all.counters.pruned, 0);
+}
+
+// The failure penalty on two boxes, b1 to the goal, up to 4 actions. The predictor scores 0.9
+// every sequence that leaves b2 alone, 0.6 the prefixes of kMoveB2First and 0.2 the rest; every
+// infeasible path reports its last action violated (placing b1 on the goal, as where b2 sits on
+// it). Counted by hand, b2-free goal-reaching sequences: length 2, grasp (2 arms x 4 modes) and
+// place: 8; length 3, a handover (2 x 4 x 4): 32; length 4, a regrasp from the table (8 x 8): 64,
+// and two handovers (2 x 4 x 4 x 4): 128; in all 232, each ending with a placement of b1 on the
+// goal after actions that all involve b1. Without the penalty all 232 (0.9) are solved before
+// kMoveB2First (0.6): 233 paths. With it, the first failure of each arm's placement after
+// nothing independent of b1 (one per arm) sends all 232 below the threshold: 3 paths.
+const char* kMoveB2First = "(grasp right b2 m1) (place right b2 table) (grasp right b1 m1) (place right b1 goal)";
+
+double b2_score(const std::string& t) {
+  if (is_prefix(t, kMoveB2First)) return 0.6;
+  return t.find("b2") == std::string::npos ? 0.9 : 0.2;
+}
+
+TEST(GuidedSearch, AFailurePenaltyTriesLeavesThatChangeWhatTheFailedPathsShared) {
+  for (const double penalty : {1.0, 0.1}) {
+    FakeEvaluator evaluator({{kMoveB2First, 1.0}});
+    evaluator.bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
+    evaluator.violated_rule = [](const Task&, const std::vector<ActionId>& s) { return std::vector<int>{static_cast<int>(s.size())}; };
+    FakePredictor predictor(b2_score);
+    SearchOptions o = options_for("guided", 4);
+    o.failure_penalty = penalty;
+    const SearchResult r = run(o, pick_place(2), evaluator, &predictor);
+    ASSERT_EQ(r.status, SearchStatus::kSolved) << penalty;
+    EXPECT_EQ(solution_text(r, pick_place(2)), kMoveB2First);
+    EXPECT_EQ(r.counters.nlps[2], penalty == 1.0 ? 233 : 3) << penalty;
+    EXPECT_EQ(r.counters.relaxations, 0) << penalty;
+  }
+}
+
+// The penalty reorders, it never drops a leaf: with the only feasible sequence among the
+// penalised ones (a b2-free regrasp), the relaxed threshold still reaches it, after every leaf
+// scored above its penalised score. Without violated actions the penalty changes nothing.
+TEST(GuidedSearch, AFailurePenaltyKeepsTheSearchComplete) {
+  const char* regrasp = "(grasp left b1 m2) (place left b1 table) (grasp right b1 m3) (place right b1 goal)";
+  FakePredictor predictor(b2_score);
+  SearchOptions o = options_for("guided", 4);
+  o.failure_penalty = 0.1;
+  FakeEvaluator evaluator({{regrasp, 1.0}});
+  evaluator.bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
+  evaluator.violated_rule = [](const Task&, const std::vector<ActionId>& s) { return std::vector<int>{static_cast<int>(s.size())}; };
+  const SearchResult r = run(o, pick_place(2), evaluator, &predictor);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(r, pick_place(2)), regrasp);
+  EXPECT_GT(r.counters.relaxations, 0);
+  // Every leaf solved before it scores above 0.09 after the penalty: no b2-free leaf but the two
+  // failures that recorded the penalty.
+  int b2_free_paths = 0;
+  for (const auto& [text, level] : evaluator.calls) {
+    if (level == BoundLevel::kPath && text.find("b2") == std::string::npos && text != regrasp) ++b2_free_paths;
+  }
+  EXPECT_GE(b2_free_paths, 2);
+
+  FakeEvaluator silent({{regrasp, 1.0}});
+  silent.bound_rule = evaluator.bound_rule;
+  SearchOptions off = o;
+  off.failure_penalty = 1.0;
+  const SearchResult a = run(o, pick_place(2), silent, &predictor);
+  const SearchResult b = run(off, pick_place(2), silent, &predictor);
+  EXPECT_EQ(a.counters.nlps[2], b.counters.nlps[2]);
+  EXPECT_EQ(solution_text(a, pick_place(2)), regrasp);
 }
 
 TEST(GuidedSearch, NeedsAFeasibilityPredictor) {

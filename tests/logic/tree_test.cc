@@ -58,7 +58,10 @@ TEST(Tree, BoundsAreStoredPerLevelAndPruningMarksTheSubtree) {
   auto grand = tree.expand(kids.first);
   Evaluation infeasible;
   infeasible.reason = "collision";
-  Evaluation feasible{true, 2.5, 0.25, ""};
+  Evaluation feasible;
+  feasible.feasible = true;
+  feasible.cost = 2.5;
+  feasible.time = 0.25;
   tree.set_bound(kids.first, BoundLevel::kPose, feasible);
   tree.set_bound(kids.first, BoundLevel::kSequence, infeasible);
   const Node& n = tree.node(kids.first);

@@ -61,7 +61,29 @@ TEST(BoundsTest, BoxOutOfReachIsInfeasibleAtEveryLevel) {
     if (!r.violations.empty()) {
       EXPECT_NE(r.violations.front().label.find("@"), std::string::npos);
     }
+    // The box beyond reach shows in the grasp's rows, the first action's.
+    EXPECT_EQ(r.violated_actions(), std::vector<int>{1}) << r.summary();
   }
+}
+
+// Slice t ends at phase time (t + 1) / steps: with 10 steps, slices 0-9 are action 1 and slice
+// 19 (time 2.0) is action 2's last; with 1 step (a sequence bound) slice k - 1 is action k.
+TEST(BoundsTest, ViolatedActionsMapEachRowSliceToItsAction) {
+  BoundResult r;
+  r.num_actions = 4;
+  r.key_slices_per_phase = 10;
+  auto row = [](const std::string& label) { return solvers::Violation{label, solvers::RowType::kInequality, 0.01}; };
+  r.violations = {row("place(b1,table)[-x]@39"), row("grasp(right,b1,2).depth[+z]@29"), row("switch1(b1)[x]@19"),
+                  row("collision(right_hand,b2)@20"), row("place(b1,table)[-y]@39"), row("a bound without a slice"),
+                  row("odd@slice"), row("late@40")};
+  EXPECT_EQ(r.violated_actions(), (std::vector<int>{2, 3, 4}));
+  r.violations = {row("reach@0"), row("reach@9"), row("reach@10")};
+  EXPECT_EQ(r.violated_actions(), (std::vector<int>{1, 2}));
+  r.key_slices_per_phase = 1;
+  r.violations = {row("grasp@0"), row("place@3")};
+  EXPECT_EQ(r.violated_actions(), (std::vector<int>{1, 4}));
+  r.feasible = true;
+  EXPECT_TRUE(r.violated_actions().empty());
 }
 
 // Solved anyway, the path itself is infeasible. An infeasible path verdict of Ipopt always
