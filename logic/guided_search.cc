@@ -14,9 +14,9 @@
 // refuted_prefix) decides which prefix is bounded. Nodes in the queues below a cut are skipped.
 //
 // Failure penalty (SearchOptions::failure_penalty < 1): an infeasible path records, for each
-// action whose rows it left violated, the pair (that action, the earlier actions that do not
-// involve its first object-part argument). A leaf's score is the prediction times the penalty
-// to the power of its most often recorded pair; scores in the leaf queue are brought up to date
+// action whose rows it left violated, the key (that action, the last earlier action that
+// involves its first object-part argument, the earlier actions that do not involve it). A leaf's score is the prediction times the penalty
+// to the power of its most often recorded key; scores in the leaf queue are brought up to date
 // lazily when a leaf reaches the top (they only fall).
 //
 // cost: the same with a predicted cost, lowest first: a leaf passes when its predicted cost is
@@ -128,7 +128,7 @@ class GuidedSearch : public SearchStrategy {
     Failures(const Task& task, double penalty) : task_(task), penalty_(penalty) {}
     bool active() const { return penalty_ < 1.0; }
 
-    // Records the (action, independent earlier actions) pair of each violated action of `leaf`.
+    // Records the key of each violated action of `leaf`.
     void record(const Tree& tree, NodeId leaf, const std::vector<int>& violated) {
       if (!active() || violated.empty()) return;
       tree.sequence(leaf, sequence_);
@@ -138,7 +138,7 @@ class GuidedSearch : public SearchStrategy {
       }
     }
 
-    // `score` (the leaf's prediction as a score) with the penalty of its most recorded pair.
+    // `score` (the leaf's prediction as a score) with the penalty of its most recorded key.
     double penalized(const Tree& tree, NodeId leaf, double score) {
       if (!active()) return score;
       base_[leaf] = score;
@@ -180,10 +180,11 @@ class GuidedSearch : public SearchStrategy {
       return n;
     }
 
-    // sequence_[j] followed by the earlier actions that do not involve its first object-part
-    // argument, in order.
+    // sequence_[j], the last earlier action that involves its first object-part argument (how
+    // that object came to be where it is: the grasp of a placement), or kNoAction, then the
+    // earlier actions that do not involve it, in order.
     const std::vector<ActionId>& key(std::size_t j) {
-      key_.assign(1, sequence_[j]);
+      key_.assign({sequence_[j], kNoAction});
       const int object = first_object(sequence_[j]);
       for (std::size_t i = 0; i < j; ++i) {
         const std::vector<int>& args = task_.arguments(sequence_[i]);
@@ -191,10 +192,16 @@ class GuidedSearch : public SearchStrategy {
         const bool involves = object >= 0 && std::any_of(params.begin(), params.end(), [&](int p) {
                                 return args[static_cast<std::size_t>(p)] == object;
                               });
-        if (!involves) key_.push_back(sequence_[i]);
+        if (involves) {
+          key_[1] = sequence_[i];
+        } else {
+          key_.push_back(sequence_[i]);
+        }
       }
       return key_;
     }
+
+    static constexpr ActionId kNoAction = std::numeric_limits<ActionId>::max();
 
     int first_object(ActionId a) const {
       const std::vector<int>& params = task_.schema(a).object_params;

@@ -53,12 +53,13 @@ struct SearchOptions {
   // below it. false: the paper's Algorithm 1 (leaves only).
   bool refute_prefixes = true;
   // guided and cost: after an infeasible path, the actions whose rows it left violated
-  // (Evaluation::violated_actions) mark a failure of "that action after the same independent
-  // actions": the action together with the earlier actions that share no object-part argument
-  // with it (Task::object_part), in order. E.g. placing b1 on the goal while b2 has not moved,
-  // however b1 was grasped. A leaf's score is multiplied by failure_penalty once per recorded
-  // failure of its most failed (action, independent actions) pair (cost: its predicted cost is
-  // divided by it), so the next leaves tried differ where the failures showed. The factor is
+  // (Evaluation::violated_actions) mark a failure of "that action, reached the same way, after
+  // the same independent actions": the key is the action, the last earlier action that involves
+  // its first object-part argument (Task::object_part), and the earlier actions that do not
+  // involve it, in order. E.g. placing b1 on the goal with grasp m2 of the right arm while b2 has
+  // not moved, whatever b1 went through before that grasp. A leaf's score is multiplied by
+  // failure_penalty once per recorded failure of its most failed key (cost: its predicted cost
+  // is divided by it), so the next leaves tried differ where the failures showed. The factor is
   // positive, so every leaf is still solved eventually (completeness is kept); 1 (default): off,
   // the paper's Algorithm 1.
   double failure_penalty = 1.0;  // in (0, 1]

@@ -619,9 +619,11 @@ TEST(GuidedSearch, RefutationProvesANoSolutionTaskWithOneLeaf) {
 // it). Counted by hand, b2-free goal-reaching sequences: length 2, grasp (2 arms x 4 modes) and
 // place: 8; length 3, a handover (2 x 4 x 4): 32; length 4, a regrasp from the table (8 x 8): 64,
 // and two handovers (2 x 4 x 4 x 4): 128; in all 232, each ending with a placement of b1 on the
-// goal after actions that all involve b1. Without the penalty all 232 (0.9) are solved before
-// kMoveB2First (0.6): 233 paths. With it, the first failure of each arm's placement after
-// nothing independent of b1 (one per arm) sends all 232 below the threshold: 3 paths.
+// goal by the arm that grasped it last, after actions that all involve b1. Without the penalty
+// all 232 (0.9) are solved before kMoveB2First (0.6): 233 paths. With it, a failure records the
+// placement with its grasp (arm and mode, the last action on b1) and nothing independent of b1:
+// the first failure of each of the 2 x 4 grasps sends every leaf ending with it below the
+// threshold, so 8 failures send all 232 there: 9 paths.
 const char* kMoveB2First = "(grasp right b2 m1) (place right b2 table) (grasp right b1 m1) (place right b1 goal)";
 
 double b2_score(const std::string& t) {
@@ -640,7 +642,7 @@ TEST(GuidedSearch, AFailurePenaltyTriesLeavesThatChangeWhatTheFailedPathsShared)
     const SearchResult r = run(o, pick_place(2), evaluator, &predictor);
     ASSERT_EQ(r.status, SearchStatus::kSolved) << penalty;
     EXPECT_EQ(solution_text(r, pick_place(2)), kMoveB2First);
-    EXPECT_EQ(r.counters.nlps[2], penalty == 1.0 ? 233 : 3) << penalty;
+    EXPECT_EQ(r.counters.nlps[2], penalty == 1.0 ? 233 : 9) << penalty;
     EXPECT_EQ(r.counters.relaxations, 0) << penalty;
   }
 }
@@ -660,13 +662,13 @@ TEST(GuidedSearch, AFailurePenaltyKeepsTheSearchComplete) {
   ASSERT_EQ(r.status, SearchStatus::kSolved);
   EXPECT_EQ(solution_text(r, pick_place(2)), regrasp);
   EXPECT_GT(r.counters.relaxations, 0);
-  // Every leaf solved before it scores above 0.09 after the penalty: no b2-free leaf but the two
-  // failures that recorded the penalty.
+  // Before it, the b2-free leaves solved while unpenalised: at least the 8 failures, one per
+  // grasp, that record the penalty (the regrasp's own grasp included).
   int b2_free_paths = 0;
   for (const auto& [text, level] : evaluator.calls) {
     if (level == BoundLevel::kPath && text.find("b2") == std::string::npos && text != regrasp) ++b2_free_paths;
   }
-  EXPECT_GE(b2_free_paths, 2);
+  EXPECT_GE(b2_free_paths, 8);
 
   FakeEvaluator silent({{regrasp, 1.0}});
   silent.bound_rule = evaluator.bound_rule;
