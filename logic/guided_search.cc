@@ -15,9 +15,10 @@
 //
 // Failure penalty (SearchOptions::failure_penalty < 1): an infeasible path records, for each
 // action whose rows it left violated, the key (that action, the last earlier action that
-// involves its first object-part argument, the earlier actions that do not involve it). A leaf's score is the prediction times the penalty
-// to the power of its most often recorded key; scores in the leaf queue are brought up to date
-// lazily when a leaf reaches the top (they only fall).
+// involves its first object-part argument, the earlier actions that do not involve it). A
+// leaf's score is the prediction times the penalty to the power of its most often recorded key;
+// scores in the leaf queue are brought up to date lazily when a leaf reaches the top (they only
+// fall).
 //
 // cost: the same with a predicted cost, lowest first: a leaf passes when its predicted cost is
 // at most the cost threshold, and relaxation raises the threshold (threshold / discount).
@@ -211,7 +212,7 @@ class GuidedSearch : public SearchStrategy {
     const Task& task_;
     double penalty_;
     std::map<std::vector<ActionId>, int> counts_;
-    std::unordered_map<NodeId, double> base_;  // leaf -> unpenalized score
+    std::unordered_map<NodeId, double> base_;  // leaf -> unpenalized score (the tree keeps a float)
     std::vector<ActionId> sequence_, key_;
   };
 

@@ -1,6 +1,7 @@
 #include "motion/bounds.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -183,20 +184,18 @@ std::string BoundResult::summary() const {
 std::vector<int> BoundResult::violated_actions() const {
   std::vector<int> out;
   if (feasible) return out;
-  const int steps = std::max(1, key_slices_per_phase);
+  Timing timing;
+  timing.steps_per_phase = std::max(1, key_slices_per_phase);
   for (const solvers::Violation& v : violations) {
+    // Row labels end with "@<slice>" (PathProblem's evaluators and collision checks).
     const std::size_t at = v.label.rfind('@');
-    if (at == std::string::npos || at + 1 >= v.label.size()) continue;
+    if (at == std::string::npos) continue;
+    const char* first = v.label.data() + at + 1;
+    const char* last = v.label.data() + v.label.size();
     int slice = 0;
-    bool digits = true;
-    for (std::size_t i = at + 1; i < v.label.size() && digits; ++i) {
-      digits = v.label[i] >= '0' && v.label[i] <= '9' && slice < 100000000;
-      slice = slice * 10 + (v.label[i] - '0');
-    }
-    if (!digits) continue;
-    // Phase time (i - 1, i] belongs to action i (a small tolerance for the slice arithmetic).
-    const double time = (slice + 1.0) / steps;
-    const int action = std::max(1, static_cast<int>(std::ceil(time - 1e-9)));
+    const auto [end, error] = std::from_chars(first, last, slice);
+    if (error != std::errc() || end != last || first == last || slice < 0) continue;
+    const int action = timing.action_of_slice(slice);
     if (num_actions > 0 && action > num_actions) continue;
     out.push_back(action);
   }

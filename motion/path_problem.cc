@@ -736,8 +736,7 @@ std::vector<solvers::Violation> PathProblem::constant_violations(double toleranc
       if (e->row_type() == RowType::kEquality ? std::abs(v) > tolerance : v > tolerance) {
         out.push_back({e->row_label(r), e->row_type(), v});
         if (within_phases) {
-          // Phase time (i, i + 1] belongs to action i (a small tolerance for the slice arithmetic).
-          const int n = std::max(1, static_cast<int>(std::ceil(timing_.time_of_slice(slice) - 1e-9)));
+          const int n = timing_.action_of_slice(slice);
           *within_phases = *within_phases == 0 ? n : std::min(*within_phases, n);
         }
       }

@@ -14,6 +14,11 @@ int Timing::slice(double phase_time) const {
   return std::clamp(t, 0, num_slices() - 1);
 }
 
+int Timing::action_of_slice(int t) const {
+  // A small tolerance for the slice arithmetic: slice k * steps - 1 ends exactly at time k.
+  return std::max(1, static_cast<int>(std::ceil(time_of_slice(t) - 1e-9)));
+}
+
 void Timing::validate() const {
   if (phases < 1) throw core::InputError({"", 0, 0, "timing.phases"}, "phases must be >= 1, got " + std::to_string(phases));
   if (steps_per_phase < 1) {

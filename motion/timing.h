@@ -23,6 +23,9 @@ struct Timing {
   int slice(double phase_time) const;
   // Phase time at the end of slice t.
   double time_of_slice(int t) const { return (t + 1.0) / steps_per_phase; }
+  // The action (1-based) whose phase holds the end of slice t: phase time (i - 1, i] is action i
+  // (slices before the first phase's end count as action 1).
+  int action_of_slice(int t) const;
   void validate() const;
   std::string describe() const;
 };
