@@ -536,15 +536,38 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
     if (opts.path_start_key_collisions && spec.collisions.enabled) {
       const PathSpec kc_spec = level_spec(build, n, true, true);
       const Timing kc_timing{n, opts.sequence_steps_per_phase, opts.phase_duration, 1};
-      start = run_level_plan(BoundLevel::kSequence, opts, [&](const std::string& id, const solvers::Options& so) {
-        auto problem = std::make_shared<PathProblem>(kc_spec, kc_timing);
-        return solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
-                                           opts.feasibility_tolerance, opts.deadline);
-      });
+      // First from the sequence bound's keys (the same slices; they satisfy every row but the
+      // added collision rows, and when they clear those too they are the start as they are),
+      // then, when that solve is infeasible, from the start configuration.
+      auto key_start = [&](bool from_keys) {
+        return run_level_plan(BoundLevel::kSequence, opts, [&](const std::string& id, const solvers::Options& so) {
+          auto problem = std::make_shared<PathProblem>(kc_spec, kc_timing);
+          if (!from_keys) {
+            return solve_with_collision_rounds(problem, problem->initial_guess(), BoundLevel::kSequence, n, id, so,
+                                               opts.feasibility_tolerance, opts.deadline);
+          }
+          const std::vector<double> x0 =
+              problem->interpolated_guess(sequence_bound.key_slices, sequence_bound.switch_values,
+                                          sequence_bound.switch_keys, sequence_bound.key_slices_per_phase);
+          if (problem->collision_violations(x0, opts.feasibility_tolerance).empty()) {
+            BoundResult clear = sequence_bound;
+            clear.solver.iterations = 0;
+            return clear;
+          }
+          return solve_with_collision_rounds(problem, x0, BoundLevel::kSequence, n, id, so, opts.feasibility_tolerance,
+                                             opts.deadline);
+        });
+      };
+      core::Stopwatch start_watch;
+      const bool have_keys = sequence_bound.feasible && !sequence_bound.key_slices.empty();
+      if (have_keys) start = key_start(true);
+      if (!start.feasible && !start.stopped) start = key_start(false);
       if (start.feasible) {
         keys = &start;
         from_key_collisions = true;
       }
+      core::logger().debug("path start: keys with collision rows {}, {} iterations, {:.6f} s",
+                           start.feasible ? "feasible" : "infeasible", start.solver.iterations, start_watch.seconds());
     }
     BoundResult r = run_level_plan(BoundLevel::kPath, opts, [&](const std::string& id, const solvers::Options& so) {
       // A fresh problem per attempt: the collision rounds of a failed attempt added rows.

@@ -90,11 +90,12 @@ struct BoundOptions {
   // the table at the keys, and it gives the path a better start. The pose bound never has them.
   bool key_collisions = false;
   // solve_path starts the path from keys solved again with collision rows at the key slices
-  // (every pair class but arm vs arm, from the start configuration, the sequence level's
-  // attempts) when those are feasible, else from the sequence bound's keys. A start only: the
-  // verdicts of the bounds do not change. With it a flat top-top handover path that 825
-  // iterations from the collision-free keys left infeasible solved in 40 (docs/benchmarks.md,
-  // "Path verdicts").
+  // (every pair class but arm vs arm, the sequence level's attempts) when those are feasible,
+  // else from the sequence bound's keys. That solve starts from the sequence bound's keys (which
+  // are the start as they are when they clear the rows), and, when it is infeasible, from the
+  // start configuration. A start only: the verdicts of the bounds do not change. With it a flat
+  // top-top handover path that 825 iterations from the collision-free keys left infeasible
+  // solved in 40 (docs/benchmarks.md, "Path verdicts").
   bool path_start_key_collisions = false;
   // solve_path with an infeasible sequence bound returns that verdict (the sequence bound is a
   // relaxation of the path) without solving the path, unless this is set.

@@ -334,6 +334,27 @@ TEST(BoundsTest, PathStartsFromCollisionFreeKeysWhenThereAreAny) {
   EXPECT_FALSE(stuck.feasible) << stuck.summary();
 }
 
+// The key solve with collision rows starts from the sequence bound's keys: keys that already
+// clear those rows (the pick-and-place scene's grasp and placement, well above the table) are the
+// path's start as they are, so the path is bit for bit the one solved from the sequence bound
+// without the option. (Solved again from the start configuration, they would be other keys.)
+TEST(BoundsTest, KeysClearOfTheKeyCollisionRowsAreThePathStartAsTheyAre) {
+  REQUIRE_SOLVER("ipopt");
+  const domains::pick_place::MotionScene s = scene("pick_place");
+  BoundOptions o = options();
+  const BoundResult seq = solve_sequence_bound(s.builder(), 2, o);
+  ASSERT_TRUE(seq.feasible) << seq.summary();
+  o.path_start_key_collisions = true;
+  const BoundResult with = solve_path(s.builder(), 2, o, &seq);
+  o.path_start_key_collisions = false;
+  const BoundResult without = solve_path(s.builder(), 2, o, &seq);
+  ASSERT_TRUE(with.feasible) << with.summary();
+  EXPECT_TRUE(with.started_from_key_collisions);
+  EXPECT_FALSE(without.started_from_key_collisions);
+  EXPECT_EQ(with.solver.iterations, without.solver.iterations);
+  EXPECT_EQ(with.solver.x, without.solver.x);
+}
+
 // The same verdicts with every backend (speed may differ), at every level, on 5-step paths.
 // nlopt/slsqp is dense (about 10 s for the handover path); ceres/auglag counts inner
 // trust-region iterations, hence its larger limit. The handover's pose bound is compared on its
