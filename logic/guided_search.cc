@@ -17,8 +17,9 @@
 // action whose rows it left violated, the key (that action, the last earlier action that
 // involves its first object-part argument, the earlier actions that do not involve it). A
 // leaf's score is the prediction times the penalty to the power of its most often recorded key;
-// scores in the leaf queue are brought up to date lazily when a leaf reaches the top (they only
-// fall).
+// with coarse_failure_penalty < 1, failures whose key differs from an action's only in the
+// second element (another grasp of the same placement) count with that weaker factor. Scores in
+// the leaf queue are brought up to date lazily when a leaf reaches the top (they only fall).
 //
 // cost: the same with a predicted cost, lowest first: a leaf passes when its predicted cost is
 // at most the cost threshold, and relaxation raises the threshold (threshold / discount).
@@ -67,7 +68,7 @@ class GuidedSearch : public SearchStrategy {
     auto drop_pruned = [&tree](MaxHeap& heap) {
       while (!heap.empty() && tree.node(heap.top().second).pruned()) heap.pop();
     };
-    Failures failures(run.task(), options_.failure_penalty);
+    Failures failures(run.task(), options_.failure_penalty, options_.coarse_failure_penalty);
     std::vector<int> violated;
     for (;;) {
       if (run.should_stop()) break;
@@ -126,24 +127,26 @@ class GuidedSearch : public SearchStrategy {
   // cost.
   class Failures {
    public:
-    Failures(const Task& task, double penalty) : task_(task), penalty_(penalty) {}
-    bool active() const { return penalty_ < 1.0; }
+    Failures(const Task& task, double penalty, double coarse_penalty)
+        : task_(task), penalty_(penalty), coarse_penalty_(coarse_penalty) {}
+    bool active() const { return penalty_ < 1.0 || coarse_penalty_ < 1.0; }
 
-    // Records the key of each violated action of `leaf`.
+    // Records the key (and the coarse key) of each violated action of `leaf`.
     void record(const Tree& tree, NodeId leaf, const std::vector<int>& violated) {
       if (!active() || violated.empty()) return;
       tree.sequence(leaf, sequence_);
       for (int k : violated) {
         if (k < 1 || k > static_cast<int>(sequence_.size())) continue;
         ++counts_[key(static_cast<std::size_t>(k - 1))];
+        ++counts_[coarse(key_)];
       }
     }
 
-    // `score` (the leaf's prediction as a score) with the penalty of its most recorded key.
+    // `score` (the leaf's prediction as a score) times the smallest factor over its actions.
     double penalized(const Tree& tree, NodeId leaf, double score) {
       if (!active()) return score;
       base_[leaf] = score;
-      return apply(score, exponent(tree, leaf));
+      return apply(score, factor(tree, leaf));
     }
 
     // Brings the top of the leaf queue up to date (scores only fall, so a current top is the
@@ -156,7 +159,7 @@ class GuidedSearch : public SearchStrategy {
           leaves.pop();
           continue;
         }
-        const double now = apply(base_.at(leaf), exponent(tree, leaf));
+        const double now = apply(base_.at(leaf), factor(tree, leaf));
         if (!(now < score)) return;
         leaves.pop();
         leaves.emplace(now, leaf);
@@ -164,21 +167,26 @@ class GuidedSearch : public SearchStrategy {
     }
 
    private:
-    double apply(double score, int n) const {
-      if (n == 0) return score;
-      const double f = std::pow(penalty_, n);
-      return score >= 0 ? score * f : score / f;
+    static double apply(double score, double f) { return score >= 0 ? score * f : score / f; }
+
+    // Over the leaf's actions, the smallest penalty^exact * coarse_penalty^(coarse - exact): the
+    // failures recorded under the action's key, and those under its coarse key only.
+    double factor(const Tree& tree, NodeId leaf) {
+      if (counts_.empty()) return 1.0;
+      tree.sequence(leaf, sequence_);
+      double f = 1.0;
+      for (std::size_t j = 0; j < sequence_.size(); ++j) {
+        const int exact = count(key(j));
+        const int loose = count(coarse(key_)) - exact;
+        if (exact == 0 && loose == 0) continue;
+        f = std::min(f, std::pow(penalty_, exact) * std::pow(coarse_penalty_, loose));
+      }
+      return f;
     }
 
-    int exponent(const Tree& tree, NodeId leaf) {
-      if (counts_.empty()) return 0;
-      tree.sequence(leaf, sequence_);
-      int n = 0;
-      for (std::size_t j = 0; j < sequence_.size(); ++j) {
-        auto it = counts_.find(key(j));
-        if (it != counts_.end()) n = std::max(n, it->second);
-      }
-      return n;
+    int count(const std::vector<ActionId>& k) const {
+      auto it = counts_.find(k);
+      return it == counts_.end() ? 0 : it->second;
     }
 
     // sequence_[j], the last earlier action that involves its first object-part argument (how
@@ -202,7 +210,15 @@ class GuidedSearch : public SearchStrategy {
       return key_;
     }
 
+    // The coarse key of `k`: its second element replaced by kCoarse (which no exact key holds).
+    const std::vector<ActionId>& coarse(const std::vector<ActionId>& k) {
+      coarse_key_ = k;
+      coarse_key_[1] = kCoarse;
+      return coarse_key_;
+    }
+
     static constexpr ActionId kNoAction = std::numeric_limits<ActionId>::max();
+    static constexpr ActionId kCoarse = std::numeric_limits<ActionId>::max() - 1;
 
     int first_object(ActionId a) const {
       const std::vector<int>& params = task_.schema(a).object_params;
@@ -210,10 +226,10 @@ class GuidedSearch : public SearchStrategy {
     }
 
     const Task& task_;
-    double penalty_;
-    std::map<std::vector<ActionId>, int> counts_;
-    std::unordered_map<NodeId, double> base_;  // leaf -> unpenalized score (the tree keeps a float)
-    std::vector<ActionId> sequence_, key_;
+    double penalty_, coarse_penalty_;
+    std::map<std::vector<ActionId>, int> counts_;  // exact and coarse keys (distinct by element 1)
+    std::unordered_map<NodeId, double> base_;      // leaf -> unpenalized score (the tree keeps a float)
+    std::vector<ActionId> sequence_, key_, coarse_key_;
   };
 
   // `leaf`'s path is infeasible. When its sequence bound is too (the evaluator solved it before the

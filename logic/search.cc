@@ -43,6 +43,13 @@ const char* threshold_mode_name(ThresholdMode mode) {
   return "?";
 }
 
+// A coarse match is weaker evidence than an exact one: its factor lies between failure_penalty and 1.
+std::string coarse_range(const SearchOptions& o) {
+  std::ostringstream text;
+  text << "a factor in [failure_penalty = " << o.failure_penalty << ", 1]";
+  return text.str();
+}
+
 }  // namespace
 
 void validate_search_options(const SearchOptions& o, const core::InputLocation& where) {
@@ -62,12 +69,14 @@ void validate_search_options(const SearchOptions& o, const core::InputLocation& 
   demand(o.classifier_threshold >= 0 && o.classifier_threshold <= 1, "classifier_threshold", "a probability in [0, 1]",
          o.classifier_threshold);
   demand(o.failure_penalty > 0 && o.failure_penalty <= 1, "failure_penalty", "a factor in (0, 1]", o.failure_penalty);
+  demand(o.coarse_failure_penalty >= o.failure_penalty && o.coarse_failure_penalty <= 1, "coarse_failure_penalty",
+         coarse_range(o), o.coarse_failure_penalty);
 }
 
 SearchOptions parse_search_options(const core::ConfigNode& section) {
   section.require_only_keys({"strategy", "time_budget", "max_length", "max_solutions", "threshold_mode", "threshold",
                              "cost_threshold", "discount", "classifier_threshold", "prune", "pose_infeasible",
-                             "refute_prefixes", "failure_penalty", "trace"});
+                             "refute_prefixes", "failure_penalty", "coarse_failure_penalty", "trace"});
   SearchOptions o;
   o.strategy = section.get<std::string>("strategy", o.strategy);
   o.time_budget = section.get<double>("time_budget", o.time_budget);
@@ -113,6 +122,7 @@ SearchOptions parse_search_options(const core::ConfigNode& section) {
   o.classifier_threshold = section.get<double>("classifier_threshold", o.classifier_threshold);
   o.refute_prefixes = section.get<bool>("refute_prefixes", o.refute_prefixes);
   o.failure_penalty = section.get<double>("failure_penalty", o.failure_penalty);
+  o.coarse_failure_penalty = section.get<double>("coarse_failure_penalty", o.coarse_failure_penalty);
   o.trace = section.get<bool>("trace", o.trace);
   // Range errors point at the offending key's line.
   auto check = [&](const char* key, bool ok, const std::string& expected, double got) {
@@ -130,6 +140,8 @@ SearchOptions parse_search_options(const core::ConfigNode& section) {
   check("classifier_threshold", o.classifier_threshold >= 0 && o.classifier_threshold <= 1, "a probability in [0, 1]",
         o.classifier_threshold);
   check("failure_penalty", o.failure_penalty > 0 && o.failure_penalty <= 1, "a factor in (0, 1]", o.failure_penalty);
+  check("coarse_failure_penalty", o.coarse_failure_penalty >= o.failure_penalty && o.coarse_failure_penalty <= 1,
+        coarse_range(o), o.coarse_failure_penalty);
   validate_search_options(o, section.location());
   return o;
 }
@@ -176,7 +188,7 @@ std::string trace_json(const SearchResult& result, const Task& task) {
                     {"threshold_mode", threshold_mode_name(o.threshold_mode)}, {"threshold", o.threshold},
                     {"cost_threshold", o.cost_threshold}, {"discount", o.discount},
                     {"classifier_threshold", o.classifier_threshold}, {"refute_prefixes", o.refute_prefixes},
-                    {"failure_penalty", o.failure_penalty}};
+                    {"failure_penalty", o.failure_penalty}, {"coarse_failure_penalty", o.coarse_failure_penalty}};
   const auto& c = result.counters;
   out["counters"] = {{"nlps", {{"pose", c.nlps[0]}, {"sequence", c.nlps[1]}, {"path", c.nlps[2]}}},
                      {"infeasible", {{"pose", c.infeasible[0]}, {"sequence", c.infeasible[1]}, {"path", c.infeasible[2]}}},

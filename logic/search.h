@@ -63,12 +63,18 @@ struct SearchOptions {
   // positive, so every leaf is still solved eventually (completeness is kept); 1 (default): off,
   // the paper's Algorithm 1.
   double failure_penalty = 1.0;  // in (0, 1]
+  // guided and cost: a second, weaker factor for failures that share a leaf's key except for how
+  // the object came to be held (the key without its second element: another grasp of the same
+  // placement). A failure that matches exactly counts with failure_penalty only; one that
+  // matches only this way, with coarse_failure_penalty. 1 (default): off.
+  double coarse_failure_penalty = 1.0;  // in [failure_penalty, 1]
   bool trace = true;
 };
 
 // Reads a "search" section: strategy, time_budget, max_length, max_solutions, threshold_mode
 // (relaxed | none | fixed), threshold, cost_threshold, discount, classifier_threshold, prune
-// (none | pose | sequence), pose_infeasible (defer | prune), refute_prefixes, failure_penalty, trace.
+// (none | pose | sequence), pose_infeasible (defer | prune), refute_prefixes, failure_penalty, coarse_failure_penalty,
+// trace.
 // Unknown keys and out-of-range values throw core::InputError naming file, line and key.
 SearchOptions parse_search_options(const core::ConfigNode& section);
 // Throws InputError(key) for inconsistent values (shared by the parser and programmatic use).

@@ -12,6 +12,11 @@ search:
   # repeats one of them after the same independent actions (placing b1 on the goal while b2 has
   # not moved), by this factor per failure; a reordering, so the search stays complete. 1: off.
   failure_penalty: 0.1
+  # guided and cost: a failure whose key differs only in how the object was held (the same
+  # placement after another grasp) lowers the leaf by this weaker factor (in [failure_penalty, 1];
+  # 1: off). On the measured sets it solved two known-solvable budget scenes and gave three
+  # longer plans (docs/benchmarks.md, "Guided search: a coarse failure penalty").
+  coarse_failure_penalty: 0.5
 # A first grasp of an object is bounded once as the one-action sequence from the start, and an
 # infeasible one decides every sequence bound that contains it (planning/evaluator.h).
 evaluator:

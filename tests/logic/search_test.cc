@@ -154,16 +154,28 @@ TEST(SearchOptionsConfig, ReadsAllKeysAndRejectsBadOnesWithTheirLine) {
   EXPECT_DOUBLE_EQ(o.failure_penalty, 1.0);
   auto penalty = core::ConfigNode::load_string("search:\n  max_length: 4\n  failure_penalty: 0.1\n", "s.yaml");
   EXPECT_DOUBLE_EQ(parse_search_options(penalty["search"]).failure_penalty, 0.1);
-  for (const char* value : {"0", "1.5", "-0.2"}) {
-    auto out_of_range =
-        core::ConfigNode::load_string(std::string("search:\n  max_length: 4\n  failure_penalty: ") + value + "\n", "s.yaml");
+  // A section that must be rejected, with the offending key's line and the expected range named.
+  auto expect_rejected = [](const std::string& yaml, int line, const std::string& expected) {
+    auto section = core::ConfigNode::load_string(yaml, "s.yaml");
     try {
-      parse_search_options(out_of_range["search"]);
-      FAIL() << "failure_penalty " << value << " accepted";
+      parse_search_options(section["search"]);
+      ADD_FAILURE() << "accepted: " << yaml;
     } catch (const core::InputError& e) {
-      EXPECT_EQ(e.location().line, 3);
-      EXPECT_NE(std::string(e.what()).find("(0, 1]"), std::string::npos) << e.what();
+      EXPECT_EQ(e.location().line, line) << yaml;
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
     }
+  };
+  for (const char* value : {"0", "1.5", "-0.2"}) {
+    expect_rejected(std::string("search:\n  max_length: 4\n  failure_penalty: ") + value + "\n", 3, "(0, 1]");
+  }
+  EXPECT_DOUBLE_EQ(o.coarse_failure_penalty, 1.0);
+  auto coarse = core::ConfigNode::load_string("search:\n  max_length: 4\n  failure_penalty: 0.1\n  coarse_failure_penalty: 0.5\n",
+                                              "s.yaml");
+  EXPECT_DOUBLE_EQ(parse_search_options(coarse["search"]).coarse_failure_penalty, 0.5);
+  // A coarse match is weaker than an exact one: below failure_penalty (0.1 here) or above 1 is an error.
+  for (const char* value : {"0.05", "1.5", "0"}) {
+    expect_rejected(std::string("search:\n  max_length: 4\n  failure_penalty: 0.1\n  coarse_failure_penalty: ") + value + "\n",
+                    4, "[failure_penalty = 0.1, 1]");
   }
   auto typo = core::ConfigNode::load_string("search:\n  max_length: 4\n  treshold: 0.5\n", "s.yaml");
   EXPECT_THROW(parse_search_options(typo["search"]), core::InputError);
@@ -623,7 +635,10 @@ TEST(GuidedSearch, RefutationProvesANoSolutionTaskWithOneLeaf) {
 // all 232 (0.9) are solved before kMoveB2First (0.6): 233 paths. With it, a failure records the
 // placement with its grasp (arm and mode, the last action on b1) and nothing independent of b1:
 // the first failure of each of the 2 x 4 grasps sends every leaf ending with it below the
-// threshold, so 8 failures send all 232 there: 9 paths.
+// threshold, so 8 failures send all 232 there: 9 paths. With coarse_failure_penalty 0.5 as well,
+// a failure also marks the same placement after any grasp (0.9 * 0.5 = 0.45 < 0.6): the first
+// failure of each arm's placement on the goal sends all of that arm's leaves below kMoveB2First,
+// so 2 failures do: 3 paths.
 const char* kMoveB2First = "(grasp right b2 m1) (place right b2 table) (grasp right b1 m1) (place right b1 goal)";
 
 double b2_score(const std::string& t) {
@@ -632,24 +647,30 @@ double b2_score(const std::string& t) {
 }
 
 TEST(GuidedSearch, AFailurePenaltyTriesLeavesThatChangeWhatTheFailedPathsShared) {
-  for (const double penalty : {1.0, 0.1}) {
+  struct Case {
+    double penalty, coarse;
+    int paths;
+  };
+  for (const Case c : {Case{1.0, 1.0, 233}, Case{0.1, 1.0, 9}, Case{0.1, 0.5, 3}}) {
     FakeEvaluator evaluator({{kMoveB2First, 1.0}});
     evaluator.bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
     evaluator.violated_rule = [](const Task&, const std::vector<ActionId>& s) { return std::vector<int>{static_cast<int>(s.size())}; };
     FakePredictor predictor(b2_score);
     SearchOptions o = options_for("guided", 4);
-    o.failure_penalty = penalty;
+    o.failure_penalty = c.penalty;
+    o.coarse_failure_penalty = c.coarse;
     const SearchResult r = run(o, pick_place(2), evaluator, &predictor);
-    ASSERT_EQ(r.status, SearchStatus::kSolved) << penalty;
+    ASSERT_EQ(r.status, SearchStatus::kSolved) << c.penalty << " " << c.coarse;
     EXPECT_EQ(solution_text(r, pick_place(2)), kMoveB2First);
-    EXPECT_EQ(r.counters.nlps[2], penalty == 1.0 ? 233 : 9) << penalty;
-    EXPECT_EQ(r.counters.relaxations, 0) << penalty;
+    EXPECT_EQ(r.counters.nlps[2], c.paths) << c.penalty << " " << c.coarse;
+    EXPECT_EQ(r.counters.relaxations, 0) << c.penalty << " " << c.coarse;
   }
 }
 
 // The penalty reorders, it never drops a leaf: with the only feasible sequence among the
 // penalised ones (a b2-free regrasp), the relaxed threshold still reaches it, after every leaf
-// scored above its penalised score. Without violated actions the penalty changes nothing.
+// scored above its penalised score, with or without the coarse penalty. Without violated actions
+// the penalty changes nothing.
 TEST(GuidedSearch, AFailurePenaltyKeepsTheSearchComplete) {
   const char* regrasp = "(grasp left b1 m2) (place left b1 table) (grasp right b1 m3) (place right b1 goal)";
   FakePredictor predictor(b2_score);
@@ -669,6 +690,16 @@ TEST(GuidedSearch, AFailurePenaltyKeepsTheSearchComplete) {
     if (level == BoundLevel::kPath && text.find("b2") == std::string::npos && text != regrasp) ++b2_free_paths;
   }
   EXPECT_GE(b2_free_paths, 8);
+  // The same with the coarse penalty on top: more leaves are penalised, the regrasp is still found.
+  SearchOptions both = o;
+  both.coarse_failure_penalty = 0.5;
+  FakeEvaluator again({{regrasp, 1.0}});
+  again.bound_rule = evaluator.bound_rule;
+  again.violated_rule = evaluator.violated_rule;
+  const SearchResult c = run(both, pick_place(2), again, &predictor);
+  ASSERT_EQ(c.status, SearchStatus::kSolved);
+  EXPECT_EQ(solution_text(c, pick_place(2)), regrasp);
+  EXPECT_GT(c.counters.relaxations, 0);
 
   FakeEvaluator silent({{regrasp, 1.0}});
   silent.bound_rule = evaluator.bound_rule;
