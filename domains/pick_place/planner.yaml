@@ -38,10 +38,14 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
     # (iteration limit, stall) returns the best such iterate: feasibility is what the search asks.
     # When Ipopt declares a sequence bound locally infeasible, a second attempt with the adaptive
     # barrier and unscaled rows (a sampled direct grasp at the edge of reach needed it: the bound
-    # is a relaxation that bfs prunes with, so a false verdict would cut a feasible subtree).
+    # is a relaxation that bfs prunes with, so a false verdict would cut a feasible subtree), and
+    # a third that starts in Ipopt's restoration phase (minimizing the violation first): a grasp
+    # alone that both ended at 2.9 mm of depth, Infeasible_Problem_Detected, while its 2-action
+    # extension was feasible (docs/benchmarks.md, "Path verdicts", seed 37).
     sequence:
       - {solver: ipopt, options: {keep_feasible_iterate: "yes"}}
       - {solver: ipopt, options: {keep_feasible_iterate: "yes", mu_strategy: adaptive, nlp_scaling_method: none}}
+      - {solver: ipopt, options: {keep_feasible_iterate: "yes", start_with_resto: "yes"}}
     # Fast path verdicts (docs/benchmarks.md, "Path verdicts"): each attempt stops after 600
     # iterations, or as infeasible once its best constraint violation fell by less than 5 % in
     # 150 iterations, or once a feasible iterate's cost has not fallen by 0.1 % in 50 iterations

@@ -257,6 +257,46 @@ TEST(SceneEvaluator, AFeasibleFirstGraspLeavesThePrefixToItsOwnSolve) {
   EXPECT_TRUE(relaxed.cached_bound(actions(task, {"(grasp right b2 m1)"}), BoundLevel::kSequence)->feasible);
 }
 
+// A grasp whose sequence bound Ipopt's first two attempts end at 2.9 mm of grasp depth
+// (Infeasible_Problem_Detected) from the start configuration, while the bound of its 2-action
+// extension, of which it is a relaxation, is feasible (sampled scene 8 of verdict_bench's seed 37,
+// default ranges; docs/benchmarks.md, "Path verdicts"). With the pick_place planner's sequence
+// plan the grasp alone is feasible too (its third attempt starts in the restoration phase), so the
+// relaxation is consistent with its extension and the sequence's path is found.
+TEST(SceneEvaluator, AFeasibleGraspIsNotRefutedByIpoptsStart) {
+  const std::string text =
+      "name: grasp_at_depth\n"
+      "domain: pick_place\n"
+      "world:\n"
+      "  frames: [ {name: table, parent: world, pose: {xyz: [0, 0, 0.6]}, shapes: [{name: table_top, pose: {xyz: [0, 0, -0.05]}, shape: {type: box, size: [2.3, 1.24, 0.1]}}]} ]\n"
+      "  robots:\n"
+      "    - {urdf: \"dvr:panda.urdf\", prefix: left_,  parent: table, pose: {xyz: [-0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}, home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]}\n"
+      "    - {urdf: \"dvr:panda.urdf\", prefix: right_, parent: table, pose: {xyz: [0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}, home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]}\n"
+      "  objects:\n"
+      "    - {name: b1, parent: table, pose: {xyz: [0.5419, -0.1474, 0.0312], rpy: [0, 0, 1.279]}, shapes: [{shape: {type: box, size: [0.0593, 0.051, 0.0624]}}]}\n"
+      "    - {name: b2, parent: table, pose: {xyz: [-0.1345, -0.0085, 0.04005], rpy: [0, 0, 0.306]}, shapes: [{shape: {type: box, size: [0.0552, 0.0799, 0.0801]}}]}\n"
+      "regions:\n"
+      "  goal: {surface: table, center: [-0.1345, -0.0085], half: [0.0516, 0.0516]}\n"
+      "goal: {object: b1, region: goal}\n";
+  const PlanningScene s = planning_scene_from_string(text, "grasp_at_depth.yaml", dvr::testing::source_dir());
+  const logic::Task task = s.domain->make_task(s);
+  const motion::BoundOptions options = default_planner_config(*s.domain).bounds;
+  const auto grasp = actions(task, {"(grasp right b1 m2)"});
+  const auto both = actions(task, {"(grasp right b1 m2)", "(place right b1 goal)"});
+  // The extension alone (no relaxation): feasible, so its first action's bound must be too.
+  SceneEvaluator unrelaxed(s, task, options, [] {
+    EvaluatorOptions o;
+    o.relax_actions = false;
+    return o;
+  }());
+  ASSERT_TRUE(unrelaxed.evaluate(task, both, BoundLevel::kSequence, kNoBudget).feasible);
+  SceneEvaluator ev(s, task, options);
+  const logic::Evaluation alone = ev.evaluate(task, grasp, BoundLevel::kSequence, kNoBudget);
+  EXPECT_TRUE(alone.feasible) << alone.reason;
+  const logic::Evaluation path = ev.evaluate(task, both, BoundLevel::kPath, kNoBudget);
+  EXPECT_TRUE(path.feasible) << path.reason;
+}
+
 // The domain's relaxations: the first grasp of an object after other actions, alone; nothing for
 // the first action, a place, a re-grasp or a handover.
 TEST(SceneEvaluator, PickPlaceRelaxesOnlyTheFirstGraspOfAnObject) {
