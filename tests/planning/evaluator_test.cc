@@ -162,25 +162,30 @@ TEST(SceneEvaluator, AnInterruptStopsTheSolveWithoutAVerdict) {
   EXPECT_TRUE(e.feasible) << e.reason;
 }
 
-// Two boxes: b1 at the edge of the left arm's reach, 0.83 m from its base and 1.39 m from the
-// right arm's, where no constant reach row decides (the sampler's reach model, 0.8 m, says
-// neither arm reaches it; sampled scene 104 of seed 1000); b2 within the right arm's reach.
-PlanningScene edge_of_reach_scene() {
-  const std::string text =
-      "name: edge_of_reach\n"
+// A pick_place scene on the two-arm table of the sampler: `objects` are the lines of its objects
+// list, `rest` the regions and the goal.
+PlanningScene two_arm_scene(const std::string& name, const std::string& objects, const std::string& rest) {
+  const std::string text = "name: " + name + "\n" +
       "domain: pick_place\n"
       "world:\n"
       "  frames: [ {name: table, parent: world, pose: {xyz: [0, 0, 0.6]}, shapes: [{name: table_top, pose: {xyz: [0, 0, -0.05]}, shape: {type: box, size: [2.3, 1.24, 0.1]}}]} ]\n"
       "  robots:\n"
       "    - {urdf: \"dvr:panda.urdf\", prefix: left_,  parent: table, pose: {xyz: [-0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}, home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]}\n"
       "    - {urdf: \"dvr:panda.urdf\", prefix: right_, parent: table, pose: {xyz: [0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}, home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]}\n"
-      "  objects:\n"
+      "  objects:\n" + objects + rest;
+  return planning_scene_from_string(text, name + ".yaml", dvr::testing::source_dir());
+}
+
+// Two boxes: b1 at the edge of the left arm's reach, 0.83 m from its base and 1.39 m from the
+// right arm's, where no constant reach row decides (the sampler's reach model, 0.8 m, says
+// neither arm reaches it; sampled scene 104 of seed 1000); b2 within the right arm's reach.
+PlanningScene edge_of_reach_scene() {
+  return two_arm_scene("edge_of_reach",
       "    - {name: b1, parent: table, pose: {xyz: [-0.8937, 0.3618, 0.0269], rpy: [0, 0, -0.146]}, shapes: [{shape: {type: box, size: [0.0533, 0.0584, 0.0538]}}]}\n"
-      "    - {name: b2, parent: table, pose: {xyz: [0.6, 0.1, 0.0538], rpy: [0, 0, 1.39]}, shapes: [{shape: {type: box, size: [0.0605, 0.0431, 0.1076]}}]}\n"
+      "    - {name: b2, parent: table, pose: {xyz: [0.6, 0.1, 0.0538], rpy: [0, 0, 1.39]}, shapes: [{shape: {type: box, size: [0.0605, 0.0431, 0.1076]}}]}\n",
       "regions:\n"
       "  goal: {surface: table, center: [0.3, 0.25], half: [0.0563, 0.0563]}\n"
-      "goal: {object: b1, region: goal}\n";
-  return planning_scene_from_string(text, "edge_of_reach.yaml", dvr::testing::source_dir());
+      "goal: {object: b1, region: goal}\n");
 }
 
 // The edge-of-reach scene with the pick_place planner's bound options, evaluated with the
@@ -264,21 +269,13 @@ TEST(SceneEvaluator, AFeasibleFirstGraspLeavesThePrefixToItsOwnSolve) {
 // plan the grasp alone is feasible too (its third attempt starts in the restoration phase), so the
 // relaxation is consistent with its extension and the sequence's path is found.
 TEST(SceneEvaluator, AFeasibleGraspIsNotRefutedByIpoptsStart) {
-  const std::string text =
-      "name: grasp_at_depth\n"
-      "domain: pick_place\n"
-      "world:\n"
-      "  frames: [ {name: table, parent: world, pose: {xyz: [0, 0, 0.6]}, shapes: [{name: table_top, pose: {xyz: [0, 0, -0.05]}, shape: {type: box, size: [2.3, 1.24, 0.1]}}]} ]\n"
-      "  robots:\n"
-      "    - {urdf: \"dvr:panda.urdf\", prefix: left_,  parent: table, pose: {xyz: [-0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}, home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]}\n"
-      "    - {urdf: \"dvr:panda.urdf\", prefix: right_, parent: table, pose: {xyz: [0.4, -0.3, 0], rpy: [0, 0, 1.5707963267948966]}, home: [0, -0.5, 0, -2, 0, 2, -0.5, 0.04]}\n"
-      "  objects:\n"
+  const PlanningScene s = two_arm_scene(
+      "grasp_at_depth",
       "    - {name: b1, parent: table, pose: {xyz: [0.5419, -0.1474, 0.0312], rpy: [0, 0, 1.279]}, shapes: [{shape: {type: box, size: [0.0593, 0.051, 0.0624]}}]}\n"
-      "    - {name: b2, parent: table, pose: {xyz: [-0.1345, -0.0085, 0.04005], rpy: [0, 0, 0.306]}, shapes: [{shape: {type: box, size: [0.0552, 0.0799, 0.0801]}}]}\n"
+      "    - {name: b2, parent: table, pose: {xyz: [-0.1345, -0.0085, 0.04005], rpy: [0, 0, 0.306]}, shapes: [{shape: {type: box, size: [0.0552, 0.0799, 0.0801]}}]}\n",
       "regions:\n"
       "  goal: {surface: table, center: [-0.1345, -0.0085], half: [0.0516, 0.0516]}\n"
-      "goal: {object: b1, region: goal}\n";
-  const PlanningScene s = planning_scene_from_string(text, "grasp_at_depth.yaml", dvr::testing::source_dir());
+      "goal: {object: b1, region: goal}\n");
   const logic::Task task = s.domain->make_task(s);
   const motion::BoundOptions options = default_planner_config(*s.domain).bounds;
   const auto grasp = actions(task, {"(grasp right b1 m2)"});
