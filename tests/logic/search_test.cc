@@ -667,6 +667,51 @@ TEST(GuidedSearch, AFailurePenaltyTriesLeavesThatChangeWhatTheFailedPathsShared)
   }
 }
 
+// An exact failure counts with failure_penalty alone, not with the coarse penalty as well. Two
+// boxes, b1 to the goal. The predictor leads the search down the feasible sequence's prefixes
+// (0.99) and scores the other nodes below the threshold 0.5, so exactly two leaves are made
+// before any relaxation: the short kPlaceM1 (0.95, the first path, infeasible, its placement
+// violated) and the feasible regrasp, whose placement has the same key (after grasp right b1 m1)
+// or matches only coarsely (after grasp right b1 m2). Penalty 0.75, coarse penalty 0.9: the
+// exact regrasp (0.7) scores 0.7 * 0.75 = 0.525 (not 0.7 * 0.75 * 0.9 = 0.47) and is solved
+// second with no relaxation; the coarse one (0.54) scores 0.54 * 0.9 = 0.486 and needs one
+// relaxation (0.5 -> 0.25); with the coarse penalty off (1) it scores 0.54 and needs none.
+TEST(GuidedSearch, AnExactFailureIsNotCountedAgainAsACoarseOne) {
+  const char* kPlaceM1 = "(grasp right b1 m1) (place right b1 goal)";
+  struct Case {
+    const char* feasible;
+    double score, coarse;
+    int relaxations;
+  };
+  const char* exact = "(grasp right b1 m1) (place right b1 table) (grasp right b1 m1) (place right b1 goal)";
+  const char* loose = "(grasp right b1 m1) (place right b1 table) (grasp right b1 m2) (place right b1 goal)";
+  for (const Case c : {Case{exact, 0.7, 0.9, 0}, Case{exact, 0.7, 1.0, 0}, Case{loose, 0.54, 0.9, 1}, Case{loose, 0.54, 1.0, 0}}) {
+    const std::string feasible = c.feasible;
+    FakeEvaluator evaluator({{feasible, 1.0}});
+    evaluator.bound_rule = [](const std::string&, const std::vector<ActionId>&, BoundLevel) { return true; };
+    evaluator.violated_rule = [](const Task&, const std::vector<ActionId>& s) { return std::vector<int>{static_cast<int>(s.size())}; };
+    FakePredictor predictor([&](const std::string& t) {
+      if (t == kPlaceM1) return 0.95;
+      if (t == feasible) return c.score;
+      return is_prefix(t, feasible) ? 0.99 : 0.1;
+    });
+    SearchOptions o = options_for("guided", 4);
+    o.failure_penalty = 0.75;
+    o.coarse_failure_penalty = c.coarse;
+    const SearchResult r = run(o, pick_place(2), evaluator, &predictor);
+    ASSERT_EQ(r.status, SearchStatus::kSolved) << feasible;
+    EXPECT_EQ(solution_text(r, pick_place(2)), feasible);
+    EXPECT_EQ(r.counters.relaxations, c.relaxations) << feasible << " " << c.coarse;
+    std::vector<std::string> paths;
+    for (const auto& [text, level] : evaluator.calls) {
+      if (level == BoundLevel::kPath) paths.push_back(text);
+    }
+    if (c.relaxations == 0) {
+      EXPECT_EQ(paths, (std::vector<std::string>{kPlaceM1, feasible})) << feasible;
+    }
+  }
+}
+
 // The penalty reorders, it never drops a leaf: with the only feasible sequence among the
 // penalised ones (a b2-free regrasp), the relaxed threshold still reaches it, after every leaf
 // scored above its penalised score, with or without the coarse penalty. Without violated actions
