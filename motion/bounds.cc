@@ -87,6 +87,12 @@ double positive(const core::ConfigNode& node, const std::string& what) {
   return v;
 }
 
+double nonnegative(const core::ConfigNode& node, const std::string& what) {
+  const double v = node.as<double>();
+  if (!(v >= 0.0) || !std::isfinite(v)) node.fail(core::expected_got(what, node.scalar_text()));
+  return v;
+}
+
 int int_in(const core::ConfigNode& node, int lo, int hi) {
   const int v = node.as<int>();
   if (v < lo || v > hi) {
@@ -104,7 +110,7 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (!node.is_map()) node.fail(core::expected_got("a map of bound options", "'" + node.scalar_text() + "'"));
   node.require_only_keys({"feasibility_tolerance", "tolerance", "max_iterations", "time_limit_seconds",
                           "steps_per_phase", "sequence_steps_per_phase", "phase_duration", "order", "collisions", "key_collisions", "path_start_key_collisions",
-                          "solve_infeasible_paths", "levels", "backends"});
+                          "collision_curvature_slack", "solve_infeasible_paths", "levels", "backends"});
   if (auto v = node.find("feasibility_tolerance")) o.feasibility_tolerance = positive(*v, "a positive number");
   if (auto v = node.find("tolerance")) o.solver_options.tolerance = positive(*v, "a positive number");
   if (auto v = node.find("max_iterations")) o.solver_options.max_iterations = int_in(*v, 1, 1000000000);
@@ -124,6 +130,10 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (auto v = node.find("key_collisions")) o.key_collisions = v->as<bool>();
   if (auto v = node.find("path_start_key_collisions")) o.path_start_key_collisions = v->as<bool>();
   if (auto v = node.find("solve_infeasible_paths")) o.solve_infeasible_paths = v->as<bool>();
+  if (auto v = node.find("collision_curvature_slack")) {
+    o.collision_curvature_slack = v->scalar_text() == "inf" ? std::numeric_limits<double>::infinity()
+                                                            : nonnegative(*v, "a distance in m >= 0, or inf");
+  }
   if (auto levels = node.find("levels")) o.levels = parse_level_plans(*levels, o.levels);
   if (auto backends = node.find("backends")) {
     for (const std::string& id : backends->keys()) {
@@ -406,8 +416,10 @@ void check_actions(int n) { DVR_DEMAND(n >= 1, "a bound needs at least one actio
 // The spec of a key-configuration bound (one slice per action): no end stop; collision rows at
 // every key slice when `key_collisions`: the table pairs only, or with `all_pairs` every pair
 // class but arm vs arm (the path's start, BoundOptions::path_start_key_collisions).
-PathSpec level_spec(const SpecBuilder& build, int n, bool key_collisions, bool all_pairs = false) {
+PathSpec level_spec(const SpecBuilder& build, int n, const BoundOptions& options, bool key_collisions,
+                    bool all_pairs = false) {
   PathSpec spec = build(n);
+  spec.collisions.curvature_slack = options.collision_curvature_slack;
   spec.stop_at_end = false;
   spec.collisions.enabled = spec.collisions.enabled && key_collisions;
   spec.collisions.from = 0.0;
@@ -451,7 +463,7 @@ BoundResult solve_pose_bound(const SpecBuilder& build, int n, const BoundOptions
   // earlier keys, fixed at their own pose bounds, leave no collision-free completion: a grasp
   // chosen too low for the later placement, for example. The sequence bound can have them,
   // BoundOptions::key_collisions.)
-  PathSpec spec = level_spec(build, n, false);
+  PathSpec spec = level_spec(build, n, options, false);
   Timing timing{n, 1, options.phase_duration, 1};
   FixedPrefix fixed;
   if (parent) {
@@ -478,9 +490,9 @@ BoundResult solve_sequence_bound(const SpecBuilder& build, int n, const BoundOpt
   // path's collision rows there. Those are added in a second step: the collision-free keys are
   // checked against them and, when some are violated, solved again from there with the rows
   // (started from the start configuration instead, Ipopt failed on feasible sequences).
-  const PathSpec spec = level_spec(build, n, false);
+  const PathSpec spec = level_spec(build, n, options, false);
   const bool key_collisions = options.collisions && options.key_collisions;
-  const PathSpec spec_kc = key_collisions ? level_spec(build, n, true) : PathSpec();
+  const PathSpec spec_kc = key_collisions ? level_spec(build, n, options, true) : PathSpec();
   const Timing timing{n, options.sequence_steps_per_phase, options.phase_duration, 1};
   BoundResult r = run_level_plan(BoundLevel::kSequence, options, [&](const std::string& id, const solvers::Options& so) {
     auto problem = std::make_shared<PathProblem>(spec, timing);
@@ -515,6 +527,7 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   }
   PathSpec spec = build(n);
   spec.collisions.enabled = spec.collisions.enabled && options.collisions;
+  spec.collisions.curvature_slack = options.collision_curvature_slack;
   Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};
   if (!sequence->feasible && !options.solve_infeasible_paths) {
     // The sequence bound is a relaxation of the path: its infeasibility decides.
@@ -534,7 +547,7 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
     BoundResult start;
     bool from_key_collisions = false;
     if (opts.path_start_key_collisions && spec.collisions.enabled) {
-      const PathSpec kc_spec = level_spec(build, n, true, true);
+      const PathSpec kc_spec = level_spec(build, n, opts, true, true);
       const Timing kc_timing{n, opts.sequence_steps_per_phase, opts.phase_duration, 1};
       // First from the sequence bound's keys (the same slices; they satisfy every row but the
       // added collision rows, and when they clear those too they are the start as they are),

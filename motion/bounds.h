@@ -18,6 +18,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -100,6 +101,10 @@ struct BoundOptions {
   // solve_path with an infeasible sequence bound returns that verdict (the sequence bound is a
   // relaxation of the path) without solving the path, unless this is set.
   bool solve_infeasible_paths = false;
+  // Collision rows at every level: a row whose distance exceeds the margin by more than this (m)
+  // at the point where the solver asks for the Hessian adds no curvature (CollisionSpec::
+  // curvature_slack). +inf: every collision row always.
+  double collision_curvature_slack = std::numeric_limits<double>::infinity();
 
   // The solver attempts of each level (the default file: Ipopt at the pose and sequence levels;
   // at the path level Ipopt with tuned options, then Ipopt's defaults).

@@ -60,7 +60,8 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   FeatureEvaluator(std::string name, RowType type, FeaturePtr feature, std::vector<SliceState*> states,
                    std::vector<std::vector<Source>> sources, std::vector<int> variables,
                    std::vector<solvers::SparsityEntry> sparsity, std::vector<Contribution> contributions, double scale,
-                   Eigen::VectorXd target, int label_slice, bool curvature, std::vector<NormalRead> normal_reads)
+                   Eigen::VectorXd target, int label_slice, bool curvature, double curvature_slack,
+                   std::vector<NormalRead> normal_reads)
       : solvers::Evaluator(std::move(name), type, feature->dim(), std::move(variables)),
         feature_(std::move(feature)),
         states_(std::move(states)),
@@ -70,6 +71,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
         scale_(scale),
         target_(std::move(target)),
         label_slice_(label_slice),
+        curvature_slack_(curvature_slack),
         normal_reads_(std::move(normal_reads)) {
     y_.setZero(feature_->dim());
     int max_nq = 1;
@@ -100,6 +102,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
       jac_fd_.resize(sparsity_.size());
       grad0_.resize(static_cast<std::size_t>(num_local_variables()));
       x_cache_.resize(static_cast<std::size_t>(num_local_variables()));
+      rows_cache_.resize(static_cast<std::size_t>(feature_->dim()));
       jac_cache_.resize(sparsity_.size());
       grad_.resize(static_cast<std::size_t>(num_local_variables()));
       columns_.resize(hess_vars_.size() * hess_vars_.size());
@@ -132,9 +135,13 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
     // Solvers ask for the Hessian at the point whose Jacobian they have just evaluated: reuse it.
     const std::size_t nx = static_cast<std::size_t>(num_local_variables());
     if (!cache_valid_ || !std::equal(x, x + nx, x_cache_.begin())) {
-      evaluate(x, rows_fd_.data(), jac_cache_.data());
+      evaluate(x, rows_cache_.data(), jac_cache_.data());
       std::copy(x, x + nx, x_cache_.begin());
       cache_valid_ = true;
+    }
+    if (row_type() == RowType::kInequality &&
+        std::all_of(rows_cache_.begin(), rows_cache_.end(), [&](double r) { return r < -curvature_slack_; })) {
+      return;  // inactive by more than the slack (CollisionSpec::curvature_slack)
     }
     std::fill(grad0_.begin(), grad0_.end(), 0.0);
     for (std::size_t k = 0; k < sparsity_.size(); ++k) {
@@ -213,6 +220,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
     if (!hess_sparsity_.empty() && jacobian != jac_cache_.data() && jacobian != jac_fd_.data()) {
       const std::size_t nx = static_cast<std::size_t>(num_local_variables());
       std::copy(x, x + nx, x_cache_.begin());
+      std::copy(rows, rows + d, rows_cache_.begin());
       std::copy(jacobian, jacobian + sparsity_.size(), jac_cache_.begin());
       cache_valid_ = true;
     }
@@ -254,6 +262,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   double scale_;
   Eigen::VectorXd target_;
   int label_slice_;
+  double curvature_slack_;  // inequality rows below -slack at the Hessian's point: no curvature
   std::vector<NormalRead> normal_reads_;
   mutable Eigen::MatrixXd jrot_;
   mutable Eigen::Matrix<double, Eigen::Dynamic, 3> force_rows_;
@@ -266,8 +275,8 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   std::vector<int> hess_vars_;
   std::vector<solvers::SparsityEntry> hess_sparsity_;
   mutable std::vector<double> x_fd_, rows_fd_, jac_fd_, grad0_, grad_, columns_;
-  // The last point evaluated with a Jacobian and that Jacobian (the Hessian's base point).
-  mutable std::vector<double> x_cache_, jac_cache_;
+  // The last point evaluated with a Jacobian, its rows and that Jacobian (the Hessian's base point).
+  mutable std::vector<double> x_cache_, rows_cache_, jac_cache_;
   mutable bool cache_valid_ = false;
 };
 
@@ -642,7 +651,8 @@ void PathProblem::add_objective(const Objective& o, int t_first, int t_last) {
 
 void PathProblem::add_instance(const std::string& name, const FeaturePtr& feature,
                                const std::vector<std::pair<int, int>>& keys, RowType type, double scale,
-                               const Eigen::VectorXd& target, int label_slice, bool curvature) {
+                               const Eigen::VectorXd& target, int label_slice, bool curvature,
+                               double curvature_slack) {
   feature->reserve(max_coordinates_);
   DVR_DEMAND(target.size() == 0 || target.size() == feature->dim(),
              name << ": target of size " << target.size() << " for a feature of dimension " << feature->dim());
@@ -718,8 +728,7 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
   solvers::Evaluator& e = program_.add(std::make_unique<FeatureEvaluator>(
       name + "@" + std::to_string(label_slice), type, feature, std::move(states), std::move(sources),
       std::move(variables), std::move(sparsity), std::move(contributions), scale, target, label_slice,
-      curvature && spec_.constraint_curvature && constraint,
-      std::move(reads)));
+      curvature && spec_.constraint_curvature && constraint, curvature_slack, std::move(reads)));
   if (constant_rows) constant_evaluators_.emplace_back(&e, label_slice);
 }
 
@@ -848,7 +857,8 @@ void PathProblem::add_collision_instance(int t, const std::vector<int>& pairs) {
                                        cand.shapes[static_cast<std::size_t>(pair.b)]};
     auto f = std::make_shared<CollisionFeature>("collision", std::move(shapes), std::vector<std::pair<int, int>>{{0, 1}},
                                                 spec_.collisions.margin, std::numeric_limits<double>::infinity());
-    add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t, spec_.collisions.curvature);
+    add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t, spec_.collisions.curvature,
+                 spec_.collisions.curvature_slack);
   }
   num_collision_rows_ += static_cast<int>(pairs.size());
 }

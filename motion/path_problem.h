@@ -29,6 +29,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -112,6 +113,11 @@ struct CollisionSpec {
   // Finite-difference second derivatives of the collision rows too (see
   // PathSpec::constraint_curvature); costs one row evaluation per variable of a slice.
   bool curvature = true;
+  // With curvature: a row whose distance at the Hessian's point exceeds margin + curvature_slack
+  // (m) adds no second derivatives. Such a row is inactive; at a solution its multiplier is zero,
+  // so its curvature term vanishes there and the Newton steps near the solution are unchanged.
+  // +inf: every row always (BoundOptions::collision_curvature_slack).
+  double curvature_slack = std::numeric_limits<double>::infinity();
 };
 
 struct PathSpec {
@@ -281,7 +287,8 @@ class PathProblem {
   void add_objective(const Objective& objective, int t_first, int t_last);
   void add_instance(const std::string& name, const FeaturePtr& feature, const std::vector<std::pair<int, int>>& keys,
                     solvers::RowType type, double scale, const Eigen::VectorXd& target, int label_slice,
-                    bool curvature = true);
+                    bool curvature = true,
+                    double curvature_slack = std::numeric_limits<double>::infinity());
   struct CollisionState;
   void build_collisions();
 

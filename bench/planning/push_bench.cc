@@ -186,15 +186,23 @@ void print_evaluation_cost(const motion::BoundResult& path, int rounds) {
   solvers::ProgramAssembly assembly(path.problem->program());
   const std::vector<double> ones(static_cast<std::size_t>(assembly.num_constraints()), 1.0);
   std::vector<double> hessian(assembly.hessian_rows().size());
-  const std::clock_t start = std::clock();  // CPU time: other jobs may share the machine
+  std::clock_t jacobian_ticks = 0, hessian_ticks = 0;  // CPU time: other jobs may share the machine
+  const long forward_before = path.problem->forward_count();
   for (int round = 0; round < rounds; ++round) {
+    const std::clock_t start = std::clock();
     assembly.evaluate(path.solver.x.data(), true);
+    const std::clock_t mid = std::clock();
     assembly.hessian(1.0, ones.data(), hessian.data());
+    jacobian_ticks += mid - start;
+    hessian_ticks += std::clock() - mid;
   }
-  const double ms = 1e3 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC / rounds;
-  std::printf("  evaluation: %.3f ms per Jacobian + Hessian round (%d rounds), path %s after %d iterations, "
-              "%d variables, %d constraints, %zu Hessian entries\n",
-              ms, rounds, path.feasible ? "feasible" : "infeasible", path.solver.iterations, assembly.num_variables(),
+  const double forwards = static_cast<double>(path.problem->forward_count() - forward_before) / rounds;
+  auto ms = [&](std::clock_t ticks) { return 1e3 * static_cast<double>(ticks) / CLOCKS_PER_SEC / rounds; };
+  std::printf("  evaluation: %.3f ms per Jacobian + Hessian round (Jacobian %.3f, Hessian %.3f; %.0f forward "
+              "kinematics; %d rounds), path %s after %d iterations, %d variables, %d constraints, %zu Hessian "
+              "entries\n",
+              ms(jacobian_ticks + hessian_ticks), ms(jacobian_ticks), ms(hessian_ticks), forwards, rounds,
+              path.feasible ? "feasible" : "infeasible", path.solver.iterations, assembly.num_variables(),
               assembly.num_constraints(), hessian.size());
 }
 

@@ -29,6 +29,11 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
   # feasible (motion/bounds.h): on the measured sets it turned slow infeasible verdicts of
   # feasible handover paths into fast feasible ones.
   path_start_key_collisions: true
+  # A collision row farther than 1 cm beyond the margin where Ipopt asks for the Hessian adds no
+  # curvature (its finite-difference second derivatives were 95 % of the Hessian's cost, and such
+  # a row's multiplier is zero at a solution). Path NLPs about 2x faster at the same verdicts on
+  # the measured sets (docs/benchmarks.md, "Collision curvature only near contact").
+  collision_curvature_slack: 0.01
   levels:
     # Pose bounds are solved for every node multibound expands: nlopt/slsqp solves one in about
     # 1 ms (Ipopt: 8-15 ms) and reaches Ipopt's verdict on every pose bound of the shipped motion

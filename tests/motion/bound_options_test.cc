@@ -4,6 +4,7 @@
 // that no caller tests backend names.
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -106,6 +107,7 @@ TEST(BoundOptionsTest, AFileChangesOnlyWhatItSays) {
   EXPECT_TRUE(o.key_collisions);
   EXPECT_EQ(o.solver_options.max_iterations, 300);
   EXPECT_EQ(o.phase_duration, 1.0);  // not in the file: the default
+  EXPECT_EQ(o.collision_curvature_slack, default_bound_options().collision_curvature_slack);
   expect_single(o.levels.pose, "nlopt/slsqp");
   ASSERT_EQ(o.levels.sequence.attempts.size(), 2u);
   EXPECT_EQ(*o.levels.sequence.attempts[0].max_iterations, 50);
@@ -142,6 +144,13 @@ void expect_error(const std::string& text, const std::vector<std::string>& parts
   for (const std::string& p : parts) EXPECT_NE(e.find(p), std::string::npos) << "'" << p << "' not in: " << e;
 }
 
+TEST(BoundOptionsTest, CollisionCurvatureSlackIsADistanceOrInf) {
+  EXPECT_EQ(parse_bound_options(yaml("collision_curvature_slack: 0.02\n")).collision_curvature_slack, 0.02);
+  EXPECT_EQ(parse_bound_options(yaml("collision_curvature_slack: 0\n")).collision_curvature_slack, 0.0);
+  EXPECT_EQ(parse_bound_options(yaml("collision_curvature_slack: inf\n")).collision_curvature_slack,
+            std::numeric_limits<double>::infinity());
+}
+
 TEST(BoundOptionsTest, BadFilesNameFileLineAndKey) {
   expect_error("steps_per_phase: -3\n", {"bounds.yaml:1", "steps_per_phase", "-3"});
   expect_error("order: 3\n", {"bounds.yaml:1", "order", "[1, 2]"});
@@ -149,6 +158,8 @@ TEST(BoundOptionsTest, BadFilesNameFileLineAndKey) {
   expect_error("phase_duration: 0\n", {"phase_duration", "positive"});
   expect_error("feasibility_tolerance: abc\n", {"feasibility_tolerance", "a number"});
   expect_error("collisions: maybe\n", {"collisions", "boolean"});
+  expect_error("collision_curvature_slack: -0.01\n", {"bounds.yaml:1", "collision_curvature_slack", "m >= 0", "-0.01"});
+  expect_error("collision_curvature_slack: far\n", {"bounds.yaml:1", "collision_curvature_slack"});
   expect_error("steps: 10\n", {"bounds.yaml:1", "steps", "unknown key"});
   expect_error("levels:\n  pose: [ipopt]\n  paht: [ipopt]\n", {"bounds.yaml:3", "levels.paht", "unknown key"});
   expect_error("levels:\n  pose:\n    - solver: fast_solver\n", {"bounds.yaml:3", "levels.pose[0].solver",

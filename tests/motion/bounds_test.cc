@@ -5,6 +5,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -230,6 +232,26 @@ TEST(BoundsTest, HandoverMovesTheBoxFromTheLeftArmToTheRightArm) {
   // the left grasp puts it (continuity, not a jump).
   EXPECT_LT((box_in_tcp(handover, "left_tcp").matrix() - left_b.matrix()).norm(), 2e-3);
   expect_placed(r, s, "goal", 0.1);  // the 20 cm box's origin is at half its height
+}
+
+// BoundOptions::collision_curvature_slack reaches every level's problem, and with curvature only
+// for collision rows within 1 cm of the margin Ipopt still solves the shipped pick-place and
+// handover paths, whose trajectories keep every collision pair clear (re-checked on all pairs).
+TEST(BoundsTest, CollisionCurvatureNearContactOnlyStillSolvesTheShippedPaths) {
+  REQUIRE_SOLVER("ipopt");
+  for (const auto& [name, n] : {std::pair<std::string, int>{"pick_place", 2}, {"handover", 4}}) {
+    const domains::pick_place::MotionScene s = scene(name);
+    BoundOptions o = options();
+    o.collision_curvature_slack = 0.01;
+    const BoundResult seq = solve_sequence_bound(s.builder(), n, o);
+    ASSERT_TRUE(seq.feasible) << name << ": " << seq.summary();
+    const BoundResult r = solve_path(s.builder(), n, o, &seq);
+    ASSERT_TRUE(r.feasible) << name << ": " << r.summary();
+    EXPECT_EQ(r.problem->spec().collisions.curvature_slack, 0.01) << name;
+    EXPECT_GT(r.problem->num_collision_rows(), 0) << name;
+    EXPECT_TRUE(r.problem->collision_violations(r.solver.x, o.feasibility_tolerance).empty()) << name;
+    expect_placed(r, s, "goal", name == "handover" ? 0.1 : 0.03);
+  }
 }
 
 // The scene needs both arms: the box is out of the right arm's reach and the goal out of the

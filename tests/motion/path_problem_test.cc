@@ -1,5 +1,6 @@
 #include "motion/path_problem.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -228,6 +229,51 @@ TEST(PathProblemTest, EachCollisionRowIsAnEvaluatorOverItsPairsChainsOnly) {
   EXPECT_EQ(rows, p.num_collision_rows());
   EXPECT_GT(checked, 10);
   EXPECT_GT(both_arms, 0);  // arm-vs-arm rows couple the two arms, and only they do
+}
+
+// CollisionSpec::curvature_slack: a collision row whose distance exceeds margin + slack at the
+// Hessian's point adds no curvature; every other row (nearer, or any non-collision evaluator)
+// has exactly the Hessian it has without the slack.
+TEST(PathProblemTest, CollisionRowsFartherThanTheCurvatureSlackAddNoCurvature) {
+  const domains::pick_place::MotionScene scene = domains::pick_place::load_motion_scene(dvr::testing::source_dir() + "/domains/pick_place/motion_scenes/handover.yaml");
+  PathSpec spec = scene.spec(static_cast<int>(scene.actions.size()));
+  spec.collisions.cutoff = 10.0;  // every allowed pair gets a row at every slice: near and far ones
+  const Timing timing{static_cast<int>(scene.actions.size()), 2, 1.0, 2};
+  const PathProblem full(spec, timing);
+  const double slack = 0.4;  // splits this scene's rows into near and far ones at the point below
+  spec.collisions.curvature_slack = slack;
+  const PathProblem cut(spec, timing);
+  ASSERT_EQ(full.program().evaluators().size(), cut.program().evaluators().size());
+  const std::vector<double> x = random_point(full, 11);
+  int far = 0, far_curved = 0, near = 0, other = 0;
+  for (std::size_t k = 0; k < full.program().evaluators().size(); ++k) {
+    const solvers::Evaluator& a = *full.program().evaluators()[k];
+    const solvers::Evaluator& b = *cut.program().evaluators()[k];
+    ASSERT_EQ(a.name(), b.name());
+    if (!a.has_hessian()) continue;
+    std::vector<double> xl;
+    for (int i : a.variables()) xl.push_back(x[static_cast<std::size_t>(i)]);
+    std::vector<double> rows(static_cast<std::size_t>(a.num_rows())), jac(a.jacobian_sparsity().size());
+    const std::vector<double> w(rows.size(), 1.0);
+    std::vector<double> ha(a.hessian_sparsity().size()), hb(ha.size());
+    a.evaluate(xl.data(), rows.data(), jac.data());
+    a.hessian(xl.data(), w.data(), ha.data());
+    b.evaluate(xl.data(), rows.data(), jac.data());
+    b.hessian(xl.data(), w.data(), hb.data());
+    const bool collision = a.name().rfind("collision@", 0) == 0;
+    if (collision && rows[0] < -slack) {  // row = margin - distance: farther than the slack
+      ++far;
+      EXPECT_EQ(hb, std::vector<double>(hb.size(), 0.0)) << a.row_label(0) << " at " << rows[0];
+      if (std::any_of(ha.begin(), ha.end(), [](double v) { return v != 0.0; })) ++far_curved;
+    } else {
+      ++(collision ? near : other);
+      EXPECT_EQ(ha, hb) << a.name();
+    }
+  }
+  EXPECT_GT(far, 10);
+  EXPECT_GT(far_curved, 10);  // the curvature the slack removes is not zero
+  EXPECT_GT(near, 10);
+  EXPECT_GT(other, 10);
 }
 
 // Objective::curvature: an objective with it off gets no second derivatives (its evaluators
