@@ -125,7 +125,7 @@ const BoundOptions& default_bound_options();
 // Reads bound options from YAML on top of `base` (keys absent keep base's values):
 //   feasibility_tolerance, tolerance, max_iterations, time_limit_seconds (common solver options
 //   of every attempt), steps_per_phase, sequence_steps_per_phase, phase_duration, order,
-//   collisions, key_collisions,
+//   collisions, key_collisions, path_start_key_collisions, collision_curvature_slack (m or inf),
 //   solve_infeasible_paths,
 //   levels: {pose: PLAN, sequence: PLAN, path: PLAN,           (each optional)
 //            path_restarts: [{sequence: PLAN, path: PLAN}, ...]}

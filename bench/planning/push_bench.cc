@@ -181,16 +181,22 @@ void goal_sequences(const logic::Task& task, const logic::Word* state, int max_l
 }
 
 // CPU milliseconds per round of every row with its Jacobian and then the Lagrangian Hessian with
-// every multiplier 1, at the solved path (--evaluation-cost).
+// every multiplier 1, at the solved path (--evaluation-cost). Multipliers of 1 give every row its
+// curvature except the collision rows beyond the curvature slack (BoundOptions::
+// collision_curvature_slack), so the figure is an upper bound of a solver's round.
 void print_evaluation_cost(const motion::BoundResult& path, int rounds) {
   solvers::ProgramAssembly assembly(path.problem->program());
   const std::vector<double> ones(static_cast<std::size_t>(assembly.num_constraints()), 1.0);
   std::vector<double> hessian(assembly.hessian_rows().size());
   std::clock_t jacobian_ticks = 0, hessian_ticks = 0;  // CPU time: other jobs may share the machine
   const long forward_before = path.problem->forward_count();
+  // Alternate between the solved point and one moved by 1e-9 per variable: the assembly skips an
+  // evaluation at the point it has just evaluated, and the timing must include every row's.
+  std::vector<double> moved = path.solver.x;
+  for (double& v : moved) v += 1e-9;
   for (int round = 0; round < rounds; ++round) {
     const std::clock_t start = std::clock();
-    assembly.evaluate(path.solver.x.data(), true);
+    assembly.evaluate(round % 2 == 0 ? path.solver.x.data() : moved.data(), true);
     const std::clock_t mid = std::clock();
     assembly.hessian(1.0, ones.data(), hessian.data());
     jacobian_ticks += mid - start;
