@@ -1,7 +1,9 @@
 #include "geometry/urdf.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -253,10 +255,56 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
   return out;
 }
 
+// The offset of the first byte of `text` that does not begin or continue a well-formed UTF-8
+// sequence (overlong forms, surrogates and code points above U+10FFFF included), or npos.
+// TinyXML trusts a lead byte's length: one at the end of the text made it read past the
+// terminator (a fuzz finding: heap-buffer-overflow in memcpy), so the text is checked first.
+std::size_t first_invalid_utf8(const std::string& text) {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned char c = p[i];
+    int length = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      length = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      length = 3;
+      if (c == 0xE0) lo = 0xA0;  // no overlong forms
+      if (c == 0xED) hi = 0x9F;  // no surrogates
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      length = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;  // nothing above U+10FFFF
+    } else {
+      return i;
+    }
+    if (i + static_cast<std::size_t>(length) > n || p[i + 1] < lo || p[i + 1] > hi) return i;
+    for (int k = 2; k < length; ++k) {
+      if (p[i + static_cast<std::size_t>(k)] < 0x80 || p[i + static_cast<std::size_t>(k)] > 0xBF) return i;
+    }
+    i += static_cast<std::size_t>(length);
+  }
+  return std::string::npos;
+}
+
 }  // namespace
 
 UrdfRobot add_urdf_string(KinematicTree& tree, const std::string& xml, const std::string& source_name,
                           const UrdfOptions& options) {
+  if (const std::size_t bad = first_invalid_utf8(xml); bad != std::string::npos) {
+    const std::size_t line_start = xml.rfind('\n', bad == 0 ? 0 : bad - 1);
+    const int line = 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(bad), '\n'));
+    const int column = static_cast<int>(bad - (line_start == std::string::npos || bad == 0 ? 0 : line_start + 1)) + 1;
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(xml[bad])));
+    throw core::InputError({source_name, line, column, ""},
+                           std::string("malformed UTF-8: byte ") + byte + " does not start a valid sequence");
+  }
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error()) {

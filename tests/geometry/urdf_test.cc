@@ -152,6 +152,22 @@ TEST(UrdfTest, UnknownJointTypeIsNamed) {
   EXPECT_NE(e.find("unknown joint type 'spherical'"), std::string::npos) << e;
 }
 
+// Fuzz finding: a UTF-8 lead byte at the very end of the text made TinyXML read past the
+// terminator (heap-buffer-overflow). Malformed UTF-8 is now an input error with its line and
+// column, before TinyXML sees the text; well-formed multi-byte text still loads.
+TEST(UrdfTest, MalformedUtf8IsAnErrorWithLineAndColumn) {
+  const std::string ok = robot("  <link name=\"a\"/>\n  <!-- caf\xC3\xA9, \xE2\x82\xAC, \xF0\x9F\x98\x80 -->\n");
+  EXPECT_EQ(error_of(ok), "");
+  const std::string truncated = "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"a\"/>\n  <joint rpy=\"1.57\xD4";
+  EXPECT_EQ(error_of(truncated), "test.urdf:4:19: malformed UTF-8: byte 0xD4 does not start a valid sequence");
+  for (const std::string& bad : {std::string("\x80"), std::string("\xC0\xAF"), std::string("\xE0\x80\xAF"),
+                                 std::string("\xED\xA0\x80"), std::string("\xF4\x90\x80\x80"),
+                                 std::string("\xF5\x80\x80\x80"), std::string("\xE2\x82")}) {
+    const std::string e = error_of(robot("  <link name=\"a" + bad + "\"/>\n"));
+    EXPECT_EQ(e.rfind("test.urdf:3:16: malformed UTF-8: byte 0x", 0), 0u) << e;
+  }
+}
+
 TEST(UrdfTest, MalformedNumbersAreNamed) {
   const std::string e = error_of(robot(std::string(kTwoLinks) +
                                        "  <joint name=\"j\" type=\"revolute\">\n"
