@@ -297,9 +297,10 @@ std::size_t first_invalid_utf8(const std::string& text) {
 UrdfRobot add_urdf_string(KinematicTree& tree, const std::string& xml, const std::string& source_name,
                           const UrdfOptions& options) {
   if (const std::size_t bad = first_invalid_utf8(xml); bad != std::string::npos) {
-    const std::size_t line_start = xml.rfind('\n', bad == 0 ? 0 : bad - 1);
+    const std::size_t newline = bad == 0 ? std::string::npos : xml.rfind('\n', bad - 1);
+    const std::size_t line_start = newline == std::string::npos ? 0 : newline + 1;
     const int line = 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(bad), '\n'));
-    const int column = static_cast<int>(bad - (line_start == std::string::npos || bad == 0 ? 0 : line_start + 1)) + 1;
+    const int column = 1 + static_cast<int>(bad - line_start);
     char byte[8];
     std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(xml[bad])));
     throw core::InputError({source_name, line, column, ""},
