@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -460,6 +461,45 @@ TEST(IpoptSolver, MumpsOrderingOptionsReachIpopt) {
     FAIL() << "no error";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'mumps_pivot_order'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(IpoptSolver, HessianRegularisationOptionsReachIpopt) {
+  IPOPT_OR_SKIP(solver);
+  // The chained Rosenbrock from its usual start has negative curvature on the way, so Ipopt
+  // regularises the Hessian. The inertia-free curvature test (neg_curv_test_tol > 0) and other
+  // perturbation factors take other steps to the same optimum; values outside Ipopt's ranges are
+  // one-line InputErrors naming the key.
+  auto problem = testing::chained_rosenbrock(30);
+  for (int i = 0; i < 30; ++i) problem.program.set_bounds(i, -0.5, 0.9);
+  const Result reference = solver->solve(problem.program, problem.x0, Options{});
+  ASSERT_EQ(reference.status, Status::kSuccess) << reference.message;
+  const std::vector<std::map<std::string, std::string>> variants = {
+      {{"neg_curv_test_tol", "1e-11"}},
+      {{"perturb_dec_fact", "0.6"}, {"perturb_inc_fact", "4"}, {"perturb_inc_fact_first", "50"}},
+      {{"first_hessian_perturbation", "1e-2"}, {"min_hessian_perturbation", "1e-12"},
+       {"max_hessian_perturbation", "1e10"}, {"perturb_always_cd", "no"}},
+  };
+  bool some_path_differs = false;
+  for (const auto& variant : variants) {
+    Options o;
+    for (const auto& [key, value] : variant) o.backend[key] = value;
+    const Result r = solver->solve(problem.program, problem.x0, o);
+    ASSERT_EQ(r.status, Status::kSuccess) << variant.begin()->first << ": " << r.message;
+    EXPECT_NEAR(r.cost, reference.cost, 1e-6) << variant.begin()->first;
+    some_path_differs = some_path_differs || r.iterations != reference.iterations;
+  }
+  EXPECT_TRUE(some_path_differs) << "no variant changed Ipopt's iterates: the options did not reach it";
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"perturb_dec_fact", "1.5"}, {"neg_curv_test_tol", "-1"}, {"perturb_always_cd", "maybe"}}) {
+    Options bad;
+    bad.backend[key] = value;
+    try {
+      solver->solve(problem.program, problem.x0, bad);
+      ADD_FAILURE() << key << " = " << value << ": no error";
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + key + "'"), std::string::npos) << e.what();
+    }
   }
 }
 
