@@ -1,6 +1,7 @@
 #include "motion/bounds.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -110,7 +111,8 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (!node.is_map()) node.fail(core::expected_got("a map of bound options", "'" + node.scalar_text() + "'"));
   node.require_only_keys({"feasibility_tolerance", "tolerance", "max_iterations", "time_limit_seconds",
                           "steps_per_phase", "sequence_steps_per_phase", "phase_duration", "order", "collisions", "key_collisions", "path_start_key_collisions",
-                          "collision_curvature_slack", "solve_infeasible_paths", "levels", "backends"});
+                          "collision_curvature_slack", "collision_between_substeps", "solve_infeasible_paths", "levels",
+                          "backends"});
   if (auto v = node.find("feasibility_tolerance")) o.feasibility_tolerance = positive(*v, "a positive number");
   if (auto v = node.find("tolerance")) o.solver_options.tolerance = positive(*v, "a positive number");
   if (auto v = node.find("max_iterations")) o.solver_options.max_iterations = int_in(*v, 1, 1000000000);
@@ -133,6 +135,10 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (auto v = node.find("collision_curvature_slack")) {
     o.collision_curvature_slack = v->scalar_text() == "inf" ? std::numeric_limits<double>::infinity()
                                                             : nonnegative(*v, "a distance in m >= 0, or inf");
+  }
+  if (auto v = node.find("collision_between_substeps")) {
+    o.collision_between_substeps = int_in(*v, 0, 100);
+    if (o.collision_between_substeps == 1) v->fail(core::expected_got("0 (off) or 2-100 substeps", "1"));
   }
   if (auto levels = node.find("levels")) o.levels = parse_level_plans(*levels, o.levels);
   if (auto backends = node.find("backends")) {
@@ -384,13 +390,19 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
   problem->add_collision_rows(x0, spec.collisions.cutoff);
   BoundResult r = solve_once(problem, x0, level, n, solver_id, so, feasibility_tolerance, deadline);
   int iterations = r.solver.iterations;
+  const int between = spec.collisions.enabled ? spec.collisions.between_substeps : 0;
+  const double margin = spec.collisions.margin;
   for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
-    std::vector<PathProblem::CollisionViolation> missing;
+    std::vector<PathProblem::CollisionViolation> missing, missing_between;
     for (const auto& v : problem->collision_violations(r.solver.x, feasibility_tolerance)) {
       if (!v.has_row) missing.push_back(v);
     }
-    if (missing.empty()) break;
+    for (const auto& v : problem->between_slice_collisions(r.solver.x, between, margin - feasibility_tolerance)) {
+      if (!v.has_row) missing_between.push_back(v);
+    }
+    if (missing.empty() && missing_between.empty()) break;
     problem->add_collision_rows(missing);
+    problem->add_between_slice_rows(missing_between, between);
     problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
     const std::vector<double> warm = r.solver.x;
     const int rounds = r.collision_rounds;
@@ -404,6 +416,13 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
       r.feasible = false;
       r.violations.push_back({"collision(" + v.pair + ")@" + std::to_string(v.slice), solvers::RowType::kInequality,
                               spec.collisions.margin - v.distance});
+    }
+    // Between slices a path may not penetrate (the margin is the rows' buffer at their points).
+    for (const auto& v : problem->between_slice_collisions(r.solver.x, between, -feasibility_tolerance)) {
+      r.feasible = false;
+      char at[32];
+      std::snprintf(at, sizeof at, "%.3f", v.slice + v.fraction);
+      r.violations.push_back({"collision_between(" + v.pair + ")@" + at, solvers::RowType::kInequality, -v.distance});
     }
   }
   r.solver.iterations = iterations;
@@ -528,6 +547,7 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   PathSpec spec = build(n);
   spec.collisions.enabled = spec.collisions.enabled && options.collisions;
   spec.collisions.curvature_slack = options.collision_curvature_slack;
+  spec.collisions.between_substeps = options.collision_between_substeps;
   Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};
   if (!sequence->feasible && !options.solve_infeasible_paths) {
     // The sequence bound is a relaxation of the path: its infeasibility decides.

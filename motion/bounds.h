@@ -105,6 +105,11 @@ struct BoundOptions {
   // at the point where the solver asks for the Hessian adds no curvature (CollisionSpec::
   // curvature_slack). +inf: every collision row always.
   double collision_curvature_slack = std::numeric_limits<double>::infinity();
+  // Path level: the motion between slices is checked at this many substeps per interval
+  // (CollisionSpec::between_substeps): rows where a pair comes within the margin between two
+  // slices, and a path that penetrates between slices is infeasible. 0: off (the rows see the
+  // slices only, and a link may pass through another between two of them).
+  int collision_between_substeps = 0;
 
   // The solver attempts of each level (the default file: Ipopt at the pose and sequence levels;
   // at the path level Ipopt with tuned options, then Ipopt's defaults).
@@ -126,7 +131,7 @@ const BoundOptions& default_bound_options();
 //   feasibility_tolerance, tolerance, max_iterations, time_limit_seconds (common solver options
 //   of every attempt), steps_per_phase, sequence_steps_per_phase, phase_duration, order,
 //   collisions, key_collisions, path_start_key_collisions, collision_curvature_slack (m or inf),
-//   solve_infeasible_paths,
+//   collision_between_substeps (0, or 2-100), solve_infeasible_paths,
 //   levels: {pose: PLAN, sequence: PLAN, path: PLAN,           (each optional)
 //            path_restarts: [{sequence: PLAN, path: PLAN}, ...]}
 //   backends: {ID: {pose: PLAN, sequence: PLAN, path: PLAN, path_restarts: [...]}}  (use_backend's)

@@ -48,9 +48,16 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
   struct Source {
     int coordinate;
     int local;
+    // A state between two slices (PathProblem::add_between_slice_rows): the coordinate is
+    // offset + weight * x[local] + weight2 * x[local2] (local2 < 0: no second term).
+    double weight = 1.0;
+    int local2 = -1;
+    double weight2 = 0.0;
+    double offset = 0.0;
   };
   struct Contribution {
     int entry, state, row, coordinate;
+    double weight = 1.0;  // d coordinate / d variable (between slices: the interpolation weight)
   };
   // A force along a normal (SliceState::NormalForce `force` of state `state`) that the feature reads.
   struct NormalRead {
@@ -178,6 +185,15 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
     const int nq = s.num_coordinates();
     bool changed = false;
     for (const Source& src : sources) {
+      if (src.weight != 1.0 || src.local2 >= 0) {  // between two slices: tree coordinates only
+        const double v = src.offset + (src.local >= 0 ? src.weight * x[src.local] : 0.0) +
+                         (src.local2 >= 0 ? src.weight2 * x[src.local2] : 0.0);
+        if (s.q[src.coordinate] != v) {
+          s.q[src.coordinate] = v;
+          changed = true;
+        }
+        continue;
+      }
       const double v = x[src.local];
       if (src.coordinate >= nq) {
         const int k = src.coordinate - nq;
@@ -215,7 +231,7 @@ class PathProblem::FeatureEvaluator final : public solvers::Evaluator {
     for (const Contribution& c : contributions_) {
       const std::size_t i = static_cast<std::size_t>(c.state);
       const int nq = states_[i]->num_coordinates();
-      jacobian[c.entry] += scale_ * (c.coordinate < nq ? jac_[i](c.row, c.coordinate) : jac_c_[i](c.row, c.coordinate - nq));
+      jacobian[c.entry] += scale_ * c.weight * (c.coordinate < nq ? jac_[i](c.row, c.coordinate) : jac_c_[i](c.row, c.coordinate - nq));
     }
     if (!hess_sparsity_.empty() && jacobian != jac_cache_.data() && jacobian != jac_fd_.data()) {
       const std::size_t nx = static_cast<std::size_t>(num_local_variables());
@@ -649,21 +665,85 @@ void PathProblem::add_objective(const Objective& o, int t_first, int t_last) {
   }
 }
 
+PathProblem::IntervalCoordinate PathProblem::interval_coordinate(int t, int mode, int c) const {
+  IntervalCoordinate ic;
+  ic.v0 = variable_of(t, mode, c);
+  ic.v1 = variable_of(t + 1, mode, c);
+  const Mode& m = *modes_[static_cast<std::size_t>(mode)];
+  if (m.active_of[static_cast<std::size_t>(c)] < 0) {
+    // A switch coordinate with a variable at one end only (a moving switch's range ends there):
+    // it holds that value over the interval.
+    if (ic.v0 < 0) ic.v0 = ic.v1;
+    if (ic.v1 < 0) ic.v1 = ic.v0;
+  }
+  ic.c0 = ic.v0 >= 0 ? 0.0 : constant_of(t, mode, c);
+  ic.c1 = ic.v1 >= 0 ? 0.0 : constant_of(t + 1, mode, c);
+  return ic;
+}
+
+SliceState& PathProblem::between_state(int t, int mode, int step, int substeps) {
+  const auto key = std::make_tuple(t, step, substeps);
+  auto it = between_states_.find(key);
+  if (it != between_states_.end()) return *it->second;
+  auto s = std::make_unique<SliceState>();
+  const Mode& m = *modes_[static_cast<std::size_t>(mode)];
+  const double a = static_cast<double>(step) / substeps;
+  s->tree = m.tree;
+  s->q.resize(m.tree.num_coordinates());
+  for (int c = 0; c < s->q.size(); ++c) {
+    const IntervalCoordinate ic = interval_coordinate(t, mode, c);
+    s->q[c] = (1.0 - a) * ic.c0 + a * ic.c1;  // the variable parts are loaded by the evaluators
+  }
+  s->active = m.active;
+  s->contact.setZero(6 * num_contacts());
+  s->normal_force_of.assign(static_cast<std::size_t>(num_contacts()), -1);
+  s->slice = t;
+  s->mode = mode;
+  SliceState& ref = *s;
+  between_states_.emplace(key, std::move(s));
+  return ref;
+}
+
 void PathProblem::add_instance(const std::string& name, const FeaturePtr& feature,
                                const std::vector<std::pair<int, int>>& keys, RowType type, double scale,
                                const Eigen::VectorXd& target, int label_slice, bool curvature,
-                               double curvature_slack) {
+                               double curvature_slack, const Between* between) {
   feature->reserve(max_coordinates_);
   DVR_DEMAND(target.size() == 0 || target.size() == feature->dim(),
              name << ": target of size " << target.size() << " for a feature of dimension " << feature->dim());
+  DVR_DEMAND(!between || keys.size() == 1, name << ": a state between slices is one key");
+  const double a = between ? static_cast<double>(between->step) / between->substeps : 0.0;
+  // The variables feeding coordinate c of key i with their weights (d coordinate / d variable):
+  // one per variable coordinate of a slice; between slices t and t + 1 the two ends, (1 - a)
+  // and a (tree coordinates only: collision features read no contact variables).
+  struct Feed {
+    int variable;
+    double weight;
+  };
+  const int ncv = between ? 0 : 6 * num_contacts();
+  auto feeds = [&](std::size_t i, int c, Feed out[2]) {
+    const auto& [slice, mode] = keys[i];
+    if (!between) {
+      out[0] = {variable_of(slice, mode, c), 1.0};
+      return out[0].variable >= 0 ? 1 : 0;
+    }
+    const IntervalCoordinate ic = interval_coordinate(slice, mode, c);
+    int n = 0;
+    if (ic.v0 >= 0 && ic.v0 == ic.v1) {
+      out[n++] = {ic.v0, 1.0};
+      return n;
+    }
+    if (ic.v0 >= 0) out[n++] = {ic.v0, 1.0 - a};
+    if (ic.v1 >= 0) out[n++] = {ic.v1, a};
+    return n;
+  };
   // Local variables: sorted union of every variable feeding the states.
   std::set<int> vars;
-  const int ncv = 6 * num_contacts();
-  for (const auto& [slice, mode] : keys) {
-    const int nq = modes_[static_cast<std::size_t>(mode)]->tree.num_coordinates();
+  Feed f[2];
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const int nq = modes_[static_cast<std::size_t>(keys[i].second)]->tree.num_coordinates();
     for (int c = 0; c < nq + ncv; ++c) {
-      const int v = variable_of(slice, mode, c);
-      if (v >= 0) vars.insert(v);
+      for (int k = feeds(i, c, f) - 1; k >= 0; --k) vars.insert(f[k].variable);
     }
   }
   if (vars.empty()) return;  // nothing to optimize (fixed by a bound level's prefix)
@@ -673,13 +753,27 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
   };
   std::vector<SliceState*> states;
   std::vector<std::vector<FeatureEvaluator::Source>> sources;
-  for (const auto& [slice, mode] : keys) {
-    SliceState& s = state(slice, mode);
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto& [slice, mode] = keys[i];
+    SliceState& s = between ? between_state(slice, mode, between->step, between->substeps) : state(slice, mode);
     states.push_back(&s);
     std::vector<FeatureEvaluator::Source> src;
     for (int c = 0; c < s.num_coordinates() + ncv; ++c) {
-      const int v = variable_of(slice, mode, c);
-      if (v >= 0) src.push_back({c, local_of(v)});
+      const int n = feeds(i, c, f);
+      if (n == 0) continue;
+      if (!between || (n == 1 && f[0].weight == 1.0)) {
+        src.push_back({c, local_of(f[0].variable)});
+        continue;
+      }
+      const IntervalCoordinate ic = interval_coordinate(slice, mode, c);
+      FeatureEvaluator::Source b{c, local_of(f[0].variable)};
+      b.weight = f[0].weight;
+      if (n == 2) {
+        b.local2 = local_of(f[1].variable);
+        b.weight2 = f[1].weight;
+      }
+      b.offset = (ic.v0 < 0 ? (1.0 - a) * ic.c0 : 0.0) + (ic.v1 < 0 ? a * ic.c1 : 0.0);
+      src.push_back(b);
     }
     sources.push_back(std::move(src));
   }
@@ -712,12 +806,12 @@ void PathProblem::add_instance(const std::string& name, const FeaturePtr& featur
       std::sort(deps.begin(), deps.end());
       deps.erase(std::unique(deps.begin(), deps.end()), deps.end());
       for (int c : deps) {
-        const int v = variable_of(keys[i].first, keys[i].second, c);
-        if (v < 0) continue;
-        const auto key = std::make_pair(r, local_of(v));
-        auto [it, inserted] = entry_of.emplace(key, static_cast<int>(sparsity.size()));
-        if (inserted) sparsity.push_back(key);
-        contributions.push_back({it->second, static_cast<int>(i), r, c});
+        for (int k = 0, n = feeds(i, c, f); k < n; ++k) {
+          const auto key = std::make_pair(r, local_of(f[k].variable));
+          auto [it, inserted] = entry_of.emplace(key, static_cast<int>(sparsity.size()));
+          if (inserted) sparsity.push_back(key);
+          contributions.push_back({it->second, static_cast<int>(i), r, c, f[k].weight});
+        }
       }
     }
   }
@@ -910,6 +1004,87 @@ std::vector<PathProblem::CollisionViolation> PathProblem::collision_violations(c
   return out;
 }
 
+std::vector<PathProblem::CollisionViolation> PathProblem::between_slice_collisions(const std::vector<double>& x,
+                                                                                   int substeps, double limit) const {
+  std::vector<CollisionViolation> out;
+  if (!collisions_ || substeps < 2) return out;
+  const CollisionState& c = *collisions_;
+  KinematicTree tree;
+  Eigen::VectorXd q0, q1, q;
+  std::vector<std::pair<int, double>> near;
+  std::map<int, std::pair<double, int>> worst;  // pair -> (distance, step) in this interval
+  for (int t = std::max(c.t_first, 0); t < c.t_last; ++t) {
+    const int mode = mode_of_slice(t);
+    const bool same_mode = mode_of_slice(t + 1) == mode;
+    const Mode& m = *modes_[static_cast<std::size_t>(mode)];
+    const int nq = m.tree.num_coordinates();
+    q0.resize(nq);
+    q1.resize(nq);
+    for (int k = 0; k < nq; ++k) {
+      const IntervalCoordinate ic = interval_coordinate(t, mode, k);
+      q0[k] = ic.v0 >= 0 ? x[static_cast<std::size_t>(ic.v0)] : ic.c0;
+      q1[k] = ic.v1 >= 0 ? x[static_cast<std::size_t>(ic.v1)] : ic.c1;
+    }
+    const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode)];
+    tree = m.tree;
+    worst.clear();
+    for (int i = 1; i < substeps; ++i) {
+      const double a = static_cast<double>(i) / substeps;
+      q = (1.0 - a) * q0 + a * q1;
+      tree.forward(q);
+      c.closer_than(mode, tree, limit, near);
+      for (const auto& [p, d] : near) {
+        if (!c.policy.allowed(t, mode, cand, p)) continue;
+        if (same_mode && !c.policy.allowed(t + 1, mode, cand, p)) continue;
+        auto it = worst.find(p);
+        if (it == worst.end() || d < it->second.first) worst[p] = {d, i};
+      }
+    }
+    for (const auto& [p, w] : worst) {
+      const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
+      CollisionViolation v;
+      v.slice = t;
+      v.pair = cand.shapes[static_cast<std::size_t>(pair.a)].name + "," + cand.shapes[static_cast<std::size_t>(pair.b)].name;
+      v.distance = w.first;
+      v.has_row = between_rows_.count({t, w.second, substeps, v.pair}) != 0;
+      v.fraction = static_cast<double>(w.second) / substeps;
+      out.push_back(std::move(v));
+    }
+  }
+  return out;
+}
+
+int PathProblem::add_between_slice_rows(const std::vector<CollisionViolation>& points, int substeps) {
+  if (!collisions_ || substeps < 2) return 0;
+  const CollisionState& c = *collisions_;
+  int added = 0;
+  for (const CollisionViolation& v : points) {
+    if (v.slice < std::max(c.t_first, 0) || v.slice >= c.t_last) continue;
+    const int step = static_cast<int>(std::lround(v.fraction * substeps));
+    if (step < 1 || step >= substeps) continue;
+    if (!between_rows_.insert({v.slice, step, substeps, v.pair}).second) continue;
+    const int mode = mode_of_slice(v.slice);
+    const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode)];
+    for (const CollisionCandidates::Pair& pair : cand.pairs) {
+      if (cand.shapes[static_cast<std::size_t>(pair.a)].name + "," + cand.shapes[static_cast<std::size_t>(pair.b)].name != v.pair) {
+        continue;
+      }
+      std::vector<CollisionShape> shapes{cand.shapes[static_cast<std::size_t>(pair.a)],
+                                         cand.shapes[static_cast<std::size_t>(pair.b)]};
+      auto f = std::make_shared<CollisionFeature>("collision_between", std::move(shapes),
+                                                  std::vector<std::pair<int, int>>{{0, 1}}, spec_.collisions.margin,
+                                                  std::numeric_limits<double>::infinity());
+      const Between between{step, substeps};
+      add_instance("collision_between", f, {{v.slice, mode}}, RowType::kInequality, 1.0, {}, v.slice,
+                   spec_.collisions.curvature, spec_.collisions.curvature_slack, &between);
+      ++added;
+      break;
+    }
+  }
+  num_collision_rows_ += added;
+  return added;
+}
+
 int PathProblem::add_collision_rows(const std::vector<CollisionViolation>& list) {
   if (!collisions_) return 0;
   const CollisionState& c = *collisions_;
@@ -1047,6 +1222,7 @@ void PathProblem::slice_kinematics(const std::vector<double>& x, int t, Kinemati
 long PathProblem::forward_count() const {
   long n = 0;
   for (const auto& [key, s] : states_) n += s->forward_count;
+  for (const auto& [key, s] : between_states_) n += s->forward_count;
   return n;
 }
 

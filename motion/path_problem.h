@@ -33,7 +33,9 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Core>
@@ -118,6 +120,11 @@ struct CollisionSpec {
   // so its curvature term vanishes there and the Newton steps near the solution are unchanged.
   // +inf: every row always (BoundOptions::collision_curvature_slack).
   double curvature_slack = std::numeric_limits<double>::infinity();
+  // Motion between the slices (BoundOptions::collision_between_substeps): 0 or 1 off; n >= 2
+  // checks each interval at n - 1 interior points after a solve, where solve_path adds rows
+  // for the pairs it finds within the margin (PathProblem::add_between_slice_rows) and declares
+  // a path that still penetrates there infeasible.
+  int between_substeps = 0;
 };
 
 struct PathSpec {
@@ -241,10 +248,27 @@ class PathProblem {
     std::string pair;       // "frame/shape,frame/shape"
     double distance = 0.0;  // signed, m
     bool has_row = false;   // the pair is a row of the program
+    double fraction = 0.0;  // between_slice_collisions: the point slice + fraction, in (0, 1)
   };
   // Every allowed pair closer than margin - tolerance at x (exact distances, through the same
   // broadphase; for the re-check after a solve and for reports).
   std::vector<CollisionViolation> collision_violations(const std::vector<double>& x, double tolerance) const;
+  // The motion between the slices, which the rows do not see: each interval (t, t + 1) of the
+  // collision interval at `substeps` - 1 evenly spaced interior points. At each point the tree of
+  // slice t's mode takes the coordinates interpolated linearly between slice t's and slice t + 1's,
+  // both read in that mode (an object picked up at t + 1 stays at rest until then, one placed at
+  // t + 1 moves with its gripper until then); the pairs are those allowed at slice t and, when
+  // t + 1 has the same mode, at t + 1 too (so no pair of a contact window). Returns, per interval
+  // and pair, the point of least signed distance when that distance is below `limit` (m), with
+  // `slice` = t and `fraction` in (0, 1). Empty without collisions or for substeps < 2.
+  std::vector<CollisionViolation> between_slice_collisions(const std::vector<double>& x, int substeps,
+                                                           double limit) const;
+  // Rows between slices: each listed point of between_slice_collisions (slice t, pair, fraction
+  // k / substeps) becomes the row margin - d <= 0 of that pair at the configuration interpolated
+  // there, which reads the variables of slices t and t + 1 with the weights 1 - k / substeps and
+  // k / substeps. A point that has its row already is skipped. Returns the number added.
+  int add_between_slice_rows(const std::vector<CollisionViolation>& points, int substeps);
+  int num_between_slice_rows() const { return static_cast<int>(between_rows_.size()); }
   // Adds rows for the listed pairs (by slice and name) that have none. Returns the number added.
   int add_collision_rows(const std::vector<CollisionViolation>& pairs);
   int num_collision_rows() const { return num_collision_rows_; }
@@ -281,6 +305,10 @@ class PathProblem {
   struct StateSources;
   class FeatureEvaluator;
 
+  // The point step / substeps of an interval between two slices (add_instance's `between`).
+  struct Between {
+    int step = 0, substeps = 0;
+  };
   void build_modes();
   void build_variables();
   void build_contacts();
@@ -288,9 +316,19 @@ class PathProblem {
   void add_instance(const std::string& name, const FeaturePtr& feature, const std::vector<std::pair<int, int>>& keys,
                     solvers::RowType type, double scale, const Eigen::VectorXd& target, int label_slice,
                     bool curvature = true,
-                    double curvature_slack = std::numeric_limits<double>::infinity());
+                    double curvature_slack = std::numeric_limits<double>::infinity(),
+                    const Between* between = nullptr);
   struct CollisionState;
   void build_collisions();
+  // Coordinate c of mode `mode`'s tree over the interval (t, t + 1): its variable (or -1) and
+  // constant at either end (between_slice_collisions).
+  struct IntervalCoordinate {
+    int v0 = -1, v1 = -1;
+    double c0 = 0.0, c1 = 0.0;
+  };
+  IntervalCoordinate interval_coordinate(int t, int mode, int c) const;
+  // A state at step / substeps of the interval (t, t + 1), in mode `mode` (that of slice t).
+  SliceState& between_state(int t, int mode, int step, int substeps);
 
   void add_collision_instance(int slice, const std::vector<int>& pairs);
   SliceState& state(int slice, int mode);
@@ -307,6 +345,8 @@ class PathProblem {
   std::vector<ContactInfo> contacts_;
   std::vector<std::unique_ptr<Mode>> modes_;
   std::map<std::pair<int, int>, std::unique_ptr<SliceState>> states_;
+  std::map<std::tuple<int, int, int>, std::unique_ptr<SliceState>> between_states_;  // (t, step, substeps)
+  std::set<std::tuple<int, int, int, std::string>> between_rows_;  // (t, step, substeps, pair)
   int first_slice_variable_ = 0;
   int max_coordinates_ = 0;
   std::unique_ptr<CollisionState> collisions_;

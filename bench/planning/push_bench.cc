@@ -16,6 +16,10 @@
 // then the Lagrangian Hessian with every multiplier 1): milliseconds per round, the path's
 // iterations and variables. The work is the same whatever route the iterates took, so two builds
 // compare by it where their solves' iteration counts differ.
+// --between-slices N solves each sequence's bounds again directly and checks the feasible path's
+// motion between its slices at N - 1 interior points per interval (PathProblem::
+// between_slice_collisions): the (interval, pair) counts closer than the margin and touching or
+// penetrating (signed distance below 0), and the closest such point.
 // --trace solves each sequence's bounds again directly and prints the path's violated rows and,
 // per slice, the pushed object's pose (x, y, yaw) and the summed contact force (the object is
 // the argument of the sequence's last action); then, at the solved path, every evaluator's
@@ -212,6 +216,30 @@ void print_evaluation_cost(const motion::BoundResult& path, int rounds) {
               assembly.num_constraints(), hessian.size());
 }
 
+void print_between_slices(const motion::BoundResult& path, int substeps) {
+  const motion::PathProblem& problem = *path.problem;
+  const double margin = problem.spec().collisions.margin;
+  const auto near = problem.between_slice_collisions(path.solver.x, substeps, margin);
+  const motion::PathProblem::CollisionViolation* closest = nullptr;
+  int touching = 0;
+  for (const auto& v : near) {
+    if (v.distance < 0.0) ++touching;
+    if (!closest || v.distance < closest->distance) closest = &v;
+  }
+  std::printf("  between slices (%d substeps): %zu below the margin, %d below 0", substeps, near.size(), touching);
+  if (closest) {
+    std::printf("; closest %.4f m, %s at slice %.2f", closest->distance, closest->pair.c_str(),
+                closest->slice + closest->fraction);
+  }
+  std::printf("\n");
+  for (const auto& v : near) {
+    if (v.distance < 0.0) {
+      std::printf("    %s at slice %.3f: %.4f m%s\n", v.pair.c_str(), v.slice + v.fraction, v.distance,
+                  v.has_row ? " (a row at the slice)" : "");
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -223,6 +251,7 @@ int main(int argc, char** argv) {
   int repeat = 1;
   bool trace = false;
   int evaluation_rounds = 0;
+  int between_substeps = 0;
   std::string log_level = "warn";
   std::string config_file;
   app.add_option("scene", scene_file, "pushing scene file")->required()->check(CLI::ExistingFile);
@@ -238,6 +267,8 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "solves per sequence and backend")->check(CLI::Range(1, 100));
   app.add_option("--evaluation-cost", evaluation_rounds, "time this many Jacobian + Hessian rounds at each solved path")
       ->check(CLI::Range(0, 100000));
+  app.add_option("--between-slices", between_substeps, "check each feasible path between its slices at this many substeps")
+      ->check(CLI::Range(0, 1000));
   app.add_flag("--trace", trace, "print violated rows, the object's pose and the contact force per slice of each path");
   app.add_option("--config", config_file, "planner configuration (default: the domain's planner.yaml)")->check(CLI::ExistingFile);
   app.add_option("--log-level", log_level, "trace, debug (every NLP's verdict and violations), info, warn, error or off");
@@ -296,7 +327,7 @@ int main(int argc, char** argv) {
           times.push_back(seconds);
           std::printf("%-14s %-70s %-10s %9.3f %9.3f\n", backend.c_str(), sequences[k].c_str(),
                       e.feasible ? "feasible" : "infeasible", seconds, evaluator.counters().seconds[1]);
-          if (trace || evaluation_rounds > 0) {
+          if (trace || evaluation_rounds > 0 || between_substeps > 1) {
             // The same bounds solved directly (the evaluator keeps feasible paths only), so that
             // an infeasible path's violations and trajectory show too.
             const motion::SpecBuilder build = evaluator.builder(seqs[k]);
@@ -317,6 +348,7 @@ int main(int argc, char** argv) {
               }
             }
             if (evaluation_rounds > 0 && solved) print_evaluation_cost(path, evaluation_rounds);
+            if (between_substeps > 1 && solved && path.feasible) print_between_slices(path, between_substeps);
           }
           std::fflush(stdout);
         }

@@ -34,6 +34,11 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
   # a row's multiplier is zero at a solution). Path NLPs about 2x faster at the same verdicts on
   # the measured sets (docs/benchmarks.md, "Collision curvature only near contact").
   collision_curvature_slack: 0.01
+  # The motion between two slices is checked at 8 points per interval: rows where a pair comes
+  # within the margin there, and a path still penetrating between slices is infeasible. Without
+  # it 39 of the 269 plans guided search found on seed 1000 had a link or a held box pass through
+  # another body between two slices, by up to 7 cm (docs/benchmarks.md, "Collisions between slices").
+  collision_between_substeps: 8
   levels:
     # Pose bounds are solved for every node multibound expands: nlopt/slsqp solves one in about
     # 1 ms (Ipopt: 8-15 ms) and reaches Ipopt's verdict on every pose bound of the shipped motion

@@ -199,11 +199,16 @@ TEST_F(ViewCli, ObjectsAppearWhereTheTrajectoryPutsThemInHeadlessChromium) {
   const std::vector<Key> keys = {
       {0, "(grasp left b1 m1)"}, {20, "(grasp right b1 m1)"}, {slices.size() - 1, "(place right b1 goal)"}};
   ASSERT_GT(slices.size(), 20u);
-  // b1 (5 x 5 x 20 cm): points on its axis in its own frame, from 9 cm below to 9 cm above its
-  // centre. An arm may hide some of them; at least two must show b1's colour, and none may where
-  // b1 is at another key time.
+  // b1 (5 x 5 x 20 cm): points inside it in its own frame, on its axis and on the four vertical
+  // lines 2 cm from it towards its edges, from 9 cm below to 9 cm above its centre. An arm or
+  // the gripper that holds it may hide many of them (the last key time: the hand still at b1);
+  // at least two must show b1's colour, and none may where b1 is at another key time.
   std::vector<Eigen::Vector3d> on_axis;
-  for (int i = -3; i <= 3; ++i) on_axis.emplace_back(0.0, 0.0, 0.03 * i);
+  for (int i = -3; i <= 3; ++i) {
+    for (const auto& [dx, dy] : {std::pair{0.0, 0.0}, {0.02, 0.02}, {0.02, -0.02}, {-0.02, 0.02}, {-0.02, -0.02}}) {
+      on_axis.emplace_back(dx, dy, 0.03 * i);
+    }
+  }
   auto red = [](const std::array<int, 3>& c) { return near_colour(c, kFirstObject); };
   std::vector<Eigen::Isometry3d> box(keys.size());
   for (std::size_t k = 0; k < keys.size(); ++k) box[k] = pose_of(slices[keys[k].slice].at("objects").at("b1"));

@@ -151,6 +151,15 @@ TEST(BoundOptionsTest, CollisionCurvatureSlackIsADistanceOrInf) {
             std::numeric_limits<double>::infinity());
 }
 
+TEST(BoundOptionsTest, CollisionBetweenSubstepsIsOffOrAtLeastTwo) {
+  EXPECT_EQ(default_bound_options().collision_between_substeps, 0);
+  EXPECT_EQ(parse_bound_options(yaml("collision_between_substeps: 8\n")).collision_between_substeps, 8);
+  EXPECT_EQ(parse_bound_options(yaml("collision_between_substeps: 0\n")).collision_between_substeps, 0);
+  expect_error("collision_between_substeps: 1\n", {"bounds.yaml:1", "collision_between_substeps", "2-100", "1"});
+  expect_error("collision_between_substeps: 101\n", {"bounds.yaml:1", "collision_between_substeps", "101"});
+  expect_error("collision_between_substeps: often\n", {"bounds.yaml:1", "collision_between_substeps"});
+}
+
 TEST(BoundOptionsTest, BadFilesNameFileLineAndKey) {
   expect_error("steps_per_phase: -3\n", {"bounds.yaml:1", "steps_per_phase", "-3"});
   expect_error("order: 3\n", {"bounds.yaml:1", "order", "[1, 2]"});

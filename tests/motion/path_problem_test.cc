@@ -1,6 +1,7 @@
 #include "motion/path_problem.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -349,6 +350,91 @@ TEST(PathProblemTest, ConstraintHessianReuseIsExact) {
   }
   EXPECT_GT(checked, 10);
   EXPECT_EQ(all_rows(), before);
+}
+
+
+// The toy arm straight (j1 = j2 = 0) swept by j0 from 0.5 rad before the box's bearing (45
+// degrees; the box spans 0.375-0.425 m in x and y) to 0.5 rad after it within one interval. Only
+// link2 moves with three joints, so only its capsule (radius 2 cm, from 0.6 to 0.9 m along the
+// arm) is a candidate against the box. Both slices are far from the box. Halfway the centre of
+// the capsule's inner cap lies on the bearing at 0.6 m, (0.42426, 0.42426): inside the box,
+// 0.425 - 0.6 cos 45 = 0.74 mm from two faces, so the signed distance is -(0.02 + 0.00074) m.
+struct SweptArm {
+  PathSpec spec = testing::toy_spec();
+  Timing timing{1, 2, 1.0, 2};
+  static constexpr double kBearing = M_PI / 4;
+  SweptArm() {
+    spec.collisions.enabled = true;
+    spec.collisions.robot_roots = {"link0"};
+    spec.collisions.objects = {"box"};
+  }
+  std::vector<double> sweep(const PathProblem& p) const {
+    std::vector<double> x = p.initial_guess();
+    for (int j = 0; j < 3; ++j) {
+      x[static_cast<std::size_t>(p.slice_variable(0, j))] = j == 0 ? kBearing - 0.5 : 0.0;
+      x[static_cast<std::size_t>(p.slice_variable(1, j))] = j == 0 ? kBearing + 0.5 : 0.0;
+    }
+    return x;
+  }
+};
+
+TEST(PathProblemTest, BetweenSliceCheckFindsALinkSweptThroughTheBox) {
+  const SweptArm arm;
+  const PathProblem p(arm.spec, arm.timing);
+  const std::vector<double> x = arm.sweep(p);
+  EXPECT_TRUE(p.collision_violations(x, 1e-3).empty());  // what the rows see: the slices are clear
+  const auto found = p.between_slice_collisions(x, 4, arm.spec.collisions.margin);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].slice, 0);
+  EXPECT_DOUBLE_EQ(found[0].fraction, 0.5);
+  EXPECT_NE(found[0].pair.find("link2"), std::string::npos) << found[0].pair;
+  EXPECT_NE(found[0].pair.find("box"), std::string::npos) << found[0].pair;
+  EXPECT_NEAR(found[0].distance, -(0.02 + 0.425 - 0.6 * std::cos(SweptArm::kBearing)), 1e-6);
+  EXPECT_FALSE(found[0].has_row);
+  // A quarter of the way the cap's centre is 0.25 rad off the bearing, (0.517, 0.305): 9.5 cm
+  // clear. At thirds (0.167 rad off, (0.488, 0.348)) it is 4.9 cm clear and the sweep is missed:
+  // the check sees its points only.
+  EXPECT_TRUE(p.between_slice_collisions(x, 3, arm.spec.collisions.margin).empty());
+  EXPECT_TRUE(p.between_slice_collisions(x, 1, arm.spec.collisions.margin).empty());
+}
+
+// Rows between slices: the pair's distance at the interpolated configuration, whose Jacobian
+// reads both slices' joints with the interpolation weights (finite differences), and the point
+// is marked as having its row.
+TEST(PathProblemTest, BetweenSliceRowsReadBothSlicesWithTheirWeights) {
+  SweptArm arm;
+  arm.spec.collisions.cutoff = 0.0;  // no rows at the slices: the program is the new rows only
+  PathProblem p(arm.spec, arm.timing);
+  const std::vector<double> x = arm.sweep(p);
+  auto found = p.between_slice_collisions(x, 4, arm.spec.collisions.margin);
+  ASSERT_EQ(found.size(), 1u);
+  PathProblem::CollisionViolation quarter = found[0];
+  quarter.fraction = 0.25;  // an asymmetric point: weights 3/4 and 1/4
+  const int before = static_cast<int>(p.program().evaluators().size());
+  EXPECT_EQ(p.add_between_slice_rows({found[0], quarter}, 4), 2);
+  EXPECT_EQ(p.add_between_slice_rows({found[0]}, 4), 0);  // has its row already
+  EXPECT_EQ(p.num_between_slice_rows(), 2);
+  ASSERT_EQ(static_cast<int>(p.program().evaluators().size()), before + 2);
+  EXPECT_TRUE(p.between_slice_collisions(x, 4, arm.spec.collisions.margin)[0].has_row);
+  // The halfway row's value is margin - distance of the check.
+  const solvers::Evaluator& half = *p.program().evaluators()[static_cast<std::size_t>(before)];
+  EXPECT_EQ(half.name(), "collision_between@0");
+  std::vector<double> xl;
+  for (int i : half.variables()) xl.push_back(x[static_cast<std::size_t>(i)]);
+  EXPECT_EQ(half.num_local_variables(), 6);  // j0-j2 of slices 0 and 1
+  std::vector<double> row(1);
+  half.evaluate(xl.data(), row.data(), nullptr);
+  EXPECT_NEAR(row[0], arm.spec.collisions.margin - found[0].distance, 1e-9);
+  dvr::testing::DerivativeCheckOptions options;
+  options.step = 1e-4;
+  options.relative_tolerance = 1e-4;
+  options.absolute_tolerance = 1e-5;
+  for (std::uint64_t seed : {1u, 2u}) {
+    std::vector<double> y = x;
+    core::Rng rng(seed);
+    for (double& v : y) v += rng.uniform(-0.05, 0.05);
+    EXPECT_TRUE(dvr::testing::derivatives_match_finite_differences(p.program(), y, options));
+  }
 }
 
 }  // namespace

@@ -126,5 +126,27 @@ TEST(TrajectoryTest, ObstacleBetweenStartAndGoalIsAvoided) {
   EXPECT_LT(min_wall_distance(blind, 0), 0.0);
 }
 
+
+// BoundOptions::collision_between_substeps: at 10 steps per phase, where the rows at the slices
+// alone let the path come into the wall between two slices, the check adds rows between slices
+// and the path keeps clear at 16 interpolated points per interval (min_wall_distance above, an
+// interpolation of its own).
+TEST(TrajectoryTest, RowsBetweenSlicesKeepTheObstacleClearAtTenStepsPerPhase) {
+  if (!solvers::solver_available("ipopt")) GTEST_SKIP() << "ipopt: not available in this build";
+  const domains::pick_place::MotionScene s = scene("obstacle");
+  BoundOptions o = options(10);
+  const BoundResult seq = solve_sequence_bound(s.builder(), 2, o);
+  ASSERT_TRUE(seq.feasible) << seq.summary();
+  const BoundResult slices_only = solve_path(s.builder(), 2, o, &seq);
+  ASSERT_TRUE(slices_only.feasible) << slices_only.summary();
+  EXPECT_LT(min_wall_distance(slices_only, 15), 0.0);  // the case the option is for
+  o.collision_between_substeps = 8;
+  const BoundResult r = solve_path(s.builder(), 2, o, &seq);
+  ASSERT_TRUE(r.feasible) << r.summary();
+  EXPECT_GT(r.problem->num_between_slice_rows(), 0);
+  EXPECT_GE(min_wall_distance(r, 0), r.problem->spec().collisions.margin - 1e-3);
+  EXPECT_GT(min_wall_distance(r, 15), 0.0);
+}
+
 }  // namespace
 }  // namespace dvr::motion

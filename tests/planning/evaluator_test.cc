@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "core/interrupt.h"
+#include "motion/bounds.h"
+#include "motion/path_problem.h"
 #include "planning/planner.h"
 
 #include "tests/testing/test_paths.h"
@@ -309,6 +311,46 @@ TEST(SceneEvaluator, PickPlaceRelaxesOnlyTheFirstGraspOfAnObject) {
   // Only the first k + 1 actions matter.
   const std::vector<logic::ActionId> shorter(seq.begin(), seq.begin() + 3);
   EXPECT_EQ(s.domain->action_relaxation(s, task, shorter, 2), expected[2]);
+}
+
+
+// Sampled scene 167 of seed 1000: b1 at the far left, the goal at the far right, so the left arm
+// puts b1 down on the table and the right arm takes it on. Checked at its slices only
+// (collision_between_substeps 0), the path of this 4-action plan lets a body pass through another
+// between two slices (the left arm's link7 through the right hand between slices 19 and 20, 5
+// cm deep, with the build that found it). With the pick_place planner's setting (8 points per
+// interval) the path gets rows between slices and is clear even at 32 points per interval.
+TEST(SceneEvaluator, PickPlacePathsAreCheckedBetweenSlices) {
+  const PlanningScene s = two_arm_scene(
+      "between_slices",
+      "    - {name: b1, parent: table, pose: {xyz: [-0.9921, -0.0076, 0.0477], rpy: [0, 0, 0.321]}, shapes: [{shape: {type: box, size: [0.0556, 0.0725, 0.0954]}}]}\n"
+      "    - {name: b2, parent: table, pose: {xyz: [-0.6691, 0.0038, 0.02275], rpy: [0, 0, 0.488]}, shapes: [{shape: {type: box, size: [0.0773, 0.0717, 0.0455]}}]}\n",
+      "regions:\n"
+      "  goal: {surface: table, center: [0.8195, 0.2647], half: [0.0567, 0.0567]}\n"
+      "goal: {object: b1, region: goal}\n");
+  const logic::Task task = s.domain->make_task(s);
+  const auto seq = actions(task, {"(grasp left b1 m2)", "(place left b1 table)", "(grasp right b1 m2)",
+                                  "(place right b1 goal)"});
+  motion::BoundOptions options = default_planner_config(*s.domain).bounds;
+  ASSERT_EQ(options.collision_between_substeps, 8);
+  const int n = static_cast<int>(seq.size());
+  auto path_of = [&](const motion::BoundOptions& o) {
+    SceneEvaluator ev(s, task, o);
+    const motion::SpecBuilder build = ev.builder(seq);
+    const motion::BoundResult key = motion::solve_sequence_bound(build, n, o);
+    EXPECT_TRUE(key.feasible) << key.summary();
+    return motion::solve_path(build, n, o, &key);
+  };
+  const motion::BoundResult with = path_of(options);
+  ASSERT_TRUE(with.feasible) << with.summary();
+  EXPECT_GT(with.problem->num_between_slice_rows(), 0);
+  EXPECT_TRUE(with.problem->between_slice_collisions(with.solver.x, 32, -options.feasibility_tolerance).empty());
+  options.collision_between_substeps = 0;
+  const motion::BoundResult without = path_of(options);
+  ASSERT_TRUE(without.feasible) << without.summary();
+  EXPECT_EQ(without.problem->num_between_slice_rows(), 0);
+  EXPECT_FALSE(without.problem->between_slice_collisions(without.solver.x, 8, 0.0).empty())
+      << "the slices' rows alone kept this path clear: the test scene no longer shows the case";
 }
 
 }  // namespace
