@@ -392,6 +392,9 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
   int iterations = r.solver.iterations;
   const int between = spec.collisions.enabled ? spec.collisions.between_substeps : 0;
   const double margin = spec.collisions.margin;
+  // Whether the last solve was checked and nothing without a row came within the margin: then the
+  // final checks below would find nothing (the rows it has hold within the tolerance).
+  bool clean = false;
   for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
     std::vector<PathProblem::CollisionViolation> missing, missing_between;
     for (const auto& v : problem->collision_violations(r.solver.x, feasibility_tolerance)) {
@@ -400,7 +403,10 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
     for (const auto& v : problem->between_slice_collisions(r.solver.x, between, margin - feasibility_tolerance)) {
       if (!v.has_row) missing_between.push_back(v);
     }
-    if (missing.empty() && missing_between.empty()) break;
+    if (missing.empty() && missing_between.empty()) {
+      clean = true;
+      break;
+    }
     problem->add_collision_rows(missing);
     problem->add_between_slice_rows(missing_between, between);
     problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
@@ -410,7 +416,7 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
     iterations += r.solver.iterations;
     r.collision_rounds = rounds + 1;
   }
-  if (spec.collisions.enabled) {
+  if (spec.collisions.enabled && !clean) {
     for (const auto& v : problem->collision_violations(r.solver.x, feasibility_tolerance)) {
       if (v.has_row) continue;  // already among the solver's violations
       r.feasible = false;

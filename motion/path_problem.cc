@@ -19,6 +19,24 @@ using geometry::JointType;
 using geometry::KinematicTree;
 using solvers::RowType;
 
+namespace {
+
+// A candidate pair's name in collision reports and row lookups: "frame/shape,frame/shape".
+std::string pair_name(const CollisionCandidates& cand, int p) {
+  const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
+  return cand.shapes[static_cast<std::size_t>(pair.a)].name + "," + cand.shapes[static_cast<std::size_t>(pair.b)].name;
+}
+
+// The index of the pair called `name` among the candidates, -1 when there is none.
+int find_pair(const CollisionCandidates& cand, const std::string& name) {
+  for (std::size_t p = 0; p < cand.pairs.size(); ++p) {
+    if (pair_name(cand, static_cast<int>(p)) == name) return static_cast<int>(p);
+  }
+  return -1;
+}
+
+}  // namespace
+
 Objective& PathSpec::add(std::string name, FeaturePtr feature, double from, double to, RowType type, double scale,
                          Eigen::VectorXd target) {
   Objective o;
@@ -937,24 +955,28 @@ void PathProblem::build_collisions() {
 }
 
 void PathProblem::add_collision_instance(int t, const std::vector<int>& pairs) {
-  if (pairs.empty()) return;
-  const int m = mode_of_slice(t);
-  const CollisionCandidates& cand = collisions_->modes[static_cast<std::size_t>(m)];
   // One evaluator per pair: its finite-difference curvature then perturbs only the coordinates of
   // the pair's two chains and re-evaluates only its own distance, and its Hessian block couples
   // only those coordinates (one evaluator for all pairs of a slice perturbed the union of every
   // pair's coordinates and recomputed every distance for each: docs/benchmarks.md).
   for (int p : pairs) {
-    const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
     collisions_->has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] = 1;
-    std::vector<CollisionShape> shapes{cand.shapes[static_cast<std::size_t>(pair.a)],
-                                       cand.shapes[static_cast<std::size_t>(pair.b)]};
-    auto f = std::make_shared<CollisionFeature>("collision", std::move(shapes), std::vector<std::pair<int, int>>{{0, 1}},
-                                                spec_.collisions.margin, std::numeric_limits<double>::infinity());
-    add_instance("collision", f, {{t, m}}, RowType::kInequality, 1.0, {}, t, spec_.collisions.curvature,
-                 spec_.collisions.curvature_slack);
+    add_pair_row(t, p, nullptr);
   }
   num_collision_rows_ += static_cast<int>(pairs.size());
+}
+
+void PathProblem::add_pair_row(int t, int p, const Between* between) {
+  const int m = mode_of_slice(t);
+  const CollisionCandidates& cand = collisions_->modes[static_cast<std::size_t>(m)];
+  const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
+  const std::string name = between ? "collision_between" : "collision";
+  std::vector<CollisionShape> shapes{cand.shapes[static_cast<std::size_t>(pair.a)],
+                                     cand.shapes[static_cast<std::size_t>(pair.b)]};
+  auto f = std::make_shared<CollisionFeature>(name, std::move(shapes), std::vector<std::pair<int, int>>{{0, 1}},
+                                              spec_.collisions.margin, std::numeric_limits<double>::infinity());
+  add_instance(name, f, {{t, m}}, RowType::kInequality, 1.0, {}, t, spec_.collisions.curvature,
+               spec_.collisions.curvature_slack, between);
 }
 
 int PathProblem::add_collision_rows(const std::vector<double>& x, double select) {
@@ -996,9 +1018,7 @@ std::vector<PathProblem::CollisionViolation> PathProblem::collision_violations(c
     c.closer_than(mode_of_slice(t), tree, limit, near);
     for (const auto& [p, d] : near) {
       if (!c.policy.allowed(t, mode_of_slice(t), cand, p)) continue;
-      const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
-      out.push_back({t, cand.shapes[static_cast<std::size_t>(pair.a)].name + "," + cand.shapes[static_cast<std::size_t>(pair.b)].name,
-                     d, c.has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] != 0});
+      out.push_back({t, pair_name(cand, p), d, c.has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] != 0});
     }
   }
   return out;
@@ -1041,10 +1061,9 @@ std::vector<PathProblem::CollisionViolation> PathProblem::between_slice_collisio
       }
     }
     for (const auto& [p, w] : worst) {
-      const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
       CollisionViolation v;
       v.slice = t;
-      v.pair = cand.shapes[static_cast<std::size_t>(pair.a)].name + "," + cand.shapes[static_cast<std::size_t>(pair.b)].name;
+      v.pair = pair_name(cand, p);
       v.distance = w.first;
       v.has_row = between_rows_.count({t, w.second, substeps, v.pair}) != 0;
       v.fraction = static_cast<double>(w.second) / substeps;
@@ -1062,24 +1081,11 @@ int PathProblem::add_between_slice_rows(const std::vector<CollisionViolation>& p
     if (v.slice < std::max(c.t_first, 0) || v.slice >= c.t_last) continue;
     const int step = static_cast<int>(std::lround(v.fraction * substeps));
     if (step < 1 || step >= substeps) continue;
-    if (!between_rows_.insert({v.slice, step, substeps, v.pair}).second) continue;
-    const int mode = mode_of_slice(v.slice);
-    const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode)];
-    for (const CollisionCandidates::Pair& pair : cand.pairs) {
-      if (cand.shapes[static_cast<std::size_t>(pair.a)].name + "," + cand.shapes[static_cast<std::size_t>(pair.b)].name != v.pair) {
-        continue;
-      }
-      std::vector<CollisionShape> shapes{cand.shapes[static_cast<std::size_t>(pair.a)],
-                                         cand.shapes[static_cast<std::size_t>(pair.b)]};
-      auto f = std::make_shared<CollisionFeature>("collision_between", std::move(shapes),
-                                                  std::vector<std::pair<int, int>>{{0, 1}}, spec_.collisions.margin,
-                                                  std::numeric_limits<double>::infinity());
-      const Between between{step, substeps};
-      add_instance("collision_between", f, {{v.slice, mode}}, RowType::kInequality, 1.0, {}, v.slice,
-                   spec_.collisions.curvature, spec_.collisions.curvature_slack, &between);
-      ++added;
-      break;
-    }
+    const int p = find_pair(c.modes[static_cast<std::size_t>(mode_of_slice(v.slice))], v.pair);
+    if (p < 0 || !between_rows_.insert({v.slice, step, substeps, v.pair}).second) continue;
+    const Between between{step, substeps};
+    add_pair_row(v.slice, p, &between);
+    ++added;
   }
   num_collision_rows_ += added;
   return added;
@@ -1092,15 +1098,10 @@ int PathProblem::add_collision_rows(const std::vector<CollisionViolation>& list)
   for (const CollisionViolation& v : list) {
     if (v.slice < c.t_first || v.slice > c.t_last) continue;
     const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode_of_slice(v.slice))];
-    for (std::size_t p = 0; p < cand.pairs.size(); ++p) {
-      if (c.has_row[static_cast<std::size_t>(v.slice)][p]) continue;
-      const std::string name = cand.shapes[static_cast<std::size_t>(cand.pairs[p].a)].name + "," +
-                               cand.shapes[static_cast<std::size_t>(cand.pairs[p].b)].name;
-      if (name == v.pair) {
-        auto& list_t = by_slice[v.slice];
-        if (std::find(list_t.begin(), list_t.end(), static_cast<int>(p)) == list_t.end()) list_t.push_back(static_cast<int>(p));
-      }
-    }
+    const int p = find_pair(cand, v.pair);
+    if (p < 0 || c.has_row[static_cast<std::size_t>(v.slice)][static_cast<std::size_t>(p)]) continue;
+    auto& list_t = by_slice[v.slice];
+    if (std::find(list_t.begin(), list_t.end(), p) == list_t.end()) list_t.push_back(p);
   }
   int added = 0;
   for (const auto& [t, pairs] : by_slice) {

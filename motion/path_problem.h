@@ -331,6 +331,9 @@ class PathProblem {
   SliceState& between_state(int t, int mode, int step, int substeps);
 
   void add_collision_instance(int slice, const std::vector<int>& pairs);
+  // The row margin - d <= 0 of pair p of slice t's mode, at slice t or, with `between`, at that
+  // point of the interval (t, t + 1) (add_collision_instance, add_between_slice_rows).
+  void add_pair_row(int slice, int pair, const Between* between);
   SliceState& state(int slice, int mode);
   // Variable (or -1) feeding coordinate c of the tree of `mode` at `slice`; c >= the tree's
   // coordinates: contact variable c - nq of the slice (SliceState::contact).
