@@ -111,7 +111,7 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (!node.is_map()) node.fail(core::expected_got("a map of bound options", "'" + node.scalar_text() + "'"));
   node.require_only_keys({"feasibility_tolerance", "tolerance", "max_iterations", "time_limit_seconds",
                           "steps_per_phase", "sequence_steps_per_phase", "phase_duration", "order", "collisions", "key_collisions", "path_start_key_collisions",
-                          "collision_curvature_slack", "collision_between_substeps", "solve_infeasible_paths", "levels",
+                          "collision_curvature_slack", "collision_between_substeps", "collision_rounds", "solve_infeasible_paths", "levels",
                           "backends"});
   if (auto v = node.find("feasibility_tolerance")) o.feasibility_tolerance = positive(*v, "a positive number");
   if (auto v = node.find("tolerance")) o.solver_options.tolerance = positive(*v, "a positive number");
@@ -140,6 +140,7 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
     o.collision_between_substeps = int_in(*v, 0, 100);
     if (o.collision_between_substeps == 1) v->fail(core::expected_got("0 (off) or 2-100 substeps", "1"));
   }
+  if (auto v = node.find("collision_rounds")) o.collision_rounds = int_in(*v, 0, 10);
   if (auto levels = node.find("levels")) o.levels = parse_level_plans(*levels, o.levels);
   if (auto backends = node.find("backends")) {
     for (const std::string& id : backends->keys()) {
@@ -374,12 +375,10 @@ BoundResult solve_problem(std::shared_ptr<PathProblem> problem, const std::vecto
 
 namespace {
 
-constexpr int kMaxCollisionRounds = 3;
-
 // Solves `problem` from x0 with its collision rows (selected at the start configuration by the
 // constructor and here at x0), re-checks every allowed pair at the solution, adds rows for pairs
 // that the solution brought within the margin without one and re-solves warm-started, at most
-// kMaxCollisionRounds times, all with the same backend and options (one attempt). Pairs still
+// CollisionSpec::rounds times, all with the same backend and options (one attempt). Pairs still
 // violated without a row make the result infeasible.
 BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& problem, const std::vector<double>& x0,
                                         BoundLevel level, int n, const std::string& solver_id,
@@ -395,7 +394,7 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
   // Whether the last solve was checked and nothing without a row came within the margin: then the
   // final checks below would find nothing (the rows it has hold within the tolerance).
   bool clean = false;
-  for (int round = 0; round < kMaxCollisionRounds && spec.collisions.enabled && r.feasible; ++round) {
+  for (int round = 0; round < spec.collisions.rounds && spec.collisions.enabled && r.feasible; ++round) {
     std::vector<PathProblem::CollisionViolation> missing, missing_between;
     for (const auto& v : problem->collision_violations(r.solver.x, feasibility_tolerance)) {
       if (!v.has_row) missing.push_back(v);
@@ -445,6 +444,7 @@ PathSpec level_spec(const SpecBuilder& build, int n, const BoundOptions& options
                     bool all_pairs = false) {
   PathSpec spec = build(n);
   spec.collisions.curvature_slack = options.collision_curvature_slack;
+  spec.collisions.rounds = options.collision_rounds;
   spec.stop_at_end = false;
   spec.collisions.enabled = spec.collisions.enabled && key_collisions;
   spec.collisions.from = 0.0;
@@ -553,6 +553,7 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   PathSpec spec = build(n);
   spec.collisions.enabled = spec.collisions.enabled && options.collisions;
   spec.collisions.curvature_slack = options.collision_curvature_slack;
+  spec.collisions.rounds = options.collision_rounds;
   spec.collisions.between_substeps = options.collision_between_substeps;
   Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};
   if (!sequence->feasible && !options.solve_infeasible_paths) {

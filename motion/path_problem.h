@@ -125,6 +125,8 @@ struct CollisionSpec {
   // for the pairs it finds within the margin (PathProblem::add_between_slice_rows) and declares
   // a path that still penetrates there infeasible.
   int between_substeps = 0;
+  // Re-solves after adding rows for pairs found within the margin (BoundOptions::collision_rounds).
+  int rounds = 3;
 };
 
 struct PathSpec {

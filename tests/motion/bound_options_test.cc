@@ -160,6 +160,14 @@ TEST(BoundOptionsTest, CollisionBetweenSubstepsIsOffOrAtLeastTwo) {
   expect_error("collision_between_substeps: often\n", {"bounds.yaml:1", "collision_between_substeps"});
 }
 
+TEST(BoundOptionsTest, CollisionRoundsAreZeroToTen) {
+  EXPECT_EQ(default_bound_options().collision_rounds, 3);
+  EXPECT_EQ(parse_bound_options(yaml("collision_rounds: 0\n")).collision_rounds, 0);
+  EXPECT_EQ(parse_bound_options(yaml("collision_rounds: 10\n")).collision_rounds, 10);
+  expect_error("collision_rounds: 11\n", {"bounds.yaml:1", "collision_rounds", "11"});
+  expect_error("collision_rounds: -1\n", {"bounds.yaml:1", "collision_rounds", "-1"});
+}
+
 TEST(BoundOptionsTest, BadFilesNameFileLineAndKey) {
   expect_error("steps_per_phase: -3\n", {"bounds.yaml:1", "steps_per_phase", "-3"});
   expect_error("order: 3\n", {"bounds.yaml:1", "order", "[1, 2]"});

@@ -148,5 +148,35 @@ TEST(TrajectoryTest, RowsBetweenSlicesKeepTheObstacleClearAtTenStepsPerPhase) {
   EXPECT_GT(min_wall_distance(r, 15), 0.0);
 }
 
+// BoundOptions::collision_rounds 0: the first solution is checked but not solved again, so the
+// path that the slice rows alone let into the wall between two slices (above) is infeasible,
+// with a violation between slices against the wall; the check runs at the substeps' points only.
+TEST(TrajectoryTest, WithoutCollisionRoundsAPathThroughTheWallBetweenSlicesIsInfeasible) {
+  if (!solvers::solver_available("ipopt")) GTEST_SKIP() << "ipopt: not available in this build";
+  const domains::pick_place::MotionScene s = scene("obstacle");
+  BoundOptions o = options(10);
+  const BoundResult seq = solve_sequence_bound(s.builder(), 2, o);
+  ASSERT_TRUE(seq.feasible) << seq.summary();
+  o.collision_rounds = 0;
+  const BoundResult unchecked = solve_path(s.builder(), 2, o, &seq);
+  ASSERT_TRUE(unchecked.feasible) << unchecked.summary();   // no check between slices: "feasible"
+  const double depth = -min_wall_distance(unchecked, 15);
+  ASSERT_GT(depth, 2e-3);  // it passes through the wall by more than the tolerance
+  o.collision_between_substeps = 8;
+  const BoundResult r = solve_path(s.builder(), 2, o, &seq);
+  EXPECT_FALSE(r.feasible) << r.summary();
+  EXPECT_EQ(r.collision_rounds, 0);
+  EXPECT_EQ(r.problem->num_between_slice_rows(), 0);
+  int between = 0;
+  for (const auto& v : r.violations) {
+    if (v.label.rfind("collision_between(", 0) != 0) continue;
+    ++between;
+    EXPECT_NE(v.label.find("wall"), std::string::npos) << v.label;
+    EXPECT_GT(v.value, 1e-3) << v.label;        // deeper than the tolerance
+    EXPECT_LE(v.value, depth + 1e-9) << v.label;  // and no deeper than the finer check finds
+  }
+  EXPECT_GT(between, 0) << r.summary();
+}
+
 }  // namespace
 }  // namespace dvr::motion
