@@ -106,13 +106,22 @@ double min_wall_distance(const BoundResult& r, int between) {
   return lowest;
 }
 
+// The obstacle scene and its 2-action sequence bound at `steps` per phase (the paths below start
+// from it). Built in place and never moved: the bound's problem was built from the scene.
+struct ObstacleStart {
+  explicit ObstacleStart(int steps)
+      : motion_scene(scene("obstacle")), opts(options(steps)), seq(solve_sequence_bound(motion_scene.builder(), 2, opts)) {}
+  domains::pick_place::MotionScene motion_scene;
+  BoundOptions opts;
+  BoundResult seq;
+};
+
 TEST(TrajectoryTest, ObstacleBetweenStartAndGoalIsAvoided) {
   if (!solvers::solver_available("ipopt")) GTEST_SKIP() << "ipopt: not available in this build";
-  const domains::pick_place::MotionScene s = scene("obstacle");
   // Rows constrain the slices only: at 10 steps per phase the interpolated configurations
   // between two slices came 6 mm into the wall; at 20 they keep clear.
-  BoundOptions o = options(20);
-  const BoundResult seq = solve_sequence_bound(s.builder(), 2, o);
+  ObstacleStart start(20);
+  auto& [s, o, seq] = start;
   ASSERT_TRUE(seq.feasible) << seq.summary();
   const BoundResult r = solve_path(s.builder(), 2, o, &seq);
   ASSERT_TRUE(r.feasible) << r.summary();
@@ -133,9 +142,8 @@ TEST(TrajectoryTest, ObstacleBetweenStartAndGoalIsAvoided) {
 // interpolation of its own).
 TEST(TrajectoryTest, RowsBetweenSlicesKeepTheObstacleClearAtTenStepsPerPhase) {
   if (!solvers::solver_available("ipopt")) GTEST_SKIP() << "ipopt: not available in this build";
-  const domains::pick_place::MotionScene s = scene("obstacle");
-  BoundOptions o = options(10);
-  const BoundResult seq = solve_sequence_bound(s.builder(), 2, o);
+  ObstacleStart start(10);
+  auto& [s, o, seq] = start;
   ASSERT_TRUE(seq.feasible) << seq.summary();
   const BoundResult slices_only = solve_path(s.builder(), 2, o, &seq);
   ASSERT_TRUE(slices_only.feasible) << slices_only.summary();
@@ -153,9 +161,8 @@ TEST(TrajectoryTest, RowsBetweenSlicesKeepTheObstacleClearAtTenStepsPerPhase) {
 // with a violation between slices against the wall; the check runs at the substeps' points only.
 TEST(TrajectoryTest, WithoutCollisionRoundsAPathThroughTheWallBetweenSlicesIsInfeasible) {
   if (!solvers::solver_available("ipopt")) GTEST_SKIP() << "ipopt: not available in this build";
-  const domains::pick_place::MotionScene s = scene("obstacle");
-  BoundOptions o = options(10);
-  const BoundResult seq = solve_sequence_bound(s.builder(), 2, o);
+  ObstacleStart start(10);
+  auto& [s, o, seq] = start;
   ASSERT_TRUE(seq.feasible) << seq.summary();
   o.collision_rounds = 0;
   const BoundResult unchecked = solve_path(s.builder(), 2, o, &seq);
