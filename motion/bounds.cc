@@ -111,7 +111,8 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (!node.is_map()) node.fail(core::expected_got("a map of bound options", "'" + node.scalar_text() + "'"));
   node.require_only_keys({"feasibility_tolerance", "tolerance", "max_iterations", "time_limit_seconds",
                           "steps_per_phase", "sequence_steps_per_phase", "phase_duration", "order", "collisions", "key_collisions", "path_start_key_collisions",
-                          "collision_curvature_slack", "collision_between_substeps", "collision_rounds", "solve_infeasible_paths", "levels",
+                          "collision_curvature_slack", "collision_between_substeps", "collision_contact_substeps",
+                          "collision_rounds", "solve_infeasible_paths", "levels",
                           "backends"});
   if (auto v = node.find("feasibility_tolerance")) o.feasibility_tolerance = positive(*v, "a positive number");
   if (auto v = node.find("tolerance")) o.solver_options.tolerance = positive(*v, "a positive number");
@@ -139,6 +140,10 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   if (auto v = node.find("collision_between_substeps")) {
     o.collision_between_substeps = int_in(*v, 0, 100);
     if (o.collision_between_substeps == 1) v->fail(core::expected_got("0 (off) or 2-100 substeps", "1"));
+  }
+  if (auto v = node.find("collision_contact_substeps")) {
+    o.collision_contact_substeps = int_in(*v, 0, 100);
+    if (o.collision_contact_substeps == 1) v->fail(core::expected_got("0 (as collision_between_substeps) or 2-100 substeps", "1"));
   }
   if (auto v = node.find("collision_rounds")) o.collision_rounds = int_in(*v, 0, 10);
   if (auto levels = node.find("levels")) o.levels = parse_level_plans(*levels, o.levels);
@@ -390,6 +395,7 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
   BoundResult r = solve_once(problem, x0, level, n, solver_id, so, feasibility_tolerance, deadline);
   int iterations = r.solver.iterations;
   const int between = spec.collisions.enabled ? spec.collisions.between_substeps : 0;
+  const int contact_between = spec.collisions.enabled ? spec.collisions.contact_substeps : 0;
   const double margin = spec.collisions.margin;
   // Whether the last solve was checked and nothing without a row came within the margin: then the
   // final checks below would find nothing (the rows it has hold within the tolerance).
@@ -399,7 +405,8 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
     for (const auto& v : problem->collision_violations(r.solver.x, feasibility_tolerance)) {
       if (!v.has_row) missing.push_back(v);
     }
-    for (const auto& v : problem->between_slice_collisions(r.solver.x, between, margin - feasibility_tolerance)) {
+    for (const auto& v : problem->between_slice_collisions(r.solver.x, between, margin - feasibility_tolerance,
+                                                              contact_between, true)) {
       if (!v.has_row) missing_between.push_back(v);
     }
     if (missing.empty() && missing_between.empty()) {
@@ -407,7 +414,7 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
       break;
     }
     problem->add_collision_rows(missing);
-    problem->add_between_slice_rows(missing_between, between);
+    problem->add_between_slice_rows(missing_between);
     problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
     const std::vector<double> warm = r.solver.x;
     const int rounds = r.collision_rounds;
@@ -423,7 +430,7 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
                               spec.collisions.margin - v.distance});
     }
     // Between slices a path may not penetrate (the margin is the rows' buffer at their points).
-    for (const auto& v : problem->between_slice_collisions(r.solver.x, between, -feasibility_tolerance)) {
+    for (const auto& v : problem->between_slice_collisions(r.solver.x, between, -feasibility_tolerance, contact_between)) {
       r.feasible = false;
       char at[32];
       std::snprintf(at, sizeof at, "%.3f", v.slice + v.fraction);
@@ -555,6 +562,7 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   spec.collisions.curvature_slack = options.collision_curvature_slack;
   spec.collisions.rounds = options.collision_rounds;
   spec.collisions.between_substeps = options.collision_between_substeps;
+  spec.collisions.contact_substeps = options.collision_contact_substeps;
   Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};
   if (!sequence->feasible && !options.solve_infeasible_paths) {
     // The sequence bound is a relaxation of the path: its infeasibility decides.

@@ -110,6 +110,11 @@ struct BoundOptions {
   // slices, and a path that penetrates between slices is infeasible. 0: off (the rows see the
   // slices only, and a link may pass through another between two of them).
   int collision_between_substeps = 0;
+  // Path level: the intervals that enter or leave a declared contact (a push's approach and
+  // retreat) are checked at this many substeps instead, for the contact's pair, down to its
+  // penetration (CollisionSpec::contact_substeps, ContactSpec::penetration). 0: as
+  // collision_between_substeps.
+  int collision_contact_substeps = 0;
   // Collision rounds of a solve with collision rows (CollisionSpec::rounds): after a feasible
   // solve, pairs that came within the margin without a row (at the slices, and between them with
   // collision_between_substeps) get rows and the problem is solved again warm-started, at most
@@ -137,7 +142,7 @@ const BoundOptions& default_bound_options();
 //   feasibility_tolerance, tolerance, max_iterations, time_limit_seconds (common solver options
 //   of every attempt), steps_per_phase, sequence_steps_per_phase, phase_duration, order,
 //   collisions, key_collisions, path_start_key_collisions, collision_curvature_slack (m or inf),
-//   collision_between_substeps (0, or 2-100), collision_rounds (0-10), solve_infeasible_paths,
+//   collision_between_substeps (0, or 2-100), collision_contact_substeps (0, or 2-100), collision_rounds (0-10), solve_infeasible_paths,
 //   levels: {pose: PLAN, sequence: PLAN, path: PLAN,           (each optional)
 //            path_restarts: [{sequence: PLAN, path: PLAN}, ...]}
 //   backends: {ID: {pose: PLAN, sequence: PLAN, path: PLAN, path_restarts: [...]}}  (use_backend's)

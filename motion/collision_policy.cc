@@ -30,15 +30,45 @@ CollisionPolicy::CollisionPolicy(const CollisionSpec& spec, const std::vector<co
   window_ = timing.steps_per_phase == 1 ? 0 : std::max(1, timing.steps_per_phase / 5);
 }
 
-bool CollisionPolicy::allowed(int t, int mode, const CollisionCandidates& cand, int pair) const {
+template <class F>
+void CollisionPolicy::for_each_contact_of(const CollisionCandidates& cand, int pair, F&& f) const {
   const CollisionCandidates::Pair& p = cand.pairs[static_cast<std::size_t>(pair)];
-  const geometry::KinematicTree& tree = *modes_[static_cast<std::size_t>(mode)];
   const int fa = cand.shapes[static_cast<std::size_t>(p.a)].frame;
   const int fb = cand.shapes[static_cast<std::size_t>(p.b)].frame;
   for (const ContactWindow& c : contacts_) {
-    const bool same = (fa == c.frame_a && fb == c.frame_b) || (fa == c.frame_b && fb == c.frame_a);
-    if (same && t >= c.t_first && t <= c.t_last) return false;  // in contact
+    if ((fa == c.frame_a && fb == c.frame_b) || (fa == c.frame_b && fb == c.frame_a)) f(c);
   }
+}
+
+bool CollisionPolicy::allowed(int t, int mode, const CollisionCandidates& cand, int pair) const {
+  bool in_contact = false;
+  for_each_contact_of(cand, pair,
+                      [&](const ContactWindow& c) { in_contact = in_contact || (t >= c.t_first && t <= c.t_last); });
+  return !in_contact && allowed_by_kind(t, mode, cand, pair);
+}
+
+CollisionPolicy::BetweenRule CollisionPolicy::between(int t, bool same_mode, int mode, const CollisionCandidates& cand,
+                                                      int pair) const {
+  BetweenRule rule;
+  bool inside = false;  // in one contact at both slices: its features hold the pair
+  for_each_contact_of(cand, pair, [&](const ContactWindow& c) {
+    const bool at_t = t >= c.t_first && t <= c.t_last, at_next = t + 1 >= c.t_first && t + 1 <= c.t_last;
+    if (at_t && at_next) inside = true;
+    if (at_t != at_next) {
+      rule.contact_end = true;
+      rule.penetration = std::max(rule.penetration, c.penetration);
+    }
+  });
+  if (inside || !allowed_by_kind(t, mode, cand, pair)) return rule;
+  // When the mode changes at t + 1 the check reads slice t's mode, so slice t's rules decide.
+  if (same_mode && !allowed_by_kind(t + 1, mode, cand, pair)) return rule;
+  rule.checked = true;
+  return rule;
+}
+
+bool CollisionPolicy::allowed_by_kind(int t, int mode, const CollisionCandidates& cand, int pair) const {
+  const CollisionCandidates::Pair& p = cand.pairs[static_cast<std::size_t>(pair)];
+  const geometry::KinematicTree& tree = *modes_[static_cast<std::size_t>(mode)];
   if (p.kind == PairKind::kGripperObject) {
     if (tree.is_ancestor(grippers_[static_cast<std::size_t>(p.robot)], objects_[static_cast<std::size_t>(p.object)])) {
       return false;  // held by this gripper

@@ -7,6 +7,11 @@
 //   every other pair: at every slice;
 //   and, over a declared contact's interval (motion/contact.h), no row between a shape attached
 //   to frame A and a shape attached to frame B of the contact: the contact features take over.
+// Between two slices (PathProblem::between_slice_collisions) a pair is checked when it is allowed
+// at both slices (at slice t only when the mode changes at t + 1), with the rows' margin; and an
+// interval that enters or leaves a declared contact of the pair (its first slice is t + 1, or
+// its last is t) is checked down to the contact's allowed penetration instead of the margin: the
+// part comes to the touch there, so it may reach the depth the contact allows and no deeper.
 // The contact window is max(1, steps_per_phase / 5) slices on either side of the switch slice
 // (0 for key-configuration problems with one slice per phase, see motion/bounds.h).
 #pragma once
@@ -32,6 +37,15 @@ class CollisionPolicy {
   struct ContactWindow {
     int frame_a = -1, frame_b = -1;
     int t_first = 0, t_last = -1;
+    double penetration = 0.0;  // m (ContactSpec::penetration)
+  };
+  // How the motion between slices t and t + 1 is checked for a pair.
+  struct BetweenRule {
+    bool checked = false;
+    // The interval enters or leaves a contact of the pair: its points may come down to
+    // -penetration (m) instead of keeping the margin.
+    bool contact_end = false;
+    double penetration = 0.0;
   };
 
   CollisionPolicy() = default;
@@ -43,8 +57,17 @@ class CollisionPolicy {
 
   // Whether candidate pair `pair` of `mode` (its candidates `cand`) gets a row at slice t.
   bool allowed(int t, int mode, const CollisionCandidates& cand, int pair) const;
+  // The check of candidate pair `pair` of `mode` (slice t's) between slices t and t + 1;
+  // `same_mode`: slice t + 1 has that mode too.
+  BetweenRule between(int t, bool same_mode, int mode, const CollisionCandidates& cand, int pair) const;
 
  private:
+  // The contact windows of the pair's two frames.
+  template <class F>
+  void for_each_contact_of(const CollisionCandidates& cand, int pair, F&& f) const;
+  // allowed() without the contact windows.
+  bool allowed_by_kind(int t, int mode, const CollisionCandidates& cand, int pair) const;
+
   std::vector<const geometry::KinematicTree*> modes_;
   std::vector<int> robot_roots_, grippers_, objects_;
   // Contact events: (robot, object, slice) grasps / releases and (object, slice) pick-ups and

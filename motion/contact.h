@@ -76,6 +76,11 @@ struct ContactSpec {
   // SliceState::contact; the path problem carries the chain rule through lambda and B's rotation.
   // Needs `face`.
   bool force_along_normal = false;
+  // m: how deep A may be inside B at the contact's slices (the skill's own rows bound it). The
+  // motion between the slice before the contact and its first slice, and between its last slice
+  // and the next, is checked (BoundOptions::collision_between_substeps) down to this depth
+  // instead of the collision margin: A comes to the touch there (motion/collision_policy.h).
+  double penetration = 0.0;
 };
 
 // The single shape of a frame as a CollisionShape (the first when there are several). Throws

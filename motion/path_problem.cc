@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <cmath>
 #include <set>
 
@@ -531,6 +532,10 @@ void PathProblem::build_contacts() {
       }
       c.stride = 4;
     }
+    if (!(c.spec.penetration >= 0.0)) {
+      throw core::InputError({"", 0, 0, "contacts"}, c.spec.name + ": penetration must be >= 0 m, got " +
+                                                         std::to_string(c.spec.penetration));
+    }
     c.t_first = timing_.slice(c.spec.from);
     c.t_last = c.spec.to < 0.0 ? num_slices() - 1 : timing_.slice(c.spec.to);
     if (!tree.frame(c.frame_a).shapes.empty()) c.shape_a = frame_shape(tree, c.frame_a);
@@ -944,7 +949,7 @@ void PathProblem::build_collisions() {
   std::vector<CollisionPolicy::SwitchEvent> events;
   for (const SwitchInfo& sw : switches_) events.push_back({sw.frame, sw.slice});
   std::vector<CollisionPolicy::ContactWindow> windows;
-  for (const ContactInfo& ci : contacts_) windows.push_back({ci.frame_a, ci.frame_b, ci.t_first, ci.t_last});
+  for (const ContactInfo& ci : contacts_) windows.push_back({ci.frame_a, ci.frame_b, ci.t_first, ci.t_last, ci.spec.penetration});
   c.policy = CollisionPolicy(cs, trees, events, timing_, std::move(windows));
   c.t_first = cs.from < 0.0 ? num_slices() - 1 : timing_.slice(cs.from);
   c.t_last = timing_.slice(cs.to);
@@ -961,12 +966,12 @@ void PathProblem::add_collision_instance(int t, const std::vector<int>& pairs) {
   // pair's coordinates and recomputed every distance for each: docs/benchmarks.md).
   for (int p : pairs) {
     collisions_->has_row[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)] = 1;
-    add_pair_row(t, p, nullptr);
+    add_pair_row(t, p, nullptr, spec_.collisions.margin);
   }
   num_collision_rows_ += static_cast<int>(pairs.size());
 }
 
-void PathProblem::add_pair_row(int t, int p, const Between* between) {
+void PathProblem::add_pair_row(int t, int p, const Between* between, double margin) {
   const int m = mode_of_slice(t);
   const CollisionCandidates& cand = collisions_->modes[static_cast<std::size_t>(m)];
   const CollisionCandidates::Pair& pair = cand.pairs[static_cast<std::size_t>(p)];
@@ -974,7 +979,7 @@ void PathProblem::add_pair_row(int t, int p, const Between* between) {
   std::vector<CollisionShape> shapes{cand.shapes[static_cast<std::size_t>(pair.a)],
                                      cand.shapes[static_cast<std::size_t>(pair.b)]};
   auto f = std::make_shared<CollisionFeature>(name, std::move(shapes), std::vector<std::pair<int, int>>{{0, 1}},
-                                              spec_.collisions.margin, std::numeric_limits<double>::infinity());
+                                              margin, std::numeric_limits<double>::infinity());
   add_instance(name, f, {{t, m}}, RowType::kInequality, 1.0, {}, t, spec_.collisions.curvature,
                spec_.collisions.curvature_slack, between);
 }
@@ -1025,14 +1030,23 @@ std::vector<PathProblem::CollisionViolation> PathProblem::collision_violations(c
 }
 
 std::vector<PathProblem::CollisionViolation> PathProblem::between_slice_collisions(const std::vector<double>& x,
-                                                                                   int substeps, double limit) const {
+                                                                                   int substeps, double limit,
+                                                                                   int contact_substeps,
+                                                                                   bool every_point) const {
   std::vector<CollisionViolation> out;
-  if (!collisions_ || substeps < 2) return out;
+  if (contact_substeps == 0) contact_substeps = substeps;
+  if (!collisions_ || (substeps < 2 && contact_substeps < 2)) return out;
   const CollisionState& c = *collisions_;
   KinematicTree tree;
   Eigen::VectorXd q0, q1, q;
   std::vector<std::pair<int, double>> near;
-  std::map<int, std::pair<double, int>> worst;  // pair -> (distance, step) in this interval
+  struct Worst {
+    double distance;
+    int step, substeps;
+  };
+  std::map<int, Worst> worst;  // pair -> its closest point in this interval
+  std::vector<std::pair<int, Worst>> points;  // every_point: (pair, point) entering or leaving a contact
+  std::vector<std::optional<CollisionPolicy::BetweenRule>> rules;  // per pair of the interval's mode
   for (int t = std::max(c.t_first, 0); t < c.t_last; ++t) {
     const int mode = mode_of_slice(t);
     const bool same_mode = mode_of_slice(t + 1) == mode;
@@ -1048,43 +1062,71 @@ std::vector<PathProblem::CollisionViolation> PathProblem::between_slice_collisio
     const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode)];
     tree = m.tree;
     worst.clear();
-    for (int i = 1; i < substeps; ++i) {
-      const double a = static_cast<double>(i) / substeps;
-      q = (1.0 - a) * q0 + a * q1;
-      tree.forward(q);
-      c.closer_than(mode, tree, limit, near);
-      for (const auto& [p, d] : near) {
-        if (!c.policy.allowed(t, mode, cand, p)) continue;
-        if (same_mode && !c.policy.allowed(t + 1, mode, cand, p)) continue;
-        auto it = worst.find(p);
-        if (it == worst.end() || d < it->second.first) worst[p] = {d, i};
+    points.clear();
+    rules.assign(cand.pairs.size(), std::nullopt);
+    // The points of one grid of the interval, for the pairs entering or leaving a contact here
+    // (contact_ends) or the others.
+    auto scan = [&](int n, bool contact_ends, bool others) {
+      for (int i = 1; i < n; ++i) {
+        const double a = static_cast<double>(i) / n;
+        q = (1.0 - a) * q0 + a * q1;
+        tree.forward(q);
+        c.closer_than(mode, tree, limit, near);
+        for (const auto& [p, d] : near) {
+          auto& rule = rules[static_cast<std::size_t>(p)];
+          if (!rule) rule = c.policy.between(t, same_mode, mode, cand, p);
+          if (!rule->checked || !(rule->contact_end ? contact_ends : others)) continue;
+          // Coming to or leaving a contact of the pair: the limit without the margin, down to the
+          // contact's penetration (CollisionPolicy::between).
+          if (rule->contact_end && d >= std::min(limit, 0.0) - rule->penetration) continue;
+          if (every_point && rule->contact_end) {
+            points.push_back({p, {d, i, n}});
+            continue;
+          }
+          auto it = worst.find(p);
+          if (it == worst.end() || d < it->second.distance) worst[p] = {d, i, n};
+        }
       }
+    };
+    bool contact_end = false;
+    for (const ContactInfo& ci : contacts_) contact_end = contact_end || t + 1 == ci.t_first || t == ci.t_last;
+    if (!contact_end || contact_substeps == substeps) {
+      scan(substeps, contact_end, true);
+    } else {
+      scan(substeps, false, true);
+      scan(contact_substeps, true, false);
     }
-    for (const auto& [p, w] : worst) {
+    points.insert(points.end(), worst.begin(), worst.end());
+    for (const auto& [p, w] : points) {
       CollisionViolation v;
       v.slice = t;
       v.pair = pair_name(cand, p);
-      v.distance = w.first;
-      v.has_row = between_rows_.count({t, w.second, substeps, v.pair}) != 0;
-      v.fraction = static_cast<double>(w.second) / substeps;
+      v.distance = w.distance;
+      v.has_row = between_rows_.count({t, w.step, w.substeps, v.pair}) != 0;
+      v.fraction = static_cast<double>(w.step) / w.substeps;
+      v.substeps = w.substeps;
       out.push_back(std::move(v));
     }
   }
   return out;
 }
 
-int PathProblem::add_between_slice_rows(const std::vector<CollisionViolation>& points, int substeps) {
-  if (!collisions_ || substeps < 2) return 0;
+int PathProblem::add_between_slice_rows(const std::vector<CollisionViolation>& points) {
+  if (!collisions_) return 0;
   const CollisionState& c = *collisions_;
   int added = 0;
   for (const CollisionViolation& v : points) {
-    if (v.slice < std::max(c.t_first, 0) || v.slice >= c.t_last) continue;
-    const int step = static_cast<int>(std::lround(v.fraction * substeps));
-    if (step < 1 || step >= substeps) continue;
-    const int p = find_pair(c.modes[static_cast<std::size_t>(mode_of_slice(v.slice))], v.pair);
-    if (p < 0 || !between_rows_.insert({v.slice, step, substeps, v.pair}).second) continue;
-    const Between between{step, substeps};
-    add_pair_row(v.slice, p, &between);
+    if (v.slice < std::max(c.t_first, 0) || v.slice >= c.t_last || v.substeps < 2) continue;
+    const int step = static_cast<int>(std::lround(v.fraction * v.substeps));
+    if (step < 1 || step >= v.substeps) continue;
+    const int mode = mode_of_slice(v.slice);
+    const CollisionCandidates& cand = c.modes[static_cast<std::size_t>(mode)];
+    const int p = find_pair(cand, v.pair);
+    if (p < 0) continue;
+    const CollisionPolicy::BetweenRule rule = c.policy.between(v.slice, mode_of_slice(v.slice + 1) == mode, mode, cand, p);
+    if (!rule.checked || !between_rows_.insert({v.slice, step, v.substeps, v.pair}).second) continue;
+    const Between between{step, v.substeps};
+    add_pair_row(v.slice, p, &between, rule.contact_end ? -rule.penetration : spec_.collisions.margin);
     ++added;
   }
   num_collision_rows_ += added;

@@ -125,6 +125,11 @@ struct CollisionSpec {
   // for the pairs it finds within the margin (PathProblem::add_between_slice_rows) and declares
   // a path that still penetrates there infeasible.
   int between_substeps = 0;
+  // Intervals that enter or leave a declared contact (ContactSpec::penetration) are checked at
+  // this many substeps instead (BoundOptions::collision_contact_substeps); 0: between_substeps.
+  // The part comes to the touch at the interval's end, so a coarse grid misses it sinking in
+  // just before.
+  int contact_substeps = 0;
   // Re-solves after adding rows for pairs found within the margin (BoundOptions::collision_rounds).
   int rounds = 3;
 };
@@ -251,6 +256,7 @@ class PathProblem {
     double distance = 0.0;  // signed, m
     bool has_row = false;   // the pair is a row of the program
     double fraction = 0.0;  // between_slice_collisions: the point slice + fraction, in (0, 1)
+    int substeps = 0;       // between_slice_collisions: fraction = step / substeps
   };
   // Every allowed pair closer than margin - tolerance at x (exact distances, through the same
   // broadphase; for the re-check after a solve and for reports).
@@ -260,16 +266,26 @@ class PathProblem {
   // slice t's mode takes the coordinates interpolated linearly between slice t's and slice t + 1's,
   // both read in that mode (an object picked up at t + 1 stays at rest until then, one placed at
   // t + 1 moves with its gripper until then); the pairs are those allowed at slice t and, when
-  // t + 1 has the same mode, at t + 1 too (so no pair of a contact window). Returns, per interval
-  // and pair, the point of least signed distance when that distance is below `limit` (m), with
-  // `slice` = t and `fraction` in (0, 1). Empty without collisions or for substeps < 2.
+  // t + 1 has the same mode, at t + 1 too (CollisionPolicy::between). Returns, per interval and
+  // pair, the point of least signed distance when that distance is below `limit` (m), with
+  // `slice` = t and `fraction` in (0, 1). An interval that enters or leaves a declared contact of
+  // the pair is checked instead below min(limit, 0) - the contact's penetration
+  // (ContactSpec::penetration): the part comes to the touch there, and no margin applies; one
+  // inside a contact is not checked. Intervals entering or leaving a contact are checked for
+  // those pairs at `contact_substeps` instead (0: `substeps`). With `every_point`, such a pair
+  // gives every point below its limit instead of the closest (the rows of solve_path's collision
+  // rounds: one row at the closest point moved the blade's dip to the next point, one per round).
+  // Empty without collisions or for both substeps < 2.
   std::vector<CollisionViolation> between_slice_collisions(const std::vector<double>& x, int substeps,
-                                                           double limit) const;
+                                                           double limit, int contact_substeps = 0,
+                                                           bool every_point = false) const;
   // Rows between slices: each listed point of between_slice_collisions (slice t, pair, fraction
-  // k / substeps) becomes the row margin - d <= 0 of that pair at the configuration interpolated
+  // k / substeps, its own `substeps`) becomes the row margin - d <= 0 of that pair at the configuration interpolated
   // there, which reads the variables of slices t and t + 1 with the weights 1 - k / substeps and
-  // k / substeps. A point that has its row already is skipped. Returns the number added.
-  int add_between_slice_rows(const std::vector<CollisionViolation>& points, int substeps);
+  // k / substeps; in an interval that enters or leaves a contact of the pair, the row is
+  // -penetration - d <= 0. A point that has its row already, or whose pair is not checked there,
+  // is skipped. Returns the number added.
+  int add_between_slice_rows(const std::vector<CollisionViolation>& points);
   int num_between_slice_rows() const { return static_cast<int>(between_rows_.size()); }
   // Adds rows for the listed pairs (by slice and name) that have none. Returns the number added.
   int add_collision_rows(const std::vector<CollisionViolation>& pairs);
@@ -335,7 +351,7 @@ class PathProblem {
   void add_collision_instance(int slice, const std::vector<int>& pairs);
   // The row margin - d <= 0 of pair p of slice t's mode, at slice t or, with `between`, at that
   // point of the interval (t, t + 1) (add_collision_instance, add_between_slice_rows).
-  void add_pair_row(int slice, int pair, const Between* between);
+  void add_pair_row(int slice, int pair, const Between* between, double margin);
   SliceState& state(int slice, int mode);
   // Variable (or -1) feeding coordinate c of the tree of `mode` at `slice`; c >= the tree's
   // coordinates: contact variable c - nq of the slice (SliceState::contact).

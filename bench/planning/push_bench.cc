@@ -19,7 +19,8 @@
 // --between-slices N solves each sequence's bounds again directly and checks the feasible path's
 // motion between its slices at N - 1 interior points per interval (PathProblem::
 // between_slice_collisions): the (interval, pair) counts closer than the margin and touching or
-// penetrating (signed distance below 0), and the closest such point.
+// penetrating (signed distance below 0), and the closest such point; a pair entering or leaving
+// its contact counts only below the contact's penetration (ContactSpec::penetration).
 // --trace solves each sequence's bounds again directly and prints the path's violated rows and,
 // per slice, the pushed object's pose (x, y, yaw) and the summed contact force (the object is
 // the argument of the sequence's last action); then, at the solved path, every evaluator's
@@ -219,7 +220,7 @@ void print_evaluation_cost(const motion::BoundResult& path, int rounds) {
 void print_between_slices(const motion::BoundResult& path, int substeps) {
   const motion::PathProblem& problem = *path.problem;
   const double margin = problem.spec().collisions.margin;
-  const auto near = problem.between_slice_collisions(path.solver.x, substeps, margin);
+  const auto near = problem.between_slice_collisions(path.solver.x, substeps, margin, substeps);
   const motion::PathProblem::CollisionViolation* closest = nullptr;
   int touching = 0;
   for (const auto& v : near) {

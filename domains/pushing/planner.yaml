@@ -9,6 +9,12 @@ datagen:
   exhaustive: true       # dvr datagen: the path NLP of every sequence (72 for a box, 42 for a triangle)
 bounds:                  # motion/configs/bounds.yaml is the base; these keys replace its values
   steps_per_phase: 10
+  # The motion between slices (docs/benchmarks.md, "Collisions between slices"): every interval at
+  # 7 points, and the intervals that enter or leave a push's contact at 31, where the blade comes
+  # to the face and may sink in no deeper than the touch allows (ContactSpec::penetration). A
+  # coarser grid there missed the blade up to 24 mm inside the object just before the touch.
+  collision_between_substeps: 8
+  collision_contact_substeps: 32
   sequence_steps_per_phase: 2   # keys at each phase's middle too: a push's contact start (the path starts from them)
   phase_duration: 1.0
   feasibility_tolerance: 1.0e-3

@@ -97,6 +97,9 @@ void push(PathSpec& spec, const motion::MotionWorld& world, const std::string& p
   // tangential rows below and the solution projected (PushSettings::force_along_normal).
   contact.force_along_normal = s.force_along_normal;
   contact.normal_force_only = !s.force_along_normal;
+  // The touch row's allowance below: the motion into and out of the push between slices may
+  // reach it and no deeper (checked with BoundOptions::collision_between_substeps).
+  contact.penetration = s.touch_equality ? 0.0 : s.penetration;
   spec.contacts.push_back(contact);
   log.contacts[object].push_back(c);
   if (!log.first_push.count(object)) {

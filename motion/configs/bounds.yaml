@@ -22,6 +22,7 @@ key_collisions: false         # also at the sequence bound's key slices
 path_start_key_collisions: false # the path starts from keys solved with collision rows (motion/bounds.h)
 solve_infeasible_paths: false # solve a path whose sequence bound is infeasible
 collision_between_substeps: 0 # path level: check (and add rows) between slices at n - 1 points per interval (0: off)
+collision_contact_substeps: 0 # path level: intervals entering or leaving a contact at n - 1 points instead (0: as above)
 collision_rounds: 3           # re-solves after adding rows for pairs a solution brought within the margin (0-10)
 
 # What the bounds run unless a backend is chosen (dvr motion solve --solver ID uses `backends`).

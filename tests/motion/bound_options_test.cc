@@ -158,6 +158,10 @@ TEST(BoundOptionsTest, CollisionBetweenSubstepsIsOffOrAtLeastTwo) {
   expect_error("collision_between_substeps: 1\n", {"bounds.yaml:1", "collision_between_substeps", "2-100", "1"});
   expect_error("collision_between_substeps: 101\n", {"bounds.yaml:1", "collision_between_substeps", "101"});
   expect_error("collision_between_substeps: often\n", {"bounds.yaml:1", "collision_between_substeps"});
+  EXPECT_EQ(default_bound_options().collision_contact_substeps, 0);
+  EXPECT_EQ(parse_bound_options(yaml("collision_contact_substeps: 32\n")).collision_contact_substeps, 32);
+  expect_error("collision_contact_substeps: 1\n", {"bounds.yaml:1", "collision_contact_substeps", "2-100", "1"});
+  expect_error("collision_contact_substeps: -2\n", {"bounds.yaml:1", "collision_contact_substeps"});
 }
 
 TEST(BoundOptionsTest, CollisionRoundsAreZeroToTen) {

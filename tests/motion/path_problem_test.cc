@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "core/rng.h"
 #include "solvers/assembly.h"
 #include "solvers/solver.h"
@@ -411,8 +412,8 @@ TEST(PathProblemTest, BetweenSliceRowsReadBothSlicesWithTheirWeights) {
   PathProblem::CollisionViolation quarter = found[0];
   quarter.fraction = 0.25;  // an asymmetric point: weights 3/4 and 1/4
   const int before = static_cast<int>(p.program().evaluators().size());
-  EXPECT_EQ(p.add_between_slice_rows({found[0], quarter}, 4), 2);
-  EXPECT_EQ(p.add_between_slice_rows({found[0]}, 4), 0);  // has its row already
+  EXPECT_EQ(p.add_between_slice_rows({found[0], quarter}), 2);
+  EXPECT_EQ(p.add_between_slice_rows({found[0]}), 0);  // has its row already
   EXPECT_EQ(p.num_between_slice_rows(), 2);
   ASSERT_EQ(static_cast<int>(p.program().evaluators().size()), before + 2);
   EXPECT_TRUE(p.between_slice_collisions(x, 4, arm.spec.collisions.margin)[0].has_row);
@@ -434,6 +435,118 @@ TEST(PathProblemTest, BetweenSliceRowsReadBothSlicesWithTheirWeights) {
     core::Rng rng(seed);
     for (double& v : y) v += rng.uniform(-0.05, 0.05);
     EXPECT_TRUE(dvr::testing::derivatives_match_finite_differences(p.program(), y, options));
+  }
+}
+
+// A declared contact of the swept pair (link2 against the box) changes what the check asks of the
+// interval (0, 1): entering the contact (its first slice is 1) or leaving it (its last slice is
+// 0), the link may reach the contact's penetration and no deeper, and no margin applies; inside
+// the contact (both slices) the interval is not checked. The sweep's halfway point is
+// 2.074 cm deep (SweptArm).
+TEST(PathProblemTest, BetweenSliceCheckLetsAPartComingToAContactReachItsPenetrationOnly) {
+  const double depth = 0.02 + 0.425 - 0.6 * std::cos(SweptArm::kBearing);
+  auto check = [](double from, double to, double penetration, double limit) {
+    SweptArm arm;
+    ContactSpec contact;
+    contact.a = "link2";
+    contact.b = "box";
+    contact.from = from;
+    contact.to = to;
+    contact.penetration = penetration;
+    arm.spec.contacts.push_back(contact);
+    const PathProblem p(arm.spec, arm.timing);
+    return p.between_slice_collisions(arm.sweep(p), 4, limit);
+  };
+  const double margin = SweptArm().spec.collisions.margin;
+  for (const auto& [from, to] : {std::pair{1.0, 1.0}, std::pair{0.5, 0.5}}) {  // entering, leaving
+    SCOPED_TRACE(from);
+    const auto deep = check(from, to, 0.01, margin);
+    ASSERT_EQ(deep.size(), 1u);
+    EXPECT_NEAR(deep[0].distance, -depth, 1e-6);
+    EXPECT_DOUBLE_EQ(deep[0].fraction, 0.5);
+    EXPECT_TRUE(check(from, to, 0.021, margin).empty());  // within the contact's penetration
+    // The final check's limit, -1 mm: the point passes with 1.98 cm penetration (2.074 cm is less
+    // than 1 mm beyond it), not with 1.96 cm.
+    EXPECT_TRUE(check(from, to, 0.0198, -1e-3).empty());
+    EXPECT_EQ(check(from, to, 0.0196, -1e-3).size(), 1u);
+  }
+  EXPECT_TRUE(check(0.5, 1.0, 0.0, margin).empty());  // in contact at both slices
+}
+
+// Intervals entering or leaving a contact are checked at their own grid for the contact's pair:
+// at thirds the sweep is missed, at quarters found (SweptArm), whichever the other grid is.
+TEST(PathProblemTest, BetweenSliceCheckOfAContactsEndsUsesItsOwnGrid) {
+  SweptArm arm;
+  ContactSpec contact;
+  contact.a = "link2";
+  contact.b = "box";
+  contact.from = 1.0;
+  contact.to = 1.0;
+  arm.spec.contacts.push_back(contact);
+  const PathProblem p(arm.spec, arm.timing);
+  const std::vector<double> x = arm.sweep(p);
+  const double margin = arm.spec.collisions.margin;
+  const auto found = p.between_slice_collisions(x, 3, margin, 4);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].substeps, 4);
+  EXPECT_DOUBLE_EQ(found[0].fraction, 0.5);
+  EXPECT_EQ(p.between_slice_collisions(x, 0, margin, 4).size(), 1u);  // the contact's ends only
+  EXPECT_TRUE(p.between_slice_collisions(x, 4, margin, 3).empty());
+  EXPECT_EQ(p.between_slice_collisions(x, 4, margin, 0).size(), 1u);  // 0: the same grid
+  // every_point: at 32 substeps the cap's centre is 0.03125 rad off the bearing at 15/32 and
+  // 17/32, (0.4107, 0.4373): 1.23 cm beyond the box's edge, 0.77 cm deep with its 2 cm radius; at
+  // 14/32 (0.0625 rad, (0.397, 0.450)) 0.5 cm clear. So three points, the closest one without.
+  const auto every = p.between_slice_collisions(x, 0, margin, 32, true);
+  ASSERT_EQ(every.size(), 3u);
+  std::set<double> fractions;
+  for (const auto& v : every) fractions.insert(v.fraction * 32);
+  EXPECT_EQ(fractions, (std::set<double>{15, 16, 17}));
+  EXPECT_EQ(p.between_slice_collisions(x, 0, margin, 32, false).size(), 1u);
+}
+
+// The row at a point entering a contact asks for d >= -penetration: its value is
+// -penetration - d.
+TEST(PathProblemTest, BetweenSliceRowsEnteringAContactAllowItsPenetration) {
+  SweptArm arm;
+  arm.spec.collisions.cutoff = 0.0;
+  ContactSpec contact;
+  contact.a = "link2";
+  contact.b = "box";
+  contact.from = 1.0;
+  contact.to = 1.0;
+  contact.penetration = 0.005;
+  arm.spec.contacts.push_back(contact);
+  PathProblem p(arm.spec, arm.timing);
+  const std::vector<double> x = arm.sweep(p);
+  const auto found = p.between_slice_collisions(x, 4, arm.spec.collisions.margin);
+  ASSERT_EQ(found.size(), 1u);
+  const int before = static_cast<int>(p.program().evaluators().size());
+  ASSERT_EQ(p.add_between_slice_rows(found), 1);
+  const solvers::Evaluator& row_at_half = *p.program().evaluators()[static_cast<std::size_t>(before)];
+  EXPECT_EQ(row_at_half.name(), "collision_between@0");
+  std::vector<double> xl;
+  for (int i : row_at_half.variables()) xl.push_back(x[static_cast<std::size_t>(i)]);
+  std::vector<double> row(1);
+  row_at_half.evaluate(xl.data(), row.data(), nullptr);
+  EXPECT_NEAR(row[0], -0.005 - found[0].distance, 1e-9);
+}
+
+// A contact's penetration is a depth, never negative.
+TEST(PathProblemTest, ANegativeContactPenetrationIsAnError) {
+  SweptArm arm;
+  ContactSpec contact;
+  contact.name = "touch";
+  contact.a = "link2";
+  contact.b = "box";
+  contact.from = 1.0;
+  contact.to = 1.0;
+  contact.penetration = -0.001;
+  arm.spec.contacts.push_back(contact);
+  try {
+    const PathProblem p(arm.spec, arm.timing);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("touch: penetration must be >= 0 m"), std::string::npos) << e.what();
   }
 }
 

@@ -155,6 +155,17 @@ void expect_physical_push(const PlanningScene& s, const PlanResult& r, const Fil
   EXPECT_NEAR(end.translation().y(), goal.pose.y(), 1e-3);
   EXPECT_LE(std::abs(std::remainder(yaw_of(end) - goal.pose.z(), 2 * M_PI)), 1e-3);
   EXPECT_NEAR(end.translation().z(), 0.6 + 0.5 * goal.height, 1e-6);
+  // The motion between the slices (the planner config's collision_between_substeps and
+  // collision_contact_substeps, 8 and 32), checked at twice the finest grid the solve saw: no body
+  // passes more than 2 mm into another, and the blade comes to each face and leaves it no more
+  // than 2 mm deeper than the touch allows (ContactSpec::penetration, 2 mm). The solve holds the
+  // depth within 1 mm at its own points; between them the blade dips up to 1.6 mm further on these
+  // scenes. Without the check (both 0) the shaft passed 4.4 cm into the box and the blade 4.0 cm
+  // into the pentagon.
+  ASSERT_EQ(p.spec().contacts.front().penetration, 2e-3);
+  for (const auto& v : p.between_slice_collisions(x, 64, -2e-3)) {
+    ADD_FAILURE() << v.pair << " at slice " << v.slice + v.fraction << ": " << v.distance << " m";
+  }
 }
 
 // Solves one sequence (action names) at the path level with a fresh evaluator, as a plan result
