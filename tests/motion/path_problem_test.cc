@@ -397,6 +397,9 @@ TEST(PathProblemTest, BetweenSliceCheckFindsALinkSweptThroughTheBox) {
   // the check sees its points only.
   EXPECT_TRUE(p.between_slice_collisions(x, 3, arm.spec.collisions.margin).empty());
   EXPECT_TRUE(p.between_slice_collisions(x, 1, arm.spec.collisions.margin).empty());
+  // every_point is for pairs entering or leaving a contact: here the closest point only, of the
+  // three that penetrate at 32 substeps (BetweenSliceCheckOfAContactsEndsUsesItsOwnGrid).
+  EXPECT_EQ(p.between_slice_collisions(x, 32, arm.spec.collisions.margin, 0, true).size(), 1u);
 }
 
 // Rows between slices: the pair's distance at the interpolated configuration, whose Jacobian
