@@ -127,5 +127,27 @@ TEST(LearningShippedModelCli, EachLearnedStrategyTakesTheModelOfItsVariant) {
   EXPECT_EQ(runs, 2);
 }
 
+// The shipped pushing model (models/pushing.dvrm, interim: docs/datasets.md) guides the search on
+// the shipped box_one_push to a path-feasible plan of 3 actions whose push is one of the two the
+// scene admits: on face 4, the one looking at the arm (PushingBackends.AgreeOnEveryOnePush...).
+// At most the 8 one-push sequences are solved at the path level (2 parts x 4 faces).
+TEST(LearningShippedModelCli, TheShippedPushingModelGuidesTheBoxPush) {
+  if (!torch_available()) GTEST_SKIP() << "libtorch not available in this build";
+  ASSERT_TRUE(std::filesystem::exists(dvr::testing::source_dir() + "/models/pushing.dvrm"));
+  const std::string scene = quoted(dvr::testing::source_dir() + "/domains/pushing/scenes/box_one_push.yaml");
+  const std::string dir = dvr::testing::scratch_dir();
+  const auto r =
+      run_dvr("plan " + scene + " --strategy guided --max-length 3 --time-budget 0 --json r.json --trajectory t.json", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("models/pushing.dvrm\n"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(core::read_file(dir + "/r.json"));
+  ASSERT_EQ(j.at("length"), 3);
+  const std::string push = j.at("sequence")[1];
+  EXPECT_TRUE(push == "(push hook_blade box box_f4)" || push == "(push hook_shaft box box_f4)") << push;
+  EXPECT_GE(j.at("nlps").at("path").get<int>(), 1);
+  EXPECT_LE(j.at("nlps").at("path").get<int>(), 8);
+  EXPECT_TRUE(nlohmann::json::parse(core::read_file(dir + "/t.json")).at("feasible").get<bool>());
+}
+
 }  // namespace
 }  // namespace dvr::learning
