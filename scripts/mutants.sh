@@ -135,6 +135,23 @@ MUTANTS = [
      'return std::filesystem::exists(path) ? path : "";',
      'return std::filesystem::exists(path + ".x") ? path : "";',
      [("dvr_learning_cli_tests", "LearningShippedModelCli.LearnedStrategiesDefaultToModelsDomainDvrm")]),
+    # The motion into and out of a contact between slices (ContactSpec::penetration).
+    ("contact_inside_checked", "motion/collision_policy.cc",
+     "  if (inside || !allowed_by_kind(t, mode, cand, pair)) return rule;",
+     "  if (!allowed_by_kind(t, mode, cand, pair)) return rule;",
+     [("motion_test", "PathProblemTest.BetweenSliceCheckLetsAPartComingToAContactReachItsPenetrationOnly")]),
+    ("contact_end_plain_limit", "motion/path_problem.cc",
+     "if (rule->contact_end && d >= std::min(limit, 0.0) - rule->penetration) continue;",
+     "if (rule->contact_end && d >= limit) continue;",
+     [("motion_test", "PathProblemTest.BetweenSliceCheckLetsAPartComingToAContactReachItsPenetrationOnly")]),
+    ("contact_end_rows_use_margin", "motion/path_problem.cc",
+     "rule.contact_end ? -rule.penetration : spec_.collisions.margin",
+     "spec_.collisions.margin",
+     [("motion_test", "PathProblemTest.BetweenSliceRowsEnteringAContactAllowItsPenetration")]),
+    ("contact_end_closest_point_only", "motion/path_problem.cc",
+     "if (every_point && rule->contact_end) {",
+     "if (every_point && !rule->contact_end) {",
+     [("motion_test", "PathProblemTest.BetweenSliceCheckOfAContactsEndsUsesItsOwnGrid")]),
 ]
 
 def log_path(name):
