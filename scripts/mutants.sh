@@ -18,7 +18,11 @@ jobs="${JOBS:-2}"
 rm -rf "$scratch"
 mkdir -p "$scratch/logs"
 git -C "$repo" archive HEAD | tar -x -C "$scratch"
-cmake -S "$scratch" -B "$scratch/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
+# ccache when it is installed (it is not among the packages setup.sh installs): without it each
+# run builds its targets from scratch.
+launcher=()
+if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S "$scratch" -B "$scratch/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
   >"$scratch/logs/configure.log"
 
 exec python3 - "$scratch" "$jobs" "$@" <<'PY'
