@@ -78,7 +78,7 @@ struct ContactSpec {
   bool force_along_normal = false;
   // m: how deep A may be inside B at the contact's slices (the skill's own rows bound it). The
   // motion between the slice before the contact and its first slice, and between its last slice
-  // and the next, is checked (BoundOptions::collision_between_substeps) down to this depth
+  // and the next, is checked (BoundOptions::collision_contact_substeps) down to this depth
   // instead of the collision margin: A comes to the touch there (motion/collision_policy.h).
   double penetration = 0.0;
 };

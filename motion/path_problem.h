@@ -280,9 +280,9 @@ class PathProblem {
                                                            double limit, int contact_substeps = 0,
                                                            bool every_point = false) const;
   // Rows between slices: each listed point of between_slice_collisions (slice t, pair, fraction
-  // k / substeps, its own `substeps`) becomes the row margin - d <= 0 of that pair at the configuration interpolated
-  // there, which reads the variables of slices t and t + 1 with the weights 1 - k / substeps and
-  // k / substeps; in an interval that enters or leaves a contact of the pair, the row is
+  // k / substeps, its own `substeps`) becomes the row margin - d <= 0 of that pair at the
+  // configuration interpolated there, which reads the variables of slices t and t + 1 with the
+  // weights 1 - k / substeps and k / substeps; in an interval that enters or leaves a contact of the pair, the row is
   // -penetration - d <= 0. A point that has its row already, or whose pair is not checked there,
   // is skipped. Returns the number added.
   int add_between_slice_rows(const std::vector<CollisionViolation>& points);

@@ -220,7 +220,7 @@ void print_evaluation_cost(const motion::BoundResult& path, int rounds) {
 void print_between_slices(const motion::BoundResult& path, int substeps) {
   const motion::PathProblem& problem = *path.problem;
   const double margin = problem.spec().collisions.margin;
-  const auto near = problem.between_slice_collisions(path.solver.x, substeps, margin, substeps);
+  const auto near = problem.between_slice_collisions(path.solver.x, substeps, margin);
   const motion::PathProblem::CollisionViolation* closest = nullptr;
   int touching = 0;
   for (const auto& v : near) {

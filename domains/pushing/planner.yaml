@@ -11,8 +11,8 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
   steps_per_phase: 10
   # The motion between slices (docs/benchmarks.md, "Collisions between slices"): every interval at
   # 7 points, and the intervals that enter or leave a push's contact at 31, where the blade comes
-  # to the face and may sink in no deeper than the touch allows (ContactSpec::penetration). A
-  # coarser grid there missed the blade up to 24 mm inside the object just before the touch.
+  # to the face and may sink in no deeper than the touch allows (ContactSpec::penetration).
+  # Without these checks the blade went up to 24 mm into the object between slices.
   collision_between_substeps: 8
   collision_contact_substeps: 32
   sequence_steps_per_phase: 2   # keys at each phase's middle too: a push's contact start (the path starts from them)

@@ -98,7 +98,7 @@ void push(PathSpec& spec, const motion::MotionWorld& world, const std::string& p
   contact.force_along_normal = s.force_along_normal;
   contact.normal_force_only = !s.force_along_normal;
   // The touch row's allowance below: the motion into and out of the push between slices may
-  // reach it and no deeper (checked with BoundOptions::collision_between_substeps).
+  // reach it and no deeper (BoundOptions::collision_contact_substeps).
   contact.penetration = s.touch_equality ? 0.0 : s.penetration;
   spec.contacts.push_back(contact);
   log.contacts[object].push_back(c);

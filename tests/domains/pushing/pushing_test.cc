@@ -159,9 +159,9 @@ void expect_physical_push(const PlanningScene& s, const PlanResult& r, const Fil
   // collision_contact_substeps, 8 and 32), checked at twice the finest grid the solve saw: no body
   // passes more than 2 mm into another, and the blade comes to each face and leaves it no more
   // than 2 mm deeper than the touch allows (ContactSpec::penetration, 2 mm). The solve holds the
-  // depth within 1 mm at its own points; between them the blade dips up to 1.6 mm further on these
-  // scenes. Without the check (both 0) the shaft passed 4.4 cm into the box and the blade 4.0 cm
-  // into the pentagon.
+  // depth within 1 mm at its own points; between them the blade can dip further, hence 2 mm here.
+  // Without the check (both 0) the shaft passed 4.4 cm into the box and the blade 4.0 cm into the
+  // pentagon.
   ASSERT_EQ(p.spec().contacts.front().penetration, 2e-3);
   for (const auto& v : p.between_slice_collisions(x, 64, -2e-3)) {
     ADD_FAILURE() << v.pair << " at slice " << v.slice + v.fraction << ": " << v.distance << " m";
