@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "core/error.h"
@@ -112,7 +113,7 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
   node.require_only_keys({"feasibility_tolerance", "tolerance", "max_iterations", "time_limit_seconds",
                           "steps_per_phase", "sequence_steps_per_phase", "phase_duration", "order", "collisions", "key_collisions", "path_start_key_collisions",
                           "collision_curvature_slack", "collision_between_substeps", "collision_contact_substeps",
-                          "collision_rounds", "solve_infeasible_paths", "levels",
+                          "collision_rounds", "collision_round_duals", "solve_infeasible_paths", "levels",
                           "backends"});
   if (auto v = node.find("feasibility_tolerance")) o.feasibility_tolerance = positive(*v, "a positive number");
   if (auto v = node.find("tolerance")) o.solver_options.tolerance = positive(*v, "a positive number");
@@ -146,6 +147,7 @@ BoundOptions parse_bound_options(const core::ConfigNode& node, const BoundOption
     if (o.collision_contact_substeps == 1) v->fail(core::expected_got("0 (as collision_between_substeps) or 2-100 substeps", "1"));
   }
   if (auto v = node.find("collision_rounds")) o.collision_rounds = int_in(*v, 0, 10);
+  if (auto v = node.find("collision_round_duals")) o.collision_round_duals = v->as<bool>();
   if (auto levels = node.find("levels")) o.levels = parse_level_plans(*levels, o.levels);
   if (auto backends = node.find("backends")) {
     for (const std::string& id : backends->keys()) {
@@ -413,12 +415,23 @@ BoundResult solve_with_collision_rounds(const std::shared_ptr<PathProblem>& prob
       clean = true;
       break;
     }
+    const solvers::Program& program = problem->program();
+    const int equalities = program.num_rows(solvers::RowType::kEquality);
     problem->add_collision_rows(missing);
     problem->add_between_slice_rows(missing_between);
     problem->add_collision_rows(r.solver.x, spec.collisions.cutoff);
     const std::vector<double> warm = r.solver.x;
     const int rounds = r.collision_rounds;
-    r = solve_once(problem, warm, level, n, solver_id, so, feasibility_tolerance, deadline);
+    solvers::Options round_options = so;
+    // Collision rows are inequalities, appended after the program's rows: the old multipliers
+    // are a prefix of the new ones (ProgramAssembly's row order).
+    if (spec.collisions.round_duals && !r.solver.duals.empty() &&
+        program.num_rows(solvers::RowType::kEquality) == equalities) {
+      auto duals = std::make_shared<solvers::Duals>(std::move(r.solver.duals));
+      duals->rows.resize(static_cast<std::size_t>(equalities + program.num_rows(solvers::RowType::kInequality)), 0.0);
+      round_options.warm_duals = std::move(duals);
+    }
+    r = solve_once(problem, warm, level, n, solver_id, round_options, feasibility_tolerance, deadline);
     iterations += r.solver.iterations;
     r.collision_rounds = rounds + 1;
   }
@@ -452,6 +465,7 @@ PathSpec level_spec(const SpecBuilder& build, int n, const BoundOptions& options
   PathSpec spec = build(n);
   spec.collisions.curvature_slack = options.collision_curvature_slack;
   spec.collisions.rounds = options.collision_rounds;
+  spec.collisions.round_duals = options.collision_round_duals;
   spec.stop_at_end = false;
   spec.collisions.enabled = spec.collisions.enabled && key_collisions;
   spec.collisions.from = 0.0;
@@ -561,6 +575,7 @@ BoundResult solve_path(const SpecBuilder& build, int n, const BoundOptions& opti
   spec.collisions.enabled = spec.collisions.enabled && options.collisions;
   spec.collisions.curvature_slack = options.collision_curvature_slack;
   spec.collisions.rounds = options.collision_rounds;
+  spec.collisions.round_duals = options.collision_round_duals;
   spec.collisions.between_substeps = options.collision_between_substeps;
   spec.collisions.contact_substeps = options.collision_contact_substeps;
   Timing timing{n, options.steps_per_phase, options.phase_duration, options.order};

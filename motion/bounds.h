@@ -121,6 +121,10 @@ struct BoundOptions {
   // this many times. A solution that still violates such a pair after the last round is
   // infeasible. 0: no re-solve, the first solution is only checked.
   int collision_rounds = 3;
+  // Each collision round's re-solve starts from the previous solve's multipliers as well as its
+  // point (the rows added start at 0), with backends that report and take multipliers
+  // (solvers::Capabilities::dual_warm_start: ipopt); otherwise from the point only.
+  bool collision_round_duals = false;
 
   // The solver attempts of each level (the default file: Ipopt at the pose and sequence levels;
   // at the path level Ipopt with tuned options, then Ipopt's defaults).

@@ -132,6 +132,9 @@ struct CollisionSpec {
   int contact_substeps = 0;
   // Re-solves after adding rows for pairs found within the margin (BoundOptions::collision_rounds).
   int rounds = 3;
+  // Each re-solve starts from the last solve's multipliers too, the added rows' at 0, with
+  // backends that take them (BoundOptions::collision_round_duals).
+  bool round_duals = false;
 };
 
 struct PathSpec {

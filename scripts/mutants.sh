@@ -156,6 +156,19 @@ MUTANTS = [
      "if (every_point && rule->contact_end) {",
      "if (every_point && !rule->contact_end) {",
      [("motion_test", "PathProblemTest.BetweenSliceCheckOfAContactsEndsUsesItsOwnGrid")]),
+    # --- collision rounds from the last multipliers
+    ("round_duals_not_passed", "motion/bounds.cc",
+     "if (spec.collisions.round_duals && !r.solver.duals.empty() &&",
+     "if (false && spec.collisions.round_duals && !r.solver.duals.empty() &&",
+     [("motion_test", "TrajectoryTest.CollisionRoundsFromTheLastMultipliersKeepTheObstacleClear")]),
+    ("ipopt_warm_start_off", "solvers/ipopt_solver.cc",
+     'if (warm != nullptr) ipopt_options->SetStringValue("warm_start_init_point", "yes");',
+     "(void)warm;",
+     [("dvr_solvers_ipopt_tests", "IpoptSolver.StartsFromGivenMultipliers")]),
+    ("ipopt_duals_unreported", "solvers/ipopt_solver.cc",
+     "result.duals = tnlp->duals();",
+     "result.duals = Duals{};",
+     [("dvr_solvers_ipopt_tests", "IpoptSolver.ReportsTheMultipliersAtTheOptimum")]),
 ]
 
 def log_path(name):

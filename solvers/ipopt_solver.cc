@@ -38,6 +38,10 @@
 // features and stop wherever the cycle is at its iteration limit. With feasible_stall_iterations N
 // > 0 too (dvr), the run stops once the best feasible iterate's cost has not fallen by 0.1 %
 // (relative) for N iterations, and returns that iterate.
+// Multipliers: Result::duals holds Ipopt's final z_L, z_U and lambda (the last iterate's, also
+// when a kept feasible iterate is returned). Options::warm_duals that fit the program switch on
+// warm_start_init_point for that solve and are handed to Ipopt in get_starting_point; the
+// warm_start_*_push / _frac options tune how far Ipopt moves them into the interior.
 // Evaluator exceptions are captured and handled after Ipopt returns (apply_evaluator_exception:
 // InternalError propagates, others give kSolverError); Ipopt's own failures never throw.
 #include <algorithm>
@@ -138,6 +142,14 @@ const std::map<std::string, OptionType>& known_options() {
       {"stall_reduction", OptionType::kDouble},    // dvr
       {"start_with_resto", OptionType::kString},
       {"tiny_step_tol", OptionType::kDouble},
+      // Only read when the solve starts from Options::warm_duals (warm_start_init_point is set by
+      // the backend then, never by the caller: a warm start without multipliers cannot start).
+      {"warm_start_bound_frac", OptionType::kDouble},
+      {"warm_start_bound_push", OptionType::kDouble},
+      {"warm_start_mult_bound_push", OptionType::kDouble},
+      {"warm_start_mult_init_max", OptionType::kDouble},
+      {"warm_start_slack_bound_frac", OptionType::kDouble},
+      {"warm_start_slack_bound_push", OptionType::kDouble},
       {"watchdog_shortened_iter_trigger", OptionType::kInt},
   };
   return options;
@@ -236,9 +248,10 @@ const char* return_status_name(Ipopt::ApplicationReturnStatus status) {
 // would swallow them) and handled by solve() once Ipopt has returned.
 class ProgramTnlp : public Ipopt::TNLP {
  public:
+  // `warm` (may be null) must fit the assembly (Duals::fits) when given.
   ProgramTnlp(ProgramAssembly& assembly, const std::vector<double>& x0, bool exact_hessian,
-              const core::Deadline& deadline)
-      : a_(assembly), x0_(x0), exact_hessian_(exact_hessian), deadline_(deadline), x_final_(x0) {}
+              const core::Deadline& deadline, const Duals* warm)
+      : a_(assembly), x0_(x0), exact_hessian_(exact_hessian), deadline_(deadline), warm_(warm), x_final_(x0) {}
 
   void set_keep_feasible(bool keep, double tolerance, int stall) {
     keep_feasible_ = keep;
@@ -280,10 +293,17 @@ class ProgramTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number*,
-                          Ipopt::Number*, Ipopt::Index, bool init_lambda, Ipopt::Number*) override {
-    if (init_z || init_lambda) return false;  // no warm start of multipliers
+  // Ipopt asks for multipliers only with warm_start_init_point, which solve() sets when it was
+  // given fitting Options::warm_duals.
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_l,
+                          Ipopt::Number* z_u, Ipopt::Index, bool init_lambda, Ipopt::Number* lambda) override {
+    if ((init_z || init_lambda) && warm_ == nullptr) return false;
     if (init_x) std::copy(x0_.begin(), x0_.end(), x);
+    if (init_z) {
+      std::copy(warm_->lower.begin(), warm_->lower.end(), z_l);
+      std::copy(warm_->upper.begin(), warm_->upper.end(), z_u);
+    }
+    if (init_lambda) std::copy(warm_->rows.begin(), warm_->rows.end(), lambda);
     return true;
   }
 
@@ -345,12 +365,18 @@ class ProgramTnlp : public Ipopt::TNLP {
     });
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_l,
+                         const Ipopt::Number* z_u, Ipopt::Index m, const Ipopt::Number*, const Ipopt::Number* lambda,
+                         Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     if (x != nullptr) x_final_.assign(x, x + n);
+    if (z_l != nullptr && z_u != nullptr && lambda != nullptr) {
+      duals_.lower.assign(z_l, z_l + n);
+      duals_.upper.assign(z_u, z_u + n);
+      duals_.rows.assign(lambda, lambda + m);
+    }
     have_final_ = true;
   }
+  const Duals& duals() const { return duals_; }
 
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
@@ -431,6 +457,8 @@ class ProgramTnlp : public Ipopt::TNLP {
   const std::vector<double>& x0_;
   bool exact_hessian_;
   const core::Deadline& deadline_;
+  const Duals* warm_;
+  Duals duals_;
   std::vector<double> x_final_;
   bool have_final_ = false;
   int last_iteration_ = 0;
@@ -539,6 +567,7 @@ class IpoptSolver : public Solver {
     c.bounds = true;
     c.needs_gradients = true;
     c.exploits_sum_of_squares = true;
+    c.dual_warm_start = true;
     c.notes =
         "interior point with MUMPS; Hessian: Gauss-Newton + supplied (default) or limited-memory; "
         "solves serialized process-wide (MUMPS is not thread-safe); time limit checked per iteration";
@@ -675,6 +704,10 @@ class IpoptSolver : public Solver {
     ipopt_options->SetNumericValue("acceptable_constr_viol_tol", std::min(1e-2, options.feasibility_tolerance));
     ipopt_options->SetStringValue("hessian_approximation", exact_hessian ? "exact" : "limited-memory");
     for (const auto& [key, option] : parsed) set_or_fail(key, option, options.backend.at(key));
+    const Duals* warm = options.warm_duals && options.warm_duals->fits(assembly.num_variables(), assembly.num_constraints())
+                            ? options.warm_duals.get()
+                            : nullptr;
+    if (warm != nullptr) ipopt_options->SetStringValue("warm_start_init_point", "yes");
 
     // Initialize("") skips reading an ipopt.opt file from the working directory.
     Ipopt::ApplicationReturnStatus status = app->Initialize("");
@@ -686,7 +719,7 @@ class IpoptSolver : public Solver {
       return result;
     }
 
-    Ipopt::SmartPtr<ProgramTnlp> tnlp = new ProgramTnlp(assembly, x0, exact_hessian, deadline);
+    Ipopt::SmartPtr<ProgramTnlp> tnlp = new ProgramTnlp(assembly, x0, exact_hessian, deadline, warm);
     tnlp->set_stall(stall_iterations, stall_reduction, options.feasibility_tolerance);
     tnlp->set_keep_feasible(keep_feasible, options.feasibility_tolerance, keep_feasible ? feasible_stall : 0);
     try {
@@ -788,6 +821,7 @@ class IpoptSolver : public Solver {
       kept = true;
     }
     if (!kept) finalize_result(assembly, x, options, result);
+    result.duals = tnlp->duals();
     result.wall_seconds = watch.seconds();
     return result;
   }

@@ -38,6 +38,21 @@ struct Capabilities {
   bool cost_rows = true;                 // accepts scalar RowType::kCost rows (false: the
                                          // objective must be sum-of-squares rows)
   std::string notes;                     // e.g. "refuses equality constraints (MMA is for <= 0)"
+  bool dual_warm_start = false;          // reports Result::duals and starts from Options::warm_duals
+};
+
+// Lagrange multipliers: one per constraint row in ProgramAssembly's order (the equality rows,
+// then the inequality rows, each in evaluator order) and one per variable for its lower and its
+// upper bound (both >= 0; 0 for an infinite bound).
+struct Duals {
+  std::vector<double> rows, lower, upper;
+  bool empty() const { return rows.empty() && lower.empty() && upper.empty(); }
+  // Whether the sizes are those of a program with `num_variables` variables and
+  // `num_constraints` equality and inequality rows.
+  bool fits(int num_variables, int num_constraints) const {
+    return static_cast<int>(rows.size()) == num_constraints && static_cast<int>(lower.size()) == num_variables &&
+           static_cast<int>(upper.size()) == num_variables;
+  }
 };
 
 struct Options {
@@ -57,6 +72,10 @@ struct Options {
   // Backend-specific options, string-keyed and string-valued; each backend parses its own and
   // rejects an unknown key with core::InputError naming it.
   std::map<std::string, std::string> backend;
+  // Multipliers to start from, with x0 (a warm start: the same program solved again, or with
+  // rows appended). Backends with Capabilities::dual_warm_start use them when they fit the
+  // program (Duals::fits); the others, and a misfit, start as without.
+  std::shared_ptr<const Duals> warm_duals;
 };
 
 // A constraint row violated at the returned point.
@@ -79,6 +98,10 @@ struct Result {
   std::vector<Violation> violations;
   int iterations = 0;
   int evaluations = 0;              // objective/constraint evaluation rounds
+  // The backend's multipliers at the end of its run (backends with
+  // Capabilities::dual_warm_start; empty otherwise). With a best feasible iterate returned in
+  // place of the last one (Ipopt's keep_feasible_iterate) they are the last iterate's.
+  Duals duals;
   double wall_seconds = 0.0;
   std::string solver_id;
   std::string solver_version;

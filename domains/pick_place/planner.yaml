@@ -39,6 +39,11 @@ bounds:                  # motion/configs/bounds.yaml is the base; these keys re
   # it 39 of the 269 plans guided search found on seed 1000 had a link or a held box pass through
   # another body between two slices, by up to 7 cm (docs/benchmarks.md, "Collisions between slices").
   collision_between_substeps: 8
+  # Each collision round's re-solve starts from the last solve's multipliers too (Ipopt's warm
+  # start; the rows added start at 0): on 40 measured paths of 3-6 actions 13 % fewer Ipopt
+  # iterations and 12 % less time; on the 300 scenes of seed 1000 the same verdicts in 3 % less
+  # time (docs/benchmarks.md, "Collision rounds from the last multipliers").
+  collision_round_duals: true
   levels:
     # Pose bounds are solved for every node multibound expands: nlopt/slsqp solves one in about
     # 1 ms (Ipopt: 8-15 ms) and reaches Ipopt's verdict on every pose bound of the shipped motion

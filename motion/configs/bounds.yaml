@@ -24,6 +24,7 @@ solve_infeasible_paths: false # solve a path whose sequence bound is infeasible
 collision_between_substeps: 0 # path level: check (and add rows) between slices at n - 1 points per interval (0: off)
 collision_contact_substeps: 0 # path level: intervals entering or leaving a contact at n - 1 points instead (0: as above)
 collision_rounds: 3           # re-solves after adding rows for pairs a solution brought within the margin (0-10)
+collision_round_duals: false  # each re-solve also starts from the last multipliers (backends that take them: ipopt)
 
 # What the bounds run unless a backend is chosen (dvr motion solve --solver ID uses `backends`).
 levels:

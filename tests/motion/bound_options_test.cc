@@ -170,6 +170,9 @@ TEST(BoundOptionsTest, CollisionRoundsAreZeroToTen) {
   EXPECT_EQ(parse_bound_options(yaml("collision_rounds: 10\n")).collision_rounds, 10);
   expect_error("collision_rounds: 11\n", {"bounds.yaml:1", "collision_rounds", "11"});
   expect_error("collision_rounds: -1\n", {"bounds.yaml:1", "collision_rounds", "-1"});
+  EXPECT_FALSE(default_bound_options().collision_round_duals);
+  EXPECT_TRUE(parse_bound_options(yaml("collision_round_duals: true\n")).collision_round_duals);
+  expect_error("collision_round_duals: sometimes\n", {"bounds.yaml:1", "collision_round_duals"});
 }
 
 TEST(BoundOptionsTest, BadFilesNameFileLineAndKey) {

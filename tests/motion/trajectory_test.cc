@@ -156,6 +156,26 @@ TEST(TrajectoryTest, RowsBetweenSlicesKeepTheObstacleClearAtTenStepsPerPhase) {
   EXPECT_GT(min_wall_distance(r, 15), 0.0);
 }
 
+// BoundOptions::collision_round_duals: the re-solves of the collision rounds start from the
+// last solve's multipliers (Ipopt's warm start). The verdict and the clearance are those of the
+// cold re-solves, and the rounds do run differently (the multipliers reach the solver).
+TEST(TrajectoryTest, CollisionRoundsFromTheLastMultipliersKeepTheObstacleClear) {
+  if (!solvers::solver_available("ipopt")) GTEST_SKIP() << "ipopt: not available in this build";
+  ObstacleStart start(10);
+  auto& [s, o, seq] = start;
+  ASSERT_TRUE(seq.feasible) << seq.summary();
+  o.collision_between_substeps = 8;
+  const BoundResult cold = solve_path(s.builder(), 2, o, &seq);
+  o.collision_round_duals = true;
+  const BoundResult warm = solve_path(s.builder(), 2, o, &seq);
+  ASSERT_TRUE(cold.feasible) << cold.summary();
+  ASSERT_TRUE(warm.feasible) << warm.summary();
+  ASSERT_GT(warm.collision_rounds, 0);
+  EXPECT_GE(min_wall_distance(warm, 0), warm.problem->spec().collisions.margin - 1e-3);
+  EXPECT_GT(min_wall_distance(warm, 15), 0.0);
+  EXPECT_NE(warm.solver.iterations, cold.solver.iterations);
+}
+
 // BoundOptions::collision_rounds 0: the first solution is checked but not solved again, so the
 // path that the slice rows alone let into the wall between two slices (above) is infeasible,
 // with a violation between slices against the wall; the check runs at the substeps' points only.

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -346,6 +347,64 @@ TEST(IpoptSolver, KeepFeasibleIterateReturnsTheBestFeasiblePoint) {
     b.backend[kv.substr(0, kv.find('='))] = kv.substr(kv.find('=') + 1);
     EXPECT_THROW(solver->solve(p, {0.5, 0.5}, b), core::InputError) << kv;
   }
+}
+
+// The multipliers at the optimum. HS071: Ipopt's published ones (its hs071 example: lambda =
+// (-0.552294, 0.161469) for x0 x1 x2 x3 >= 25 and sum x^2 = 40, z_L0 = 1.087871); the product
+// row here is 25 - x0 x1 x2 x3 <= 0, so its multiplier has the opposite sign. bound_active: the
+// gradient (2 (x0 - 2), 2 (x1 + 1)) = (-2, 2) at (1, 0) is balanced by z_U0 = 2 and z_L1 = 2.
+TEST(IpoptSolver, ReportsTheMultipliersAtTheOptimum) {
+  IPOPT_OR_SKIP(solver);
+  EXPECT_TRUE(solver->capabilities().dual_warm_start);
+  Options o;
+  o.tolerance = 1e-10;
+  const Result r = solver->solve(hs071(), kHs071Start, o);
+  ASSERT_EQ(r.status, Status::kSuccess) << r.message;
+  ASSERT_TRUE(r.duals.fits(4, 2));
+  EXPECT_NEAR(r.duals.rows[0], 0.1614686, 1e-5);  // equalities first: the sphere is row 0
+  EXPECT_NEAR(r.duals.rows[1], 0.5522937, 1e-5);  // then the product
+  EXPECT_NEAR(r.duals.lower[0], 1.0878712, 1e-5);
+  for (int i = 1; i < 4; ++i) EXPECT_NEAR(r.duals.lower[i], 0.0, 1e-6) << i;
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.duals.upper[i], 0.0, 1e-6) << i;
+
+  const Result b = solver->solve(bound_active(), {0.5, 0.5}, o);
+  ASSERT_EQ(b.status, Status::kSuccess) << b.message;
+  ASSERT_TRUE(b.duals.fits(2, 0));
+  EXPECT_NEAR(b.duals.upper[0], 2.0, 1e-6);
+  EXPECT_NEAR(b.duals.lower[1], 2.0, 1e-6);
+  EXPECT_NEAR(b.duals.lower[0], 0.0, 1e-6);
+  EXPECT_NEAR(b.duals.upper[1], 0.0, 1e-6);
+}
+
+// Started at the optimum with its multipliers, Ipopt has almost nothing left to do; started at
+// the optimum without them (bound multipliers 1, the barrier parameter at its initial value) it
+// walks the barrier down again. Multipliers that do not fit the program are ignored.
+TEST(IpoptSolver, StartsFromGivenMultipliers) {
+  IPOPT_OR_SKIP(solver);
+  Options o;
+  o.tolerance = 1e-10;
+  const Result first = solver->solve(hs071(), kHs071Start, o);
+  ASSERT_EQ(first.status, Status::kSuccess) << first.message;
+  const Result cold = solver->solve(hs071(), first.x, o);
+  Options warm_options = o;
+  warm_options.backend["warm_start_bound_push"] = "1e-12";
+  warm_options.backend["warm_start_mult_bound_push"] = "1e-12";
+  warm_options.backend["mu_init"] = "1e-11";
+  const Result cold_small_mu = solver->solve(hs071(), first.x, warm_options);
+  warm_options.warm_duals = std::make_shared<Duals>(first.duals);
+  const Result warm = solver->solve(hs071(), first.x, warm_options);
+  ASSERT_EQ(cold.status, Status::kSuccess) << cold.message;
+  ASSERT_EQ(warm.status, Status::kSuccess) << warm.message;
+  EXPECT_NEAR(warm.cost, 17.0140173, 1e-6);
+  EXPECT_LE(warm.iterations, 2);
+  EXPECT_GE(cold.iterations, 5);
+  EXPECT_GT(cold_small_mu.iterations, warm.iterations) << "the multipliers, not the options, make the difference";
+
+  Duals misfit = first.duals;
+  misfit.rows.push_back(0.0);  // a row the program does not have
+  warm_options.warm_duals = std::make_shared<Duals>(misfit);
+  const Result ignored = solver->solve(hs071(), first.x, warm_options);
+  EXPECT_EQ(ignored.iterations, cold_small_mu.iterations);
 }
 
 TEST(IpoptSolver, AcceptableTolReachesIpopt) {
